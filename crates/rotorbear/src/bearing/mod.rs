@@ -1,0 +1,204 @@
+//! Bearing kinematics: cage speed, ball angles, characteristic frequencies.
+
+use crate::case::{Bearing, CageKinematics};
+use std::f64::consts::PI;
+
+/// Rotational speeds of a bearing with a stationary outer race (Eqs. 12–14).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kinematics {
+    /// Shaft (inner race) angular speed ω (rad/s).
+    pub shaft_speed: f64,
+    /// γ of Eq. 14 as used.
+    pub gamma: f64,
+    /// Cage angular speed ω_c = ω (1 − γ)/2 (Eq. 13 with ω_o = 0), rad/s.
+    pub cage_speed: f64,
+    /// Number of balls.
+    pub ball_count: u32,
+}
+
+impl Kinematics {
+    /// Kinematics of `bearing` at `rpm`.
+    pub fn new(bearing: &Bearing, rpm: f64) -> Self {
+        let shaft_speed = rpm * 2.0 * PI / 60.0;
+        let gamma = match bearing.cage_kinematics {
+            CageKinematics::PitchDiameter => {
+                bearing.ball_diameter / bearing.pitch_diameter * bearing.contact_angle.cos()
+            }
+            CageKinematics::GammaZero => 0.0,
+        };
+        Kinematics {
+            shaft_speed,
+            gamma,
+            cage_speed: 0.5 * shaft_speed * (1.0 - gamma),
+            ball_count: bearing.ball_count,
+        }
+    }
+
+    /// Shaft rotation frequency 1X (Hz).
+    pub fn shaft_frequency(&self) -> f64 {
+        self.shaft_speed / (2.0 * PI)
+    }
+
+    /// Cage rotation frequency (Hz).
+    pub fn cage_frequency(&self) -> f64 {
+        self.cage_speed / (2.0 * PI)
+    }
+
+    /// Ball-pass frequency n·ω_c/2π (Hz) (Eq. 12).
+    pub fn ball_pass_frequency(&self) -> f64 {
+        self.ball_count as f64 * self.cage_frequency()
+    }
+
+    /// Angular position of ball j (0-based) at time t: θ_j = ω_c t + 2πj/n.
+    pub fn ball_angle(&self, j: usize, t: f64) -> f64 {
+        self.cage_speed * t + 2.0 * PI * j as f64 / self.ball_count as f64
+    }
+}
+
+/// Cosine and sine of the shaft angle ωt and the cage angle ω_c t at one time, advanced by exact
+/// rotations along a fixed-step grid so that the hot loop evaluates no trigonometric functions.
+///
+/// Off the grid (or every [`PhaseClock::RESYNC`] grid points, to bound round-off growth) it falls
+/// back to `sin_cos`. The difference between the two paths is a few ulps.
+#[derive(Debug, Clone)]
+pub struct PhaseClock {
+    shaft_speed: f64,
+    cage_speed: f64,
+    grid: Option<Grid>,
+    index: i64,
+    time: f64,
+    /// (cos ωt, sin ωt, cos ω_c t, sin ω_c t) at `time`.
+    phases: [f64; 4],
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    t0: f64,
+    spacing: f64,
+    inv_spacing: f64,
+    shaft_rotation: (f64, f64),
+    cage_rotation: (f64, f64),
+}
+
+impl PhaseClock {
+    /// Grid points between exact re-evaluations.
+    pub const RESYNC: i64 = 64;
+
+    /// A clock for shaft speed ω and cage speed ω_c (rad/s).
+    pub fn new(shaft_speed: f64, cage_speed: f64) -> Self {
+        PhaseClock {
+            shaft_speed,
+            cage_speed,
+            grid: None,
+            index: i64::MIN,
+            time: f64::NAN,
+            phases: [1.0, 0.0, 1.0, 0.0],
+        }
+    }
+
+    /// Declares the grid `t0 + k·spacing` that subsequent calls will mostly fall on.
+    pub fn set_grid(&mut self, t0: f64, spacing: f64) {
+        let (ss, cs) = (self.shaft_speed * spacing).sin_cos();
+        let (sc, cc) = (self.cage_speed * spacing).sin_cos();
+        self.grid = Some(Grid {
+            t0,
+            spacing,
+            inv_spacing: 1.0 / spacing,
+            shaft_rotation: (cs, ss),
+            cage_rotation: (cc, sc),
+        });
+        self.index = i64::MIN;
+        self.time = f64::NAN;
+    }
+
+    /// (cos ωt, sin ωt, cos ω_c t, sin ω_c t).
+    #[inline]
+    pub fn at(&mut self, t: f64) -> [f64; 4] {
+        if t == self.time {
+            return self.phases;
+        }
+        if let Some(g) = self.grid {
+            let k = ((t - g.t0) * g.inv_spacing).round();
+            if (t - (g.t0 + k * g.spacing)).abs() <= 1e-6 * g.spacing {
+                let k = k as i64;
+                if k == self.index {
+                    self.time = t;
+                    return self.phases;
+                }
+                if k == self.index.wrapping_add(1) && k % Self::RESYNC != 0 {
+                    let [cw, sw, cc, sc] = self.phases;
+                    let (rw, rsw) = g.shaft_rotation;
+                    let (rc, rsc) = g.cage_rotation;
+                    self.phases = [
+                        cw * rw - sw * rsw,
+                        sw * rw + cw * rsw,
+                        cc * rc - sc * rsc,
+                        sc * rc + cc * rsc,
+                    ];
+                    self.index = k;
+                    self.time = t;
+                    return self.phases;
+                }
+                self.exact(t);
+                self.index = k;
+                return self.phases;
+            }
+        }
+        self.exact(t);
+        self.index = i64::MIN;
+        self.phases
+    }
+
+    fn exact(&mut self, t: f64) {
+        let (sw, cw) = (self.shaft_speed * t).sin_cos();
+        let (sc, cc) = (self.cage_speed * t).sin_cos();
+        self.phases = [cw, sw, cc, sc];
+        self.time = t;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::Case;
+
+    #[test]
+    fn paper_case_frequencies_at_2500_rpm() {
+        let case = Case::builtin("paper-6804").unwrap();
+        let k = Kinematics::new(&case.bearing, 2500.0);
+        // 1X = 2500/60 Hz; BPF = 11 · (1 − 3.465/26)/2 · 41.667 Hz.
+        assert!((k.shaft_frequency() - 41.6667).abs() < 1e-3);
+        let expected_bpf = 11.0 * 0.5 * (1.0 - 3.465 / 26.0) * 2500.0 / 60.0;
+        assert!((k.ball_pass_frequency() - expected_bpf).abs() < 1e-9);
+        assert!(
+            (k.ball_pass_frequency() - 198.6).abs() < 0.1,
+            "{}",
+            k.ball_pass_frequency()
+        );
+        let mut b = case.bearing.clone();
+        b.cage_kinematics = CageKinematics::GammaZero;
+        let k0 = Kinematics::new(&b, 2500.0);
+        assert!((k0.ball_pass_frequency() - 11.0 * 2500.0 / 120.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_rotating_clock_tracks_exact_phases() {
+        let (w, wc) = (261.8, 113.4);
+        let mut clock = PhaseClock::new(w, wc);
+        let h = 1.0 / 30000.0;
+        clock.set_grid(0.0, 0.5 * h);
+        let mut worst = 0.0_f64;
+        for k in 0..200_000u64 {
+            let t = k as f64 * 0.5 * h;
+            let p = clock.at(t);
+            let exact = [(w * t).cos(), (w * t).sin(), (wc * t).cos(), (wc * t).sin()];
+            for i in 0..4 {
+                worst = worst.max((p[i] - exact[i]).abs());
+            }
+        }
+        assert!(worst < 1e-12, "worst phase error {worst}");
+        // off-grid times fall back to exact evaluation
+        let t = 0.123456789;
+        assert_eq!(clock.at(t)[1], (w * t).sin());
+    }
+}

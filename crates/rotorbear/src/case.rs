@@ -1,0 +1,662 @@
+//! Case files: the TOML schema, built-in cases, `KEY=VALUE` overrides and validation.
+//!
+//! Every quantity is in SI units (m, kg, s, Pa, N·s/m, rad); shaft speed is the one exception,
+//! in rpm as the paper gives it. Unknown keys are errors.
+
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// A complete simulation case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Short name, used in reports and figure titles.
+    pub name: String,
+    /// One-line description.
+    #[serde(default)]
+    pub description: String,
+    /// Bearing geometry.
+    pub bearing: Bearing,
+    /// Ball and race materials.
+    pub materials: Materials,
+    /// The rigid rotor.
+    pub rotor: Rotor,
+    /// Shaft speed.
+    pub speed: Speed,
+    /// Ball–race contact model.
+    pub contact: Contact,
+    /// Time integration.
+    pub solver: Solver,
+    /// Run length and initial state.
+    pub simulation: Simulation,
+    /// Post-processing settings.
+    #[serde(default)]
+    pub analysis: Analysis,
+}
+
+/// Bearing geometry (Table 1 of the paper for the 6804).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bearing {
+    /// Designation, e.g. `6804`.
+    #[serde(default)]
+    pub designation: String,
+    /// Number of balls n.
+    pub ball_count: u32,
+    /// Ball diameter d_b (m).
+    pub ball_diameter: f64,
+    /// Pitch diameter d_m (m).
+    pub pitch_diameter: f64,
+    /// Bore (inner race) diameter D_i (m).
+    pub bore_diameter: f64,
+    /// Outer race diameter D_o (m).
+    pub outer_diameter: f64,
+    /// Inner raceway (land) diameter d_i (m), Table 1.
+    pub inner_land_diameter: f64,
+    /// Outer raceway (land) diameter d_o (m), Table 1.
+    pub outer_land_diameter: f64,
+    /// Inner groove radius r_i (m).
+    pub inner_groove_radius: f64,
+    /// Outer groove radius r_o (m).
+    pub outer_groove_radius: f64,
+    /// Bearing width w (m).
+    pub width: f64,
+    /// Contact angle α (rad).
+    #[serde(default)]
+    pub contact_angle: f64,
+    /// Radial clearance (m); a ball carries load only where `x cos θ + y sin θ` exceeds it.
+    #[serde(default)]
+    pub clearance: f64,
+    /// How the cage speed of Eq. 13 is computed.
+    #[serde(default)]
+    pub cage_kinematics: CageKinematics,
+}
+
+/// Cage-speed model for Eq. 13, `ω_c = ω_i (1 − γ)/2` with a stationary outer race.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum CageKinematics {
+    /// γ = (d_b/d_m) cos α (Eq. 14): gives the paper's 198 Hz ball-pass line at 2500 rpm.
+    #[default]
+    PitchDiameter,
+    /// γ = 0, as the paper's text states (ball-pass frequency n·f_shaft/2).
+    GammaZero,
+}
+
+/// Elastic properties of one body.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// Young's modulus E (Pa).
+    pub youngs_modulus: f64,
+    /// Poisson's ratio ν.
+    pub poisson_ratio: f64,
+}
+
+/// Ball and race materials.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Materials {
+    /// Ball material (E_1, ν_1).
+    pub ball: Material,
+    /// Race material (E_2, ν_2).
+    pub race: Material,
+}
+
+/// The rigid rotor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rotor {
+    /// Rotor mass M (kg).
+    pub mass: f64,
+    /// Viscous damping c (N·s/m), both axes.
+    #[serde(default)]
+    pub damping: f64,
+    /// Unbalance eccentricity e_u (m).
+    pub unbalance_eccentricity: f64,
+    /// Gravitational acceleration g along +x (m/s²).
+    pub gravity: f64,
+}
+
+/// Shaft speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Speed {
+    /// Shaft (inner race) speed N (rpm).
+    pub rpm: f64,
+}
+
+/// Contact law selection.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactLawKind {
+    /// Komvopoulos–Ye elastoplastic law (Eqs. 1–10).
+    KomvopoulosYe,
+    /// Hertz point contact.
+    Hertz,
+}
+
+/// Contact geometry selection.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactGeometry {
+    /// Sphere of the ball radius on a flat, on both races (the paper's choice).
+    SphereOnFlat,
+    /// The ball in its groove (Harris curvature sums); Komvopoulos–Ye then acts on the
+    /// sphere with the same Hertz stiffness as each groove contact.
+    Groove,
+}
+
+/// Ball–race contact model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Contact {
+    /// Which law.
+    pub law: ContactLawKind,
+    /// Which geometry.
+    pub geometry: ContactGeometry,
+    /// Yield stress S_y of the race material (Pa).
+    pub yield_stress: f64,
+    /// Mean pressure over S_y above Q = 400, where the paper states no law (2.9 = Eq. 9).
+    #[serde(default = "default_large_ratio")]
+    pub large_mean_pressure_ratio: f64,
+}
+
+fn default_large_ratio() -> f64 {
+    2.9
+}
+
+/// Integrator selection.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SolverMethod {
+    /// Classical fixed-step RK4 (the paper's method).
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4).
+    Dopri5,
+}
+
+/// Time integration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Solver {
+    /// Method.
+    pub method: SolverMethod,
+    /// RK4 step (s); for adaptive methods, the output sampling interval.
+    pub dt: f64,
+    /// Relative tolerance (adaptive only).
+    #[serde(default = "default_rtol")]
+    pub tolerance: f64,
+    /// Absolute tolerance (adaptive only), in state units (m, m/s).
+    #[serde(default = "default_atol")]
+    pub absolute_tolerance: f64,
+    /// Largest adaptive step (s).
+    #[serde(default = "default_max_step")]
+    pub max_step: f64,
+}
+
+fn default_rtol() -> f64 {
+    1e-8
+}
+fn default_atol() -> f64 {
+    1e-14
+}
+fn default_max_step() -> f64 {
+    1e-4
+}
+
+/// Run length and initial state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Simulation {
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Initial state [x (m), ẋ (m/s), y (m), ẏ (m/s)].
+    pub initial_state: [f64; 4],
+}
+
+/// Post-processing settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Analysis {
+    /// Share of the run, at its end, treated as steady state (0 < f ≤ 1).
+    #[serde(default = "default_steady")]
+    pub steady_fraction: f64,
+}
+
+fn default_steady() -> f64 {
+    0.5
+}
+
+impl Default for Analysis {
+    fn default() -> Self {
+        Analysis {
+            steady_fraction: default_steady(),
+        }
+    }
+}
+
+/// Names and TOML texts of the built-in cases.
+pub const BUILTIN_CASES: &[(&str, &str)] =
+    &[("paper-6804", include_str!("../../../cases/paper-6804.toml"))];
+
+impl Case {
+    /// The built-in case `name`.
+    pub fn builtin(name: &str) -> Result<Case> {
+        let (_, text) = BUILTIN_CASES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .ok_or_else(|| Error::UnknownBuiltin {
+                name: name.to_string(),
+                known: BUILTIN_CASES
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })?;
+        Case::from_toml(text, &format!("built-in `{name}`"))
+    }
+
+    /// Parses a case from TOML text; `source_name` appears in error messages. Not validated.
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Case> {
+        toml::from_str(text).map_err(|e| Error::CaseFormat {
+            source_name: source_name.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        })
+    }
+
+    /// Loads a built-in name or a path to a `.toml` file.
+    pub fn load(name_or_path: &str) -> Result<Case> {
+        if BUILTIN_CASES.iter().any(|(n, _)| *n == name_or_path) {
+            return Case::builtin(name_or_path);
+        }
+        let path = std::path::Path::new(name_or_path);
+        if !path.exists() && !name_or_path.ends_with(".toml") {
+            return Case::builtin(name_or_path);
+        }
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: name_or_path.to_string(),
+            source,
+        })?;
+        Case::from_toml(&text, name_or_path)
+    }
+
+    /// The case as TOML text (every field, defaults resolved).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a case always serialises")
+    }
+
+    /// Every dotted key of the schema whose value is a number, e.g. `rotor.mass`.
+    pub fn numeric_keys(&self) -> Vec<String> {
+        fn walk(prefix: &str, v: &toml::Value, out: &mut Vec<String>) {
+            match v {
+                toml::Value::Table(t) => {
+                    for (k, v) in t {
+                        let p = if prefix.is_empty() {
+                            k.clone()
+                        } else {
+                            format!("{prefix}.{k}")
+                        };
+                        walk(&p, v, out);
+                    }
+                }
+                toml::Value::Float(_) | toml::Value::Integer(_) => out.push(prefix.to_string()),
+                _ => {}
+            }
+        }
+        let mut out = Vec::new();
+        walk(
+            "",
+            &toml::Value::try_from(self).expect("serialisable"),
+            &mut out,
+        );
+        out
+    }
+
+    /// Applies one `KEY=VALUE` override; VALUE is read as a TOML value (a number, `true`, a
+    /// quoted or bare string, an array). The key must exist in the schema and the value's type
+    /// must match. The result is not validated: call [`Case::validate`].
+    pub fn set(&mut self, key: &str, value: &str) -> Result<()> {
+        let mut root = toml::Value::try_from(&*self).expect("serialisable");
+        let parsed = parse_override_value(value);
+        {
+            let parts: Vec<&str> = key.split('.').collect();
+            let mut node = &mut root;
+            for (i, part) in parts.iter().enumerate() {
+                let table = match node {
+                    toml::Value::Table(t) => t,
+                    _ => {
+                        return Err(Error::UnknownKey {
+                            key: key.to_string(),
+                            hint: format!(": `{}` is not a table", parts[..i].join(".")),
+                        })
+                    }
+                };
+                if !table.contains_key(*part) {
+                    let known: Vec<&str> = table.keys().map(|k| k.as_str()).collect();
+                    let level = if i == 0 {
+                        "top level".to_string()
+                    } else {
+                        format!("`{}`", parts[..i].join("."))
+                    };
+                    return Err(Error::UnknownKey {
+                        key: key.to_string(),
+                        hint: format!(" (keys at {level}: {})", known.join(", ")),
+                    });
+                }
+                node = table.get_mut(*part).expect("checked");
+            }
+            let new = coerce(node, parsed)
+                .map_err(|expected| Error::invalid(key, value, format!("expected {expected}")))?;
+            *node = new;
+        }
+        *self = root
+            .try_into()
+            .map_err(|e: toml::de::Error| Error::CaseFormat {
+                source_name: format!("--set {key}={value}"),
+                message: e.to_string().trim_end().to_string(),
+            })?;
+        Ok(())
+    }
+
+    /// Checks every rule of the model; the first broken rule is returned as
+    /// [`Error::InvalidCase`] naming the field, the value and the rule.
+    pub fn validate(&self) -> Result<()> {
+        let b = &self.bearing;
+        let finite = |field: &str, v: f64| -> Result<()> {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::invalid(field, v, "must be a finite number"))
+            }
+        };
+        let positive = |field: &str, v: f64| -> Result<()> {
+            finite(field, v)?;
+            if v > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::invalid(field, v, "must be > 0"))
+            }
+        };
+        let non_negative = |field: &str, v: f64| -> Result<()> {
+            finite(field, v)?;
+            if v >= 0.0 {
+                Ok(())
+            } else {
+                Err(Error::invalid(field, v, "must be ≥ 0"))
+            }
+        };
+        if b.ball_count < 3 {
+            return Err(Error::invalid(
+                "bearing.ball_count",
+                b.ball_count,
+                "a bearing needs at least 3 balls",
+            ));
+        }
+        for (f, v) in [
+            ("bearing.ball_diameter", b.ball_diameter),
+            ("bearing.pitch_diameter", b.pitch_diameter),
+            ("bearing.bore_diameter", b.bore_diameter),
+            ("bearing.outer_diameter", b.outer_diameter),
+            ("bearing.inner_land_diameter", b.inner_land_diameter),
+            ("bearing.outer_land_diameter", b.outer_land_diameter),
+            ("bearing.inner_groove_radius", b.inner_groove_radius),
+            ("bearing.outer_groove_radius", b.outer_groove_radius),
+            ("bearing.width", b.width),
+        ] {
+            positive(f, v)?;
+        }
+        non_negative("bearing.contact_angle", b.contact_angle)?;
+        if b.contact_angle >= std::f64::consts::FRAC_PI_2 {
+            return Err(Error::invalid(
+                "bearing.contact_angle",
+                b.contact_angle,
+                "must be below π/2 rad",
+            ));
+        }
+        non_negative("bearing.clearance", b.clearance)?;
+        let (db, dm) = (b.ball_diameter, b.pitch_diameter);
+        if b.bore_diameter >= dm - db {
+            return Err(Error::invalid(
+                "bearing.bore_diameter",
+                b.bore_diameter,
+                format!("the balls do not fit: the inner groove bottom d_m − d_b = {:.6e} m must exceed the bore", dm - db),
+            ));
+        }
+        if b.outer_diameter <= dm + db {
+            return Err(Error::invalid(
+                "bearing.outer_diameter",
+                b.outer_diameter,
+                format!("the balls do not fit: the outer groove bottom d_m + d_b = {:.6e} m must lie inside the outer diameter", dm + db),
+            ));
+        }
+        let n = b.ball_count as f64;
+        if dm * (std::f64::consts::PI / n).sin() <= db {
+            return Err(Error::invalid(
+                "bearing.ball_count",
+                b.ball_count,
+                format!(
+                    "{} balls of {db:e} m do not fit around a pitch circle of {dm:e} m",
+                    b.ball_count
+                ),
+            ));
+        }
+        if !(b.inner_land_diameter > dm - db && b.inner_land_diameter < dm) {
+            return Err(Error::invalid(
+                "bearing.inner_land_diameter",
+                b.inner_land_diameter,
+                format!("must lie between the inner groove bottom {:.6e} m and the pitch diameter {dm:e} m", dm - db),
+            ));
+        }
+        if !(b.outer_land_diameter > dm && b.outer_land_diameter < dm + db) {
+            return Err(Error::invalid(
+                "bearing.outer_land_diameter",
+                b.outer_land_diameter,
+                format!("must lie between the pitch diameter {dm:e} m and the outer groove bottom {:.6e} m", dm + db),
+            ));
+        }
+        for (f, r) in [
+            ("bearing.inner_groove_radius", b.inner_groove_radius),
+            ("bearing.outer_groove_radius", b.outer_groove_radius),
+        ] {
+            if r <= 0.5 * db {
+                return Err(Error::invalid(
+                    f,
+                    r,
+                    format!(
+                        "a groove radius must exceed the ball radius {:e} m",
+                        0.5 * db
+                    ),
+                ));
+            }
+        }
+        if b.clearance >= 0.5 * db {
+            return Err(Error::invalid(
+                "bearing.clearance",
+                b.clearance,
+                "must be smaller than the ball radius",
+            ));
+        }
+        for (f, m) in [
+            ("materials.ball", &self.materials.ball),
+            ("materials.race", &self.materials.race),
+        ] {
+            positive(&format!("{f}.youngs_modulus"), m.youngs_modulus)?;
+            finite(&format!("{f}.poisson_ratio"), m.poisson_ratio)?;
+            if !(0.0..0.5).contains(&m.poisson_ratio) {
+                return Err(Error::invalid(
+                    &format!("{f}.poisson_ratio"),
+                    m.poisson_ratio,
+                    "must lie in [0, 0.5)",
+                ));
+            }
+        }
+        positive("rotor.mass", self.rotor.mass)?;
+        non_negative("rotor.damping", self.rotor.damping)?;
+        non_negative(
+            "rotor.unbalance_eccentricity",
+            self.rotor.unbalance_eccentricity,
+        )?;
+        finite("rotor.gravity", self.rotor.gravity)?;
+        non_negative("speed.rpm", self.speed.rpm)?;
+        positive("contact.yield_stress", self.contact.yield_stress)?;
+        positive(
+            "contact.large_mean_pressure_ratio",
+            self.contact.large_mean_pressure_ratio,
+        )?;
+        positive("solver.dt", self.solver.dt)?;
+        positive("solver.tolerance", self.solver.tolerance)?;
+        if self.solver.tolerance >= 1.0 {
+            return Err(Error::invalid(
+                "solver.tolerance",
+                self.solver.tolerance,
+                "a relative tolerance must be < 1",
+            ));
+        }
+        positive("solver.absolute_tolerance", self.solver.absolute_tolerance)?;
+        positive("solver.max_step", self.solver.max_step)?;
+        positive("simulation.duration", self.simulation.duration)?;
+        if self.solver.dt > self.simulation.duration {
+            return Err(Error::invalid(
+                "solver.dt",
+                self.solver.dt,
+                format!(
+                    "must not exceed simulation.duration = {}",
+                    self.simulation.duration
+                ),
+            ));
+        }
+        let steps = self.simulation.duration / self.solver.dt;
+        if steps > 1e10 {
+            return Err(Error::invalid(
+                "solver.dt",
+                self.solver.dt,
+                format!("gives {steps:.3e} steps; at most 1e10 are allowed"),
+            ));
+        }
+        for (i, v) in self.simulation.initial_state.iter().enumerate() {
+            finite(&format!("simulation.initial_state[{i}]"), *v)?;
+        }
+        let f = self.analysis.steady_fraction;
+        finite("analysis.steady_fraction", f)?;
+        if !(f > 0.0 && f <= 1.0) {
+            return Err(Error::invalid(
+                "analysis.steady_fraction",
+                f,
+                "must lie in (0, 1]",
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn parse_override_value(value: &str) -> toml::Value {
+    let wrapped = format!("v = {value}");
+    match toml::from_str::<toml::Table>(&wrapped) {
+        Ok(mut t) => t.remove("v").expect("parsed"),
+        Err(_) => toml::Value::String(value.to_string()),
+    }
+}
+
+/// Converts `new` to the type of `old` where that is lossless (integer → float), or names the
+/// type that was expected.
+fn coerce(old: &toml::Value, new: toml::Value) -> std::result::Result<toml::Value, &'static str> {
+    use toml::Value as V;
+    match (old, new) {
+        (V::Float(_), V::Integer(i)) => Ok(V::Float(i as f64)),
+        (V::Float(_), v @ V::Float(_)) => Ok(v),
+        (V::Integer(_), v @ V::Integer(_)) => Ok(v),
+        (V::Integer(_), V::Float(f)) if f.fract() == 0.0 && f.abs() < 9e15 => {
+            Ok(V::Integer(f as i64))
+        }
+        (V::String(_), v @ V::String(_)) => Ok(v),
+        (V::Boolean(_), v @ V::Boolean(_)) => Ok(v),
+        (V::Array(_), v @ V::Array(_)) => Ok(v),
+        (V::Float(_), _) => Err("a number"),
+        (V::Integer(_), _) => Err("an integer"),
+        (V::String(_), _) => Err("a string"),
+        (V::Boolean(_), _) => Err("true or false"),
+        (V::Array(_), _) => Err("an array"),
+        (V::Table(_), _) => Err("a table (set its keys one by one)"),
+        (V::Datetime(_), _) => Err("a date-time"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_builtin_case_holds_table_1_and_validates() {
+        let c = Case::builtin("paper-6804").unwrap();
+        c.validate().unwrap();
+        assert_eq!(c.bearing.ball_count, 11);
+        assert_eq!(c.bearing.ball_diameter, 3.465e-3);
+        assert_eq!(c.materials.race.youngs_modulus, 2.5e9);
+        assert_eq!(c.solver.dt, 1.0 / 30000.0);
+        assert_eq!(c.simulation.initial_state, [1e-9, 0.0, 0.0, 0.0]);
+        assert_eq!(c.rotor.damping, 0.0);
+        assert_eq!(c.bearing.clearance, 0.0);
+    }
+
+    #[test]
+    fn overrides_change_values_and_reject_unknown_keys_and_wrong_types() {
+        let mut c = Case::builtin("paper-6804").unwrap();
+        c.set("rotor.mass", "2").unwrap();
+        assert_eq!(c.rotor.mass, 2.0);
+        c.set("contact.law", "hertz").unwrap();
+        assert_eq!(c.contact.law, ContactLawKind::Hertz);
+        c.set("solver.method", "\"dopri5\"").unwrap();
+        assert_eq!(c.solver.method, SolverMethod::Dopri5);
+        let e = c.set("rotor.masss", "2").unwrap_err().to_string();
+        assert!(e.contains("rotor.masss") && e.contains("mass"), "{e}");
+        let e = c.set("rotor.mass", "heavy").unwrap_err().to_string();
+        assert!(e.contains("rotor.mass") && e.contains("number"), "{e}");
+        let e = c.set("contact.law", "plastic").unwrap_err().to_string();
+        assert!(e.contains("plastic"), "{e}");
+    }
+
+    #[test]
+    fn a_case_round_trips_through_toml() {
+        let c = Case::builtin("paper-6804").unwrap();
+        let back = Case::from_toml(&c.to_toml(), "round trip").unwrap();
+        assert_eq!(c, back);
+    }
+
+    #[test]
+    fn unknown_fields_in_a_file_are_rejected() {
+        let text = Case::builtin("paper-6804")
+            .unwrap()
+            .to_toml()
+            .replace("[rotor]", "[rotor]\ncolour = 3");
+        let e = Case::from_toml(&text, "f.toml").unwrap_err().to_string();
+        assert!(e.contains("colour"), "{e}");
+    }
+
+    #[test]
+    fn validation_names_field_value_and_rule() {
+        let base = Case::builtin("paper-6804").unwrap();
+        let check = |key: &str, value: &str, field: &str| {
+            let mut c = base.clone();
+            c.set(key, value).unwrap();
+            let e = c.validate().unwrap_err();
+            match &e {
+                Error::InvalidCase { field: f, .. } => assert_eq!(f, field, "{e}"),
+                other => panic!("{other}"),
+            }
+        };
+        check("rotor.mass", "0", "rotor.mass");
+        check("rotor.mass", "-1", "rotor.mass");
+        check("rotor.mass", "nan", "rotor.mass");
+        check("bearing.ball_count", "2", "bearing.ball_count");
+        check("bearing.ball_count", "40", "bearing.ball_count");
+        check("bearing.ball_diameter", "7e-3", "bearing.bore_diameter");
+        check("speed.rpm", "inf", "speed.rpm");
+        check(
+            "analysis.steady_fraction",
+            "1.5",
+            "analysis.steady_fraction",
+        );
+        check("solver.dt", "5", "solver.dt");
+    }
+}

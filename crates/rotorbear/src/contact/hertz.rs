@@ -1,0 +1,68 @@
+//! Hertz point contact.
+
+use super::{plasticity_index, ContactEval, ContactFault, ContactLaw, Regime};
+
+/// Hertz point contact `F = K δ^{3/2}` (purely elastic; the regime is always `elastic`).
+///
+/// For a sphere of radius R on a flat, `K = (4/3) E' √R` (Johnson, *Contact Mechanics*, Eq. 4.23,
+/// with E' of Eq. 3). For the real groove geometry K comes from Harris's curvature sums and
+/// elliptic integrals ([`super::GrooveContact`]). `Q` is reported as a diagnostic with the
+/// equivalent sphere radius `R_eq = (3K / 4E')²`, so a Hertz run shows where the
+/// Komvopoulos–Ye law would have left the elastic range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hertz {
+    /// Load–deflection constant K (N/m^{3/2}).
+    pub stiffness: f64,
+    /// Radius (m) of the sphere-on-flat contact with the same K; bounds the interference.
+    pub equivalent_radius: f64,
+    /// E'/S_y, for the diagnostic Q (0 disables it).
+    pub modulus_over_yield: f64,
+}
+
+impl Hertz {
+    /// Sphere of radius `radius` (m) on a flat, effective modulus `modulus` (Pa, Eq. 3).
+    pub fn sphere_on_flat(radius: f64, modulus: f64, yield_stress: f64) -> Self {
+        Hertz {
+            stiffness: 4.0 / 3.0 * modulus * radius.sqrt(),
+            equivalent_radius: radius,
+            modulus_over_yield: modulus / yield_stress,
+        }
+    }
+
+    /// Contact with a given K (N/m^{3/2}); `R_eq = (3K/4E')²`.
+    pub fn with_stiffness(stiffness: f64, modulus: f64, yield_stress: f64) -> Self {
+        let r = (0.75 * stiffness / modulus).powi(2);
+        Hertz {
+            stiffness,
+            equivalent_radius: r,
+            modulus_over_yield: modulus / yield_stress,
+        }
+    }
+}
+
+impl ContactLaw for Hertz {
+    #[inline]
+    fn evaluate(&self, delta: f64) -> Result<ContactEval, ContactFault> {
+        if !delta.is_finite() {
+            return Err(ContactFault::NonFinite);
+        }
+        if delta <= 0.0 {
+            return Ok(ContactEval::default());
+        }
+        if delta > self.equivalent_radius {
+            return Err(ContactFault::InterferenceTooLarge {
+                interference: delta,
+                limit: self.equivalent_radius,
+            });
+        }
+        Ok(ContactEval {
+            force: self.stiffness * delta * delta.sqrt(),
+            regime: Regime::Elastic,
+            q: plasticity_index(delta, self.equivalent_radius, self.modulus_over_yield),
+        })
+    }
+
+    fn max_interference(&self) -> f64 {
+        self.equivalent_radius
+    }
+}

@@ -1,0 +1,231 @@
+//! Komvopoulos–Ye elastoplastic sphere-on-flat contact, as the source paper states it.
+
+use super::{plasticity_index, ContactEval, ContactFault, ContactLaw, Regime};
+use std::f64::consts::{PI, SQRT_2};
+
+/// Upper bound of the elastic range of Q (Eq. 4).
+pub const Q_ELASTIC_LIMIT: f64 = 1.78;
+/// Upper bound of the small elastic–plastic range of Q (Eqs. 7–8).
+pub const Q_SMALL_LIMIT: f64 = 21.0;
+/// Upper bound of the medium elastic–plastic range of Q (Eq. 9).
+pub const Q_MEDIUM_LIMIT: f64 = 400.0;
+
+/// Komvopoulos–Ye elastoplastic contact of a sphere (radius R) on a flat, Eqs. 1–10 of the
+/// source paper (after Komvopoulos & Ye, *J. Tribology* 123, 2001).
+///
+/// With `a' = √(R² − (R − δ)²)` (Eq. 2), `A' = π a'²` (Eq. 6) and `Q = (E'/S_y)(δ/a')` (Eq. 1):
+///
+/// | Q | area A | force |
+/// |---|---|---|
+/// | Q ≤ 1.78 | A'/2 (Eq. 5) | `A (4√2/3π) Q S_y` (Eq. 4) |
+/// | 1.78 < Q ≤ 21 | A'/(0.05 ln²Q − 0.57 ln Q + 2.41) (Eq. 8) | `A (0.7 ln Q + 0.66) S_y` (Eq. 7) |
+/// | 21 < Q ≤ 400 | Eq. 8 | `2.9 A S_y` (Eq. 9) |
+/// | Q > 400 | A'/0.71 (Eq. 10) | `p A S_y`, p = `large_mean_pressure_ratio` |
+///
+/// The paper gives no force for Q > 400; the default keeps Eq. 9's mean pressure (p = 2.9). The
+/// branches are not continuous: the force drops ≈5 % at Q = 1.78 and jumps at Q = 21 and 400, as
+/// the published fits do. Interference beyond the ball radius is rejected (Eq. 2 would shrink a').
+///
+/// ```
+/// use rotorbear::contact::{ContactLaw, KomvopoulosYe, Regime};
+/// let law = KomvopoulosYe::new(1.7325e-3, 3.126e9, 100e6, 2.9);
+/// let e = law.evaluate(1e-6).unwrap();
+/// assert_eq!(e.regime, Regime::Elastic);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct KomvopoulosYe {
+    /// Sphere radius R (m).
+    pub radius: f64,
+    /// Effective modulus E' (Pa, Eq. 3).
+    pub modulus: f64,
+    /// Yield stress S_y of the softer body (Pa).
+    pub yield_stress: f64,
+    /// Mean contact pressure over S_y for Q > 400 (2.9 keeps Eq. 9's value).
+    pub large_mean_pressure_ratio: f64,
+}
+
+impl KomvopoulosYe {
+    /// A law for sphere radius `radius` (m), E' `modulus` (Pa), S_y `yield_stress` (Pa) and the
+    /// mean-pressure ratio used above Q = 400.
+    pub fn new(
+        radius: f64,
+        modulus: f64,
+        yield_stress: f64,
+        large_mean_pressure_ratio: f64,
+    ) -> Self {
+        KomvopoulosYe {
+            radius,
+            modulus,
+            yield_stress,
+            large_mean_pressure_ratio,
+        }
+    }
+
+    /// The interference δ (m) at which Q reaches `q`: inverts Eq. 1, δ = 2R q²/(q² + (E'/S_y)²).
+    pub fn interference_at_q(&self, q: f64) -> f64 {
+        let m = self.modulus / self.yield_stress;
+        2.0 * self.radius * q * q / (q * q + m * m)
+    }
+}
+
+/// Eq. 8's area ratio A'/A for the elastic–plastic branches.
+#[inline]
+fn eq8_area_divisor(ln_q: f64) -> f64 {
+    0.05 * ln_q * ln_q - 0.57 * ln_q + 2.41
+}
+
+impl ContactLaw for KomvopoulosYe {
+    #[inline]
+    fn evaluate(&self, delta: f64) -> Result<ContactEval, ContactFault> {
+        if !delta.is_finite() {
+            return Err(ContactFault::NonFinite);
+        }
+        if delta <= 0.0 {
+            return Ok(ContactEval::default());
+        }
+        let r = self.radius;
+        if delta > r {
+            return Err(ContactFault::InterferenceTooLarge {
+                interference: delta,
+                limit: r,
+            });
+        }
+        let sy = self.yield_stress;
+        let a_prime_sq = delta * (2.0 * r - delta); // Eq. 2, a'² = R² − (R − δ)²
+        let truncated_area = PI * a_prime_sq; // Eq. 6
+        let q = plasticity_index(delta, r, self.modulus / sy); // Eq. 1
+        let (force, regime) = if q <= Q_ELASTIC_LIMIT {
+            let area = truncated_area / 2.0; // Eq. 5
+            (area * (4.0 * SQRT_2 / (3.0 * PI)) * q * sy, Regime::Elastic) // Eq. 4
+        } else if q <= Q_SMALL_LIMIT {
+            let ln_q = q.ln();
+            let area = truncated_area / eq8_area_divisor(ln_q); // Eq. 8
+            (area * (0.7 * ln_q + 0.66) * sy, Regime::ElastoplasticSmall) // Eq. 7
+        } else if q <= Q_MEDIUM_LIMIT {
+            let area = truncated_area / eq8_area_divisor(q.ln()); // Eq. 8
+            (area * 2.9 * sy, Regime::ElastoplasticMedium) // Eq. 9
+        } else {
+            let area = truncated_area / 0.71; // Eq. 10
+            (
+                area * self.large_mean_pressure_ratio * sy,
+                Regime::ElastoplasticLarge,
+            )
+        };
+        Ok(ContactEval { force, regime, q })
+    }
+
+    fn max_interference(&self) -> f64 {
+        self.radius
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{effective_modulus, Hertz};
+
+    fn paper_law() -> KomvopoulosYe {
+        let e = effective_modulus(200e9, 0.3, 2.5e9, 0.46);
+        KomvopoulosYe::new(3.465e-3 / 2.0, e, 120e6, 2.9)
+    }
+
+    #[test]
+    fn elastic_branch_is_hertz_times_exact_truncation_factor() {
+        let ky = paper_law();
+        let hz = Hertz::sphere_on_flat(ky.radius, ky.modulus, ky.yield_stress);
+        let limit = ky.interference_at_q(Q_ELASTIC_LIMIT);
+        for k in 1..=200 {
+            let delta = limit * k as f64 / 200.0;
+            let e = ky.evaluate(delta).unwrap();
+            assert_eq!(e.regime, Regime::Elastic, "δ = {delta}");
+            // Hertz: (4/3) E' √R δ^{3/2}; Eq. 2 gives a' = √(2Rδ) √(1 − δ/2R).
+            let expected =
+                hz.evaluate(delta).unwrap().force * (1.0 - delta / (2.0 * ky.radius)).sqrt();
+            let rel = (e.force - expected).abs() / expected;
+            assert!(
+                rel < 1e-12,
+                "δ = {delta}: {} vs {expected} (rel {rel:e})",
+                e.force
+            );
+        }
+        // and the ratio to Hertz tends to one as δ → 0
+        let d = 1e-12;
+        let ratio = ky.evaluate(d).unwrap().force / hz.evaluate(d).unwrap().force;
+        assert!((ratio - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn each_regime_boundary_selects_the_right_branch() {
+        // A low yield stress puts all three boundaries below δ = R (with the paper's materials
+        // at S_y ≈ 100 MPa, Q never exceeds E'/S_y ≈ 31).
+        let ky = KomvopoulosYe::new(1e-3, 3e9, 1e6, 2.9);
+        let cases = [
+            (Q_ELASTIC_LIMIT, Regime::Elastic, Regime::ElastoplasticSmall),
+            (
+                Q_SMALL_LIMIT,
+                Regime::ElastoplasticSmall,
+                Regime::ElastoplasticMedium,
+            ),
+            (
+                Q_MEDIUM_LIMIT,
+                Regime::ElastoplasticMedium,
+                Regime::ElastoplasticLarge,
+            ),
+        ];
+        for (q_limit, below, above) in cases {
+            let d = ky.interference_at_q(q_limit);
+            assert!(d < ky.radius);
+            let lo = ky.evaluate(d * (1.0 - 1e-9)).unwrap();
+            let hi = ky.evaluate(d * (1.0 + 1e-9)).unwrap();
+            assert_eq!(lo.regime, below, "just below Q = {q_limit} (Q = {})", lo.q);
+            assert_eq!(hi.regime, above, "just above Q = {q_limit} (Q = {})", hi.q);
+        }
+    }
+
+    #[test]
+    fn branch_forces_match_hand_computed_formulas() {
+        // S_y chosen low so every branch is reachable before δ = R.
+        let ky = KomvopoulosYe::new(1e-3, 3e9, 1e6, 2.9);
+        let s = 1e6;
+        for q in [5.0_f64, 100.0, 1000.0] {
+            let d = ky.interference_at_q(q);
+            let e = ky.evaluate(d).unwrap();
+            assert!((e.q - q).abs() < 1e-9 * q);
+            let a_trunc = std::f64::consts::PI * (1e-6 - (1e-3 - d).powi(2));
+            let l = q.ln();
+            let expected = if q < 21.0 {
+                a_trunc / (0.05 * l * l - 0.57 * l + 2.41) * (0.7 * l + 0.66) * s
+            } else if q < 400.0 {
+                a_trunc / (0.05 * l * l - 0.57 * l + 2.41) * 2.9 * s
+            } else {
+                a_trunc / 0.71 * 2.9 * s
+            };
+            assert!((e.force - expected).abs() < 1e-9 * expected, "Q = {q}");
+        }
+    }
+
+    #[test]
+    fn the_documented_discontinuities_are_reproduced() {
+        // README of the reference: the force drops ≈5 % across Q = 1.78.
+        let ky = paper_law();
+        let d = ky.interference_at_q(Q_ELASTIC_LIMIT);
+        let lo = ky.evaluate(d * (1.0 - 1e-12)).unwrap().force;
+        let hi = ky.evaluate(d * (1.0 + 1e-12)).unwrap().force;
+        let drop = 1.0 - hi / lo;
+        assert!((0.04..0.06).contains(&drop), "drop {drop}");
+    }
+
+    #[test]
+    fn interference_beyond_the_ball_radius_is_a_fault_not_a_nan() {
+        let ky = paper_law();
+        assert!(matches!(
+            ky.evaluate(ky.radius * 1.01),
+            Err(ContactFault::InterferenceTooLarge { .. })
+        ));
+        assert!(matches!(
+            ky.evaluate(f64::NAN),
+            Err(ContactFault::NonFinite)
+        ));
+        assert_eq!(ky.evaluate(-1e-6).unwrap().force, 0.0);
+    }
+}

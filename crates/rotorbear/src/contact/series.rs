@@ -1,0 +1,230 @@
+//! Inner and outer contacts of one ball in series (Eq. 11).
+
+use super::{ContactEval, ContactFault, ContactLaw, Law};
+
+/// The two contacts of one ball, loaded in series: `δ = δ_i + δ_o` (Eq. 11) with equal force.
+///
+/// - `Symmetric`: identical inner and outer contacts (the paper's sphere-on-flat of the ball
+///   radius on both races), so `δ_i = δ_o = δ/2` exactly.
+/// - `Series`: different contacts (groove geometry). Two Hertz contacts split δ in the fixed
+///   ratio `δ_i/δ_o = (K_o/K_i)^{2/3}`; any other pair is solved by a bracketed Illinois
+///   iteration on `F_i(δ_i) = F_o(δ − δ_i)`, which converges even where the
+///   Komvopoulos–Ye force jumps (it then lands on the jump, with the two forces averaged).
+#[derive(Debug, Clone, PartialEq)]
+pub enum BallContact {
+    /// Identical contacts on both races.
+    Symmetric(Law),
+    /// Different contacts on the inner and outer races.
+    Series {
+        /// Inner-race contact.
+        inner: Law,
+        /// Outer-race contact.
+        outer: Law,
+    },
+}
+
+/// Evaluation of both contacts of one ball.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BallEval {
+    /// The common normal force (N).
+    pub force: f64,
+    /// Inner-race contact.
+    pub inner: ContactEval,
+    /// Outer-race contact.
+    pub outer: ContactEval,
+    /// Inner-race share of the interference δ_i (m).
+    pub inner_interference: f64,
+}
+
+impl BallEval {
+    /// The more plastic of the two regimes.
+    #[inline]
+    pub fn regime(&self) -> super::Regime {
+        self.inner.regime.max(self.outer.regime)
+    }
+
+    /// The larger of the two Q values.
+    #[inline]
+    pub fn q(&self) -> f64 {
+        self.inner.q.max(self.outer.q)
+    }
+}
+
+impl BallContact {
+    /// Largest total interference δ (m) both contacts together accept.
+    pub fn max_interference(&self) -> f64 {
+        match self {
+            BallContact::Symmetric(l) => 2.0 * l.max_interference(),
+            BallContact::Series { inner, outer } => {
+                inner.max_interference() + outer.max_interference()
+            }
+        }
+    }
+
+    /// Force and regimes at total interference `delta` (m).
+    #[inline]
+    pub fn evaluate(&self, delta: f64) -> Result<BallEval, ContactFault> {
+        match self {
+            BallContact::Symmetric(law) => {
+                let e = law.evaluate(0.5 * delta)?;
+                Ok(BallEval {
+                    force: e.force,
+                    inner: e,
+                    outer: e,
+                    inner_interference: 0.5 * delta,
+                })
+            }
+            BallContact::Series { inner, outer } => evaluate_series(inner, outer, delta),
+        }
+    }
+}
+
+fn evaluate_series(inner: &Law, outer: &Law, delta: f64) -> Result<BallEval, ContactFault> {
+    if !delta.is_finite() {
+        return Err(ContactFault::NonFinite);
+    }
+    if delta <= 0.0 {
+        return Ok(BallEval::default());
+    }
+    let (ri, ro) = (inner.max_interference(), outer.max_interference());
+    if delta > ri + ro {
+        return Err(ContactFault::InterferenceTooLarge {
+            interference: delta,
+            limit: ri + ro,
+        });
+    }
+    if let (Law::Hertz(hi), Law::Hertz(ho)) = (inner, outer) {
+        // F = K_i δ_i^{3/2} = K_o δ_o^{3/2} ⇒ δ_i/δ = K_i^{-2/3} / (K_i^{-2/3} + K_o^{-2/3}).
+        let ci = hi.stiffness.powf(-2.0 / 3.0);
+        let co = ho.stiffness.powf(-2.0 / 3.0);
+        let di = delta * ci / (ci + co);
+        return finish(inner.evaluate(di)?, outer.evaluate(delta - di)?, di);
+    }
+    // g(s) = F_i(s) − F_o(δ − s) rises from ≤ 0 to ≥ 0 over the admissible s.
+    let mut lo = (delta - ro).max(0.0);
+    let mut hi = delta.min(ri);
+    let g = |s: f64| -> Result<(f64, ContactEval, ContactEval), ContactFault> {
+        let ei = inner.evaluate(s)?;
+        let eo = outer.evaluate(delta - s)?;
+        Ok((ei.force - eo.force, ei, eo))
+    };
+    let (mut g_lo, ei, eo) = g(lo)?;
+    if g_lo >= 0.0 {
+        return finish(ei, eo, lo);
+    }
+    let (mut g_hi, ei, eo) = g(hi)?;
+    if g_hi <= 0.0 {
+        return finish(ei, eo, hi);
+    }
+    let mut last_side = 0i8;
+    let mut best = (lo, ei, eo);
+    for iteration in 0..200 {
+        // Illinois false position, with a bisection every fourth step to guarantee shrinking.
+        let mut s = if iteration % 4 == 3 {
+            0.5 * (lo + hi)
+        } else {
+            (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
+        };
+        if !(s > lo && s < hi) {
+            s = 0.5 * (lo + hi);
+        }
+        let (gs, ei, eo) = g(s)?;
+        best = (s, ei, eo);
+        let scale = ei.force.max(eo.force).max(f64::MIN_POSITIVE);
+        if gs.abs() <= 1e-13 * scale || hi - lo <= 1e-15 * delta {
+            break;
+        }
+        if gs < 0.0 {
+            lo = s;
+            g_lo = gs;
+            if last_side == -1 {
+                g_hi *= 0.5;
+            }
+            last_side = -1;
+        } else {
+            hi = s;
+            g_hi = gs;
+            if last_side == 1 {
+                g_lo *= 0.5;
+            }
+            last_side = 1;
+        }
+    }
+    finish(best.1, best.2, best.0)
+}
+
+#[inline]
+fn finish(
+    inner: ContactEval,
+    outer: ContactEval,
+    inner_interference: f64,
+) -> Result<BallEval, ContactFault> {
+    Ok(BallEval {
+        force: 0.5 * (inner.force + outer.force),
+        inner,
+        outer,
+        inner_interference,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{Hertz, KomvopoulosYe, Regime};
+
+    #[test]
+    fn symmetric_contacts_split_the_interference_in_half() {
+        let law = Law::Hertz(Hertz::sphere_on_flat(1.7e-3, 3e9, 1e8));
+        let b = BallContact::Symmetric(law.clone());
+        let e = b.evaluate(4e-6).unwrap();
+        assert_eq!(e.inner_interference, 2e-6);
+        assert_eq!(e.force, law.evaluate(2e-6).unwrap().force);
+    }
+
+    #[test]
+    fn two_hertz_contacts_combine_into_the_closed_form_series_stiffness() {
+        let (ki, ko) = (2.0e8, 3.5e8);
+        let hi = Law::Hertz(Hertz::with_stiffness(ki, 3e9, 1e8));
+        let ho = Law::Hertz(Hertz::with_stiffness(ko, 3e9, 1e8));
+        let b = BallContact::Series {
+            inner: hi,
+            outer: ho,
+        };
+        // K = (K_i^{-2/3} + K_o^{-2/3})^{-3/2} (e.g. Harris Eq. 7.7).
+        let k = (ki.powf(-2.0 / 3.0) + ko.powf(-2.0 / 3.0)).powf(-1.5);
+        for d in [1e-7, 3e-6, 2e-5] {
+            let f = b.evaluate(d).unwrap().force;
+            let expected = k * d.powf(1.5);
+            assert!((f / expected - 1.0).abs() < 1e-12, "{f} vs {expected}");
+        }
+    }
+
+    #[test]
+    fn the_bracketed_solve_balances_forces_for_unequal_komvopoulos_ye_contacts() {
+        let li = KomvopoulosYe::new(1.5e-3, 3.126e9, 1.0e8, 2.9);
+        let lo = KomvopoulosYe::new(2.5e-3, 3.126e9, 1.0e8, 2.9);
+        let b = BallContact::Series {
+            inner: Law::KomvopoulosYe(li.clone()),
+            outer: Law::KomvopoulosYe(lo.clone()),
+        };
+        for d in [1e-7, 5e-6, 4e-5, 1e-4] {
+            let e = b.evaluate(d).unwrap();
+            let fi = li.evaluate(e.inner_interference).unwrap().force;
+            let fo = lo.evaluate(d - e.inner_interference).unwrap().force;
+            // Either the forces balance, or the split sits on a jump of the law.
+            let balanced = (fi - fo).abs() <= 1e-10 * fi.max(fo);
+            let on_jump = {
+                let s = e.inner_interference;
+                let eps = 1e-9 * d;
+                li.evaluate(s - eps).unwrap().regime != li.evaluate(s + eps).unwrap().regime
+                    || lo.evaluate(d - s - eps).unwrap().regime
+                        != lo.evaluate(d - s + eps).unwrap().regime
+            };
+            assert!(balanced || on_jump, "δ = {d}: {fi} vs {fo}");
+        }
+        // Large enough interference reaches elastoplastic contact on the smaller sphere first.
+        let e = b.evaluate(1e-4).unwrap();
+        assert!(e.inner.regime >= e.outer.regime);
+        assert!(e.regime() >= Regime::Elastic);
+    }
+}

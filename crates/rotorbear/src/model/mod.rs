@@ -1,0 +1,261 @@
+//! Equations of motion of the 2-DOF rigid rotor on a ball bearing (Eqs. 15–18).
+
+use crate::bearing::{Kinematics, PhaseClock};
+use crate::case::{Case, ContactGeometry, ContactLawKind};
+use crate::contact::{
+    effective_modulus, BallContact, BallEval, ContactFault, GrooveContact, Hertz, KomvopoulosYe,
+    Law, Race, Regime,
+};
+use crate::solver::OdeSystem;
+use crate::{Error, Result};
+
+/// Contact state of one ball at the last right-hand-side evaluation.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BallState {
+    /// Total interference δ_j = x cos θ_j + y sin θ_j − clearance (m); ≤ 0 means no contact.
+    pub interference: f64,
+    /// The more plastic regime of the ball's two contacts.
+    pub regime: Regime,
+    /// The larger Q of its two contacts.
+    pub q: f64,
+    /// Contact force (N).
+    pub force: f64,
+}
+
+/// A right-hand-side failure: which ball, and why.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RotorFault {
+    /// 1-based ball number.
+    pub ball: usize,
+    /// The contact law's fault.
+    pub fault: ContactFault,
+}
+
+/// The rotor–bearing system: state `[x, ẋ, y, ẏ]` (m, m/s), x along gravity.
+///
+/// ```text
+/// M ẍ = M g + M e ω² cos ωt − Σ_j F_j cos θ_j − c ẋ      (Eqs. 15, 17)
+/// M ÿ =       M e ω² sin ωt − Σ_j F_j sin θ_j − c ẏ      (Eqs. 16, 18)
+/// θ_j = ω_c t + 2π(j−1)/n,  δ_j = x cos θ_j + y sin θ_j − clearance,  F_j = F(δ_j) for δ_j > 0
+/// ```
+///
+/// The ball angles come from a [`PhaseClock`] and fixed per-ball offset rotations, so no
+/// per-ball `sin`/`cos` is evaluated; nothing is allocated per call.
+#[derive(Debug, Clone)]
+pub struct RotorBearing {
+    /// Rotor mass M (kg).
+    pub mass: f64,
+    /// Viscous damping c (N·s/m).
+    pub damping: f64,
+    /// Gravity g along +x (m/s²).
+    pub gravity: f64,
+    /// Unbalance acceleration amplitude e ω² (m/s²).
+    pub unbalance_acceleration: f64,
+    /// Radial clearance (m).
+    pub clearance: f64,
+    /// Speeds and frequencies.
+    pub kinematics: Kinematics,
+    /// Ball contact model (both races).
+    pub contact: BallContact,
+    /// (cos, sin) of 2π(j−1)/n.
+    ball_offsets: Vec<(f64, f64)>,
+    clock: PhaseClock,
+    balls: Vec<BallState>,
+}
+
+impl RotorBearing {
+    /// Builds the model of a case; the case is validated first.
+    pub fn from_case(case: &Case) -> Result<Self> {
+        case.validate()?;
+        let b = &case.bearing;
+        let m = &case.materials;
+        let modulus = effective_modulus(
+            m.ball.youngs_modulus,
+            m.ball.poisson_ratio,
+            m.race.youngs_modulus,
+            m.race.poisson_ratio,
+        );
+        let sy = case.contact.yield_stress;
+        let ratio = case.contact.large_mean_pressure_ratio;
+        let radius = 0.5 * b.ball_diameter;
+        let contact = match (case.contact.geometry, case.contact.law) {
+            (ContactGeometry::SphereOnFlat, ContactLawKind::KomvopoulosYe) => {
+                BallContact::Symmetric(Law::KomvopoulosYe(KomvopoulosYe::new(
+                    radius, modulus, sy, ratio,
+                )))
+            }
+            (ContactGeometry::SphereOnFlat, ContactLawKind::Hertz) => {
+                BallContact::Symmetric(Law::Hertz(Hertz::sphere_on_flat(radius, modulus, sy)))
+            }
+            (ContactGeometry::Groove, law) => {
+                let groove = |race, r| {
+                    GrooveContact::new(
+                        race,
+                        b.ball_diameter,
+                        b.pitch_diameter,
+                        r,
+                        b.contact_angle,
+                        modulus,
+                    )
+                };
+                let gi = groove(Race::Inner, b.inner_groove_radius);
+                let go = groove(Race::Outer, b.outer_groove_radius);
+                let make =
+                    |g: &GrooveContact| {
+                        let h = Hertz::with_stiffness(g.stiffness, modulus, sy);
+                        match law {
+                            ContactLawKind::Hertz => Law::Hertz(h),
+                            // Komvopoulos–Ye on the sphere with the groove contact's Hertz stiffness.
+                            ContactLawKind::KomvopoulosYe => Law::KomvopoulosYe(
+                                KomvopoulosYe::new(h.equivalent_radius, modulus, sy, ratio),
+                            ),
+                        }
+                    };
+                BallContact::Series {
+                    inner: make(&gi),
+                    outer: make(&go),
+                }
+            }
+        };
+        let kinematics = Kinematics::new(b, case.speed.rpm);
+        let n = b.ball_count as usize;
+        let ball_offsets = (0..n)
+            .map(|j| {
+                let (s, c) = (2.0 * std::f64::consts::PI * j as f64 / n as f64).sin_cos();
+                (c, s)
+            })
+            .collect();
+        Ok(RotorBearing {
+            mass: case.rotor.mass,
+            damping: case.rotor.damping,
+            gravity: case.rotor.gravity,
+            unbalance_acceleration: case.rotor.unbalance_eccentricity
+                * kinematics.shaft_speed.powi(2),
+            clearance: b.clearance,
+            kinematics,
+            contact,
+            ball_offsets,
+            clock: PhaseClock::new(kinematics.shaft_speed, kinematics.cage_speed),
+            balls: vec![BallState::default(); n],
+        })
+    }
+
+    /// Per-ball contact state at the last right-hand-side evaluation.
+    pub fn balls(&self) -> &[BallState] {
+        &self.balls
+    }
+
+    /// Number of balls in elastoplastic contact at the last evaluation.
+    pub fn elastoplastic_balls(&self) -> u32 {
+        self.balls
+            .iter()
+            .filter(|b| b.regime.is_elastoplastic())
+            .count() as u32
+    }
+
+    /// Largest Q at the last evaluation (0 when no ball is loaded).
+    pub fn max_q(&self) -> f64 {
+        self.balls.iter().fold(0.0, |m, b| m.max(b.q))
+    }
+
+    /// Resultant bearing force (Σ F_j cos θ_j, Σ F_j sin θ_j) (N) on a rotor displaced to
+    /// (x, y) with the cage at angle `cage_angle` (rad); evaluates no state.
+    pub fn bearing_force(
+        &self,
+        x: f64,
+        y: f64,
+        cage_angle: f64,
+    ) -> std::result::Result<(f64, f64), RotorFault> {
+        let (s, c) = cage_angle.sin_cos();
+        let (mut fx, mut fy) = (0.0, 0.0);
+        for (j, &(co, so)) in self.ball_offsets.iter().enumerate() {
+            let (ct, st) = (c * co - s * so, s * co + c * so);
+            let delta = x * ct + y * st - self.clearance;
+            if delta > 0.0 {
+                let e = self
+                    .contact
+                    .evaluate(delta)
+                    .map_err(|fault| RotorFault { ball: j + 1, fault })?;
+                fx += e.force * ct;
+                fy += e.force * st;
+            }
+        }
+        Ok((fx, fy))
+    }
+
+    /// Converts a fault at time `time` into the library error.
+    pub fn fault_error(&self, time: f64, fault: RotorFault) -> Error {
+        match fault.fault {
+            ContactFault::InterferenceTooLarge { interference, limit } => Error::ContactOutOfRange {
+                time,
+                ball: fault.ball,
+                quantity: "ball–race interference (m)",
+                value: interference,
+                limit,
+                hint: "the interference exceeds the ball radius: the run diverged (try a smaller solver.dt) or the load is beyond the contact model",
+            },
+            ContactFault::NonFinite => Error::Diverged { time },
+        }
+    }
+}
+
+impl OdeSystem<4> for RotorBearing {
+    type Fault = RotorFault;
+
+    #[inline]
+    fn rhs(
+        &mut self,
+        t: f64,
+        y: &[f64; 4],
+        dydt: &mut [f64; 4],
+    ) -> std::result::Result<(), RotorFault> {
+        let [cw, sw, cc, sc] = self.clock.at(t);
+        let (px, py) = (y[0], y[2]);
+        let (mut fx, mut fy) = (0.0, 0.0);
+        for (j, (&(co, so), ball)) in self
+            .ball_offsets
+            .iter()
+            .zip(self.balls.iter_mut())
+            .enumerate()
+        {
+            let ct = cc * co - sc * so;
+            let st = sc * co + cc * so;
+            let delta = px * ct + py * st - self.clearance;
+            if delta > 0.0 {
+                let e: BallEval = self
+                    .contact
+                    .evaluate(delta)
+                    .map_err(|fault| RotorFault { ball: j + 1, fault })?;
+                fx += e.force * ct;
+                fy += e.force * st;
+                *ball = BallState {
+                    interference: delta,
+                    regime: e.regime(),
+                    q: e.q(),
+                    force: e.force,
+                };
+            } else if delta.is_nan() {
+                return Err(RotorFault {
+                    ball: j + 1,
+                    fault: ContactFault::NonFinite,
+                });
+            } else {
+                *ball = BallState {
+                    interference: delta,
+                    ..BallState::default()
+                };
+            }
+        }
+        let inv_m = 1.0 / self.mass;
+        let a_u = self.unbalance_acceleration;
+        dydt[0] = y[1];
+        dydt[1] = self.gravity + a_u * cw - (fx + self.damping * y[1]) * inv_m;
+        dydt[2] = y[3];
+        dydt[3] = a_u * sw - (fy + self.damping * y[3]) * inv_m;
+        Ok(())
+    }
+
+    fn set_time_grid(&mut self, t0: f64, half_step: f64) {
+        self.clock.set_grid(t0, half_step);
+    }
+}

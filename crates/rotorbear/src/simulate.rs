@@ -1,0 +1,332 @@
+//! Running one operating point: the integrator, the model and streaming observers.
+
+use crate::case::{Case, SolverMethod};
+use crate::model::{BallState, RotorBearing};
+use crate::solver::{Dopri5, Integrator, Rk4, Sampler, SolveError, SolverStats};
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// One output sample of a run: time, state, acceleration and per-ball contact state.
+#[derive(Debug, Clone, Copy)]
+pub struct Sample<'a> {
+    /// Sample number, 0 at t = 0.
+    pub index: u64,
+    /// Time (s).
+    pub time: f64,
+    /// State [x, ẋ, y, ẏ] (m, m/s).
+    pub state: [f64; 4],
+    /// Acceleration [ẍ, ÿ] (m/s²).
+    pub acceleration: [f64; 2],
+    /// Per-ball contact state.
+    pub balls: &'a [BallState],
+}
+
+impl Sample<'_> {
+    /// Number of balls past the elastic regime on either race.
+    pub fn elastoplastic_balls(&self) -> u32 {
+        self.balls
+            .iter()
+            .filter(|b| b.regime.is_elastoplastic())
+            .count() as u32
+    }
+
+    /// Largest Q over the balls.
+    pub fn max_q(&self) -> f64 {
+        self.balls.iter().fold(0.0, |m, b| m.max(b.q))
+    }
+}
+
+/// Receives every sample of a run as it is produced.
+pub trait Observer {
+    /// Handles one sample; an error stops the run.
+    fn observe(&mut self, sample: &Sample<'_>) -> Result<()>;
+}
+
+impl<T: Observer + ?Sized> Observer for &mut T {
+    fn observe(&mut self, sample: &Sample<'_>) -> Result<()> {
+        (**self).observe(sample)
+    }
+}
+
+/// Feeds several observers in turn.
+pub struct Observers<'a>(pub Vec<&'a mut dyn Observer>);
+
+impl Observer for Observers<'_> {
+    fn observe(&mut self, sample: &Sample<'_>) -> Result<()> {
+        for o in self.0.iter_mut() {
+            o.observe(sample)?;
+        }
+        Ok(())
+    }
+}
+
+/// Streaming statistics over the steady-state window `t ≥ start`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct SteadyStats {
+    /// Window start (s).
+    pub start: f64,
+    /// Samples in the window.
+    pub samples: u64,
+    /// Mean x (m).
+    pub x_mean: f64,
+    /// Peak-to-peak x (m).
+    pub x_pp: f64,
+    /// Mean y (m).
+    pub y_mean: f64,
+    /// Peak-to-peak y (m).
+    pub y_pp: f64,
+    /// Largest number of balls in elastoplastic contact at one instant.
+    pub max_elastoplastic_balls: u32,
+    /// Largest Q.
+    pub max_q: f64,
+    #[serde(skip)]
+    sums: [f64; 2],
+    #[serde(skip)]
+    extremes: [f64; 4],
+}
+
+impl SteadyStats {
+    /// Statistics of the window starting at `start` (s).
+    pub fn new(start: f64) -> Self {
+        SteadyStats {
+            start,
+            samples: 0,
+            x_mean: f64::NAN,
+            x_pp: f64::NAN,
+            y_mean: f64::NAN,
+            y_pp: f64::NAN,
+            max_elastoplastic_balls: 0,
+            max_q: 0.0,
+            sums: [0.0; 2],
+            extremes: [
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ],
+        }
+    }
+
+    fn finish(&mut self) {
+        if self.samples > 0 {
+            let n = self.samples as f64;
+            self.x_mean = self.sums[0] / n;
+            self.y_mean = self.sums[1] / n;
+            self.x_pp = self.extremes[1] - self.extremes[0];
+            self.y_pp = self.extremes[3] - self.extremes[2];
+        }
+    }
+}
+
+impl Observer for SteadyStats {
+    fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
+        if s.time < self.start {
+            return Ok(());
+        }
+        let (x, y) = (s.state[0], s.state[2]);
+        self.samples += 1;
+        self.sums[0] += x;
+        self.sums[1] += y;
+        let e = &mut self.extremes;
+        e[0] = e[0].min(x);
+        e[1] = e[1].max(x);
+        e[2] = e[2].min(y);
+        e[3] = e[3].max(y);
+        self.max_elastoplastic_balls = self.max_elastoplastic_balls.max(s.elastoplastic_balls());
+        self.max_q = self.max_q.max(s.max_q());
+        Ok(())
+    }
+}
+
+/// Writes the time series as CSV (`t,x,vx,y,vy,elastoplastic_balls`), every `stride`-th sample.
+pub struct TimeseriesCsv<W: std::io::Write> {
+    writer: W,
+    stride: u64,
+    path: String,
+}
+
+impl<W: std::io::Write> TimeseriesCsv<W> {
+    /// A writer keeping every `stride`-th sample (≥ 1); `path` names the file in errors.
+    pub fn new(mut writer: W, stride: u64, path: &str) -> Result<Self> {
+        writeln!(writer, "t,x,vx,y,vy,elastoplastic_balls").map_err(|source| Error::Io {
+            path: path.to_string(),
+            source,
+        })?;
+        Ok(TimeseriesCsv {
+            writer,
+            stride: stride.max(1),
+            path: path.to_string(),
+        })
+    }
+
+    /// Flushes and returns the writer.
+    pub fn finish(mut self) -> Result<W> {
+        self.writer.flush().map_err(|source| Error::Io {
+            path: self.path.clone(),
+            source,
+        })?;
+        Ok(self.writer)
+    }
+}
+
+impl<W: std::io::Write> Observer for TimeseriesCsv<W> {
+    fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
+        if s.index % self.stride != 0 {
+            return Ok(());
+        }
+        let [x, vx, y, vy] = s.state;
+        writeln!(
+            self.writer,
+            "{},{x:e},{vx:e},{y:e},{vy:e},{}",
+            s.time,
+            s.elastoplastic_balls()
+        )
+        .map_err(|source| Error::Io {
+            path: self.path.clone(),
+            source,
+        })
+    }
+}
+
+/// What a finished run reports.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RunReport {
+    /// Statistics over the steady window.
+    pub steady: SteadyStats,
+    /// Largest Q over the whole run.
+    pub max_q_overall: f64,
+    /// State at the end [x, ẋ, y, ẏ].
+    pub final_state: [f64; 4],
+    /// Time at the end (s).
+    pub final_time: f64,
+    /// Integrator counts.
+    pub solver: SolverStats,
+    /// Samples produced.
+    pub samples: u64,
+    /// Shaft frequency 1X (Hz).
+    pub shaft_frequency_hz: f64,
+    /// Cage frequency (Hz).
+    pub cage_frequency_hz: f64,
+    /// Ball-pass frequency (Hz).
+    pub ball_pass_frequency_hz: f64,
+}
+
+/// Start of the steady window of a case (s).
+pub fn steady_start(case: &Case) -> f64 {
+    case.simulation.duration * (1.0 - case.analysis.steady_fraction)
+}
+
+/// Runs `case`, handing every sample to `observer`. The case is validated first.
+///
+/// Samples fall every `solver.dt`: each RK4 step, or the adaptive method's dense output on that
+/// grid.
+pub fn run(case: &Case, observer: &mut dyn Observer) -> Result<RunReport> {
+    let mut model = RotorBearing::from_case(case)?;
+    run_model(case, &mut model, case.simulation.initial_state, observer)
+}
+
+/// Runs an already built model from `initial_state` over the case's duration.
+pub fn run_model(
+    case: &Case,
+    model: &mut RotorBearing,
+    initial_state: [f64; 4],
+    observer: &mut dyn Observer,
+) -> Result<RunReport> {
+    let mut steady = SteadyStats::new(steady_start(case));
+    let mut max_q_overall = 0.0_f64;
+    let callback =
+        |sys: &RotorBearing, index: u64, t: f64, y: &[f64; 4], f: &[f64; 4]| -> Result<()> {
+            let sample = Sample {
+                index,
+                time: t,
+                state: *y,
+                acceleration: [f[1], f[3]],
+                balls: sys.balls(),
+            };
+            max_q_overall = max_q_overall.max(sample.max_q());
+            steady.observe(&sample)?;
+            observer.observe(&sample)
+        };
+    let dt = case.solver.dt;
+    let t_end = case.simulation.duration;
+    let mut sampler = Sampler::new(0.0, dt, callback);
+    let result = match case.solver.method {
+        SolverMethod::Rk4 => Rk4::new(dt).integrate(model, 0.0, initial_state, t_end, &mut sampler),
+        SolverMethod::Dopri5 => Dopri5::new(
+            case.solver.tolerance,
+            case.solver.absolute_tolerance,
+            case.solver.max_step,
+        )
+        .integrate(model, 0.0, initial_state, t_end, &mut sampler),
+    };
+    let samples = sampler.samples();
+    drop(sampler);
+    let (final_state, stats) = result.map_err(|e| match e {
+        SolveError::Rhs { time, fault } => model.fault_error(time, fault),
+        SolveError::NonFinite { time } => Error::Diverged { time },
+        SolveError::StepSizeUnderflow { time, step } => Error::StepSizeUnderflow { time, step },
+        SolveError::Sink(e) => e,
+    })?;
+    steady.finish();
+    let k = model.kinematics;
+    Ok(RunReport {
+        steady,
+        max_q_overall,
+        final_state,
+        final_time: (t_end / dt).round() * dt,
+        solver: stats,
+        samples,
+        shaft_frequency_hz: k.shaft_frequency(),
+        cage_frequency_hz: k.cage_frequency(),
+        ball_pass_frequency_hz: k.ball_pass_frequency(),
+    })
+}
+
+/// A sample kept in memory (for analyses of the steady window).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StoredSample {
+    /// Time (s).
+    pub t: f64,
+    /// State [x, ẋ, y, ẏ].
+    pub state: [f64; 4],
+    /// Acceleration [ẍ, ÿ].
+    pub acceleration: [f64; 2],
+    /// Balls in elastoplastic contact.
+    pub elastoplastic_balls: u32,
+}
+
+/// Keeps the samples at `t ≥ start`, every `stride`-th one.
+#[derive(Debug, Clone, Default)]
+pub struct Recorder {
+    /// Window start (s).
+    pub start: f64,
+    /// Keep every `stride`-th sample.
+    pub stride: u64,
+    /// The kept samples.
+    pub samples: Vec<StoredSample>,
+}
+
+impl Recorder {
+    /// Records from `start` (s), every `stride`-th sample.
+    pub fn new(start: f64, stride: u64) -> Self {
+        Recorder {
+            start,
+            stride: stride.max(1),
+            samples: Vec::new(),
+        }
+    }
+}
+
+impl Observer for Recorder {
+    fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
+        if s.time >= self.start && s.index % self.stride == 0 {
+            self.samples.push(StoredSample {
+                t: s.time,
+                state: s.state,
+                acceleration: s.acceleration,
+                elastoplastic_balls: s.elastoplastic_balls(),
+            });
+        }
+        Ok(())
+    }
+}

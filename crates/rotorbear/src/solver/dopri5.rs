@@ -1,0 +1,259 @@
+//! Adaptive Dormand–Prince 5(4) with dense output.
+
+use super::{Integrator, Interpolant, OdeSystem, SolveError, SolverStats, StepSink, StepView};
+
+/// Dormand–Prince 5(4) ("DOPRI5") with Hairer's step-size control and fourth-order dense output.
+///
+/// Written here rather than taken from a crate because the hot path must propagate the contact
+/// law's typed faults with the failing time, allocate nothing per step, hand each accepted step's
+/// interpolant to our own samplers and event locators, and stay bit-for-bit deterministic.
+///
+/// Error norm: RMS over components of `err_i / (atol + rtol·max(|y_i|, |y1_i|))`; a step is
+/// accepted when the norm ≤ 1, and the next step is `h·min(5, max(0.2, 0.9·err^{-1/5}))`
+/// (no growth right after a rejection). The first step is Hairer's automatic guess unless
+/// `initial_step` is set. `max_step` bounds every step.
+///
+/// Reference: Dormand & Prince, *J. Comp. Appl. Math.* 6 (1980); Hairer, Nørsett & Wanner,
+/// *Solving ODEs I*, §II.4–II.6 (Table 5.2, dense output of §II.6, code DOPRI5).
+#[derive(Debug, Clone, Copy)]
+pub struct Dopri5 {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance (state units).
+    pub atol: f64,
+    /// Largest step (s).
+    pub max_step: f64,
+    /// First step (s); 0 picks one automatically.
+    pub initial_step: f64,
+}
+
+impl Dopri5 {
+    /// DOPRI5 with relative tolerance `rtol`, absolute tolerance `atol` and step bound `max_step`.
+    pub fn new(rtol: f64, atol: f64, max_step: f64) -> Self {
+        Dopri5 {
+            rtol,
+            atol,
+            max_step,
+            initial_step: 0.0,
+        }
+    }
+}
+
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+impl Dopri5 {
+    fn error_weight(&self, a: f64, b: f64) -> f64 {
+        self.atol + self.rtol * a.abs().max(b.abs())
+    }
+
+    fn initial_step<const N: usize, S: OdeSystem<N>>(
+        &self,
+        sys: &mut S,
+        t0: f64,
+        y0: &[f64; N],
+        f0: &[f64; N],
+        span: f64,
+    ) -> Result<f64, SolveError<S::Fault>> {
+        // Hairer, Nørsett & Wanner §II.4, "starting step size".
+        let (mut d0, mut d1) = (0.0, 0.0);
+        for i in 0..N {
+            let sk = self.error_weight(y0[i], y0[i]);
+            d0 += (y0[i] / sk).powi(2);
+            d1 += (f0[i] / sk).powi(2);
+        }
+        let (d0, d1) = ((d0 / N as f64).sqrt(), (d1 / N as f64).sqrt());
+        let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
+            1e-6
+        } else {
+            0.01 * d0 / d1
+        };
+        h0 = h0.min(self.max_step).min(span);
+        let mut y1 = [0.0; N];
+        for i in 0..N {
+            y1[i] = y0[i] + h0 * f0[i];
+        }
+        let mut f1 = [0.0; N];
+        sys.rhs(t0 + h0, &y1, &mut f1)
+            .map_err(|fault| SolveError::Rhs {
+                time: t0 + h0,
+                fault,
+            })?;
+        let mut d2 = 0.0;
+        for i in 0..N {
+            let sk = self.error_weight(y0[i], y0[i]);
+            d2 += ((f1[i] - f0[i]) / sk).powi(2);
+        }
+        let d2 = (d2 / N as f64).sqrt() / h0;
+        let h1 = if d1.max(d2) <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / d1.max(d2)).powf(0.2)
+        };
+        Ok((100.0 * h0).min(h1).min(self.max_step).min(span))
+    }
+}
+
+impl<const N: usize> Integrator<N> for Dopri5 {
+    fn integrate<S: OdeSystem<N>, K: StepSink<N, S>>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        y0: [f64; N],
+        t_end: f64,
+        sink: &mut K,
+    ) -> Result<([f64; N], SolverStats), SolveError<S::Fault>> {
+        let mut stats = SolverStats::default();
+        let mut t = t0;
+        let mut y = y0;
+        let mut k1 = [0.0; N];
+        sys.rhs(t, &y, &mut k1)
+            .map_err(|fault| SolveError::Rhs { time: t, fault })?;
+        stats.rhs_evaluations += 1;
+        sink.start(sys, t, &y, &k1)?;
+        let span = t_end - t0;
+        if span <= 0.0 {
+            return Ok((y, stats));
+        }
+        let mut h = if self.initial_step > 0.0 {
+            self.initial_step.min(span)
+        } else {
+            stats.rhs_evaluations += 1;
+            self.initial_step(sys, t, &y, &k1, span)?
+        };
+        let h_min = 1e-14 * span.max(t_end.abs());
+        let mut last_rejected = false;
+        let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) =
+            ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+        let mut tmp = [0.0; N];
+        let mut y1 = [0.0; N];
+        while t < t_end {
+            let last = t + h >= t_end - 1e-12 * span;
+            if last {
+                h = t_end - t;
+            }
+            let err_at = |time| move |fault| SolveError::Rhs { time, fault };
+            macro_rules! stage {
+                ($out:ident, $c:expr, $($a:expr, $k:ident),+) => {{
+                    for i in 0..N {
+                        tmp[i] = y[i] + h * (0.0 $(+ $a * $k[i])+);
+                    }
+                    let ts = t + $c * h;
+                    sys.rhs(ts, &tmp, &mut $out).map_err(err_at(ts))?;
+                }};
+            }
+            stage!(k2, C2, A21, k1);
+            stage!(k3, C3, A31, k1, A32, k2);
+            stage!(k4, C4, A41, k1, A42, k2, A43, k3);
+            stage!(k5, C5, A51, k1, A52, k2, A53, k3, A54, k4);
+            stage!(k6, 1.0, A61, k1, A62, k2, A63, k3, A64, k4, A65, k5);
+            for i in 0..N {
+                y1[i] = y[i]
+                    + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+            }
+            let t1 = if last { t_end } else { t + h };
+            sys.rhs(t1, &y1, &mut k7).map_err(err_at(t1))?;
+            stats.rhs_evaluations += 6;
+            let mut err = 0.0;
+            for i in 0..N {
+                let e = h
+                    * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+                err += (e / self.error_weight(y[i], y1[i])).powi(2);
+            }
+            let err = (err / N as f64).sqrt();
+            if !err.is_finite() || !y1.iter().all(|v| v.is_finite()) {
+                // treat as a failed step; a system that keeps producing NaN ends in underflow
+                stats.rejected_steps += 1;
+                h *= 0.2;
+                last_rejected = true;
+                if h < h_min {
+                    return Err(SolveError::NonFinite { time: t });
+                }
+                continue;
+            }
+            if err <= 1.0 {
+                let mut rcont = [[0.0; N]; 5];
+                for i in 0..N {
+                    let ydiff = y1[i] - y[i];
+                    let bspl = h * k1[i] - ydiff;
+                    rcont[0][i] = y[i];
+                    rcont[1][i] = ydiff;
+                    rcont[2][i] = bspl;
+                    rcont[3][i] = ydiff - h * k7[i] - bspl;
+                    rcont[4][i] = h
+                        * (D1 * k1[i]
+                            + D3 * k3[i]
+                            + D4 * k4[i]
+                            + D5 * k5[i]
+                            + D6 * k6[i]
+                            + D7 * k7[i]);
+                }
+                stats.steps += 1;
+                sink.step(
+                    sys,
+                    &StepView {
+                        t0: t,
+                        y0: y,
+                        f0: k1,
+                        t1,
+                        y1,
+                        f1: k7,
+                        interpolant: Interpolant::Dopri5(rcont),
+                    },
+                )?;
+                t = t1;
+                y = y1;
+                k1 = k7;
+                let mut fac = 0.9 * err.max(1e-10).powf(-0.2);
+                fac = fac.clamp(0.2, 5.0);
+                if last_rejected {
+                    fac = fac.min(1.0);
+                }
+                h = (h * fac).min(self.max_step);
+                last_rejected = false;
+            } else {
+                stats.rejected_steps += 1;
+                h *= (0.9 * err.powf(-0.2)).max(0.2);
+                last_rejected = true;
+                if h < h_min {
+                    return Err(SolveError::StepSizeUnderflow { time: t, step: h });
+                }
+            }
+        }
+        Ok((y, stats))
+    }
+}
