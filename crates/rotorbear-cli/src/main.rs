@@ -1,1 +1,63 @@
-fn main() {}
+//! The `rotorbear` command-line tool: parse, validate, call the library, write files.
+//!
+//! `main` only maps the result of [`run`] to an exit code: 0 on success, 2 for bad input
+//! (arguments, case files, values, or a run the input made diverge), 1 for anything else.
+
+mod args;
+mod output;
+mod simulate_cmd;
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+fn run() -> Result<(), CliError> {
+    let cli = <args::Cli as clap::Parser>::parse();
+    match cli.command {
+        args::Command::Simulate(a) => simulate_cmd::simulate(a),
+    }
+}
+
+/// An error that ends the program.
+#[derive(Debug)]
+pub enum CliError {
+    /// From the library.
+    Library(rotorbear::Error),
+    /// Bad command-line usage that clap could not catch.
+    Usage(String),
+    /// Anything else (I/O).
+    Other(String),
+}
+
+impl CliError {
+    fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Library(e) if e.is_input_error() => 2,
+            CliError::Usage(_) => 2,
+            _ => 1,
+        }
+    }
+}
+
+impl std::fmt::Display for CliError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CliError::Library(e) => write!(f, "{e}"),
+            CliError::Usage(s) | CliError::Other(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+impl From<rotorbear::Error> for CliError {
+    fn from(e: rotorbear::Error) -> Self {
+        CliError::Library(e)
+    }
+}

@@ -260,7 +260,6 @@ pub fn run_model(
         .integrate(model, 0.0, initial_state, t_end, &mut sampler),
     };
     let samples = sampler.samples();
-    drop(sampler);
     let (final_state, stats) = result.map_err(|e| match e {
         SolveError::Rhs { time, fault } => model.fault_error(time, fault),
         SolveError::NonFinite { time } => Error::Diverged { time },

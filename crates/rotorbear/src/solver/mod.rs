@@ -6,6 +6,9 @@
 //! [`Sampler`] turns steps into samples on a uniform time grid; [`locate_crossing`] finds
 //! hyperplane crossings on the interpolant.
 
+// Index loops over several fixed-size state arrays read more clearly than zipped iterators.
+#![allow(clippy::needless_range_loop)]
+
 mod dopri5;
 mod rk4;
 

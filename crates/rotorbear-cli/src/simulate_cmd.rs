@@ -1,0 +1,130 @@
+//! `rotorbear simulate`.
+
+use crate::args::{resolve_case, SimulateArgs};
+use crate::output::OutputDir;
+use crate::CliError;
+use rotorbear::simulate::{self, Observers, TimeseriesCsv};
+use serde::Serialize;
+
+/// summary.json.
+#[derive(Serialize)]
+struct Summary<'a> {
+    rotorbear_version: &'static str,
+    x_mean: f64,
+    x_pp: f64,
+    y_mean: f64,
+    y_pp: f64,
+    max_elastoplastic_balls: u32,
+    max_q: f64,
+    max_q_overall: f64,
+    shaft_frequency_hz: f64,
+    cage_frequency_hz: f64,
+    ball_pass_frequency_hz: f64,
+    steady_window_start: f64,
+    steady_samples: u64,
+    final_time: f64,
+    final_state: [f64; 4],
+    steps: u64,
+    rejected_steps: u64,
+    rhs_evaluations: u64,
+    wall_seconds: f64,
+    case: &'a rotorbear::case::Case,
+}
+
+pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
+    let case = resolve_case(&a.case)?;
+    let started = std::time::Instant::now();
+    let mut out = match &a.out {
+        Some(dir) => Some(OutputDir::create(dir)?),
+        None => None,
+    };
+    let mut ts = match (&mut out, a.summary_only) {
+        (Some(o), false) => Some(TimeseriesCsv::new(
+            o.file("timeseries.csv")?,
+            a.decimate,
+            "timeseries.csv",
+        )?),
+        _ => None,
+    };
+    let mut observers: Vec<&mut dyn simulate::Observer> = Vec::new();
+    if let Some(t) = ts.as_mut() {
+        observers.push(t);
+    }
+    let report = simulate::run(&case, &mut Observers(observers))?;
+    if let Some(t) = ts {
+        t.finish()?;
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let s = &report.steady;
+    let summary = Summary {
+        rotorbear_version: env!("CARGO_PKG_VERSION"),
+        x_mean: s.x_mean,
+        x_pp: s.x_pp,
+        y_mean: s.y_mean,
+        y_pp: s.y_pp,
+        max_elastoplastic_balls: s.max_elastoplastic_balls,
+        max_q: s.max_q,
+        max_q_overall: report.max_q_overall,
+        shaft_frequency_hz: report.shaft_frequency_hz,
+        cage_frequency_hz: report.cage_frequency_hz,
+        ball_pass_frequency_hz: report.ball_pass_frequency_hz,
+        steady_window_start: s.start,
+        steady_samples: s.samples,
+        final_time: report.final_time,
+        final_state: report.final_state,
+        steps: report.solver.steps,
+        rejected_steps: report.solver.rejected_steps,
+        rhs_evaluations: report.solver.rhs_evaluations,
+        wall_seconds: wall,
+        case: &case,
+    };
+    let json = serde_json::to_string_pretty(&summary).expect("summary serialises") + "\n";
+    if let Some(mut o) = out {
+        o.write("summary.json", json.as_bytes())?;
+        let dir = o.path().display().to_string();
+        o.commit()?;
+        if !a.quiet {
+            print_summary(&summary);
+            println!(
+                "wrote {dir}/{}summary.json",
+                if a.summary_only {
+                    ""
+                } else {
+                    "timeseries.csv, "
+                }
+            );
+        }
+    } else if !a.quiet {
+        print_summary(&summary);
+    }
+    Ok(())
+}
+
+fn print_summary(s: &Summary<'_>) {
+    let um = 1e6;
+    println!(
+        "{}: M = {} kg, {} rpm, {} law, {} s simulated in {:.2} s ({} steps)",
+        s.case.name,
+        s.case.rotor.mass,
+        s.case.speed.rpm,
+        match s.case.contact.law {
+            rotorbear::case::ContactLawKind::KomvopoulosYe => "Komvopoulos–Ye",
+            rotorbear::case::ContactLawKind::Hertz => "Hertz",
+        },
+        s.final_time,
+        s.wall_seconds,
+        s.steps
+    );
+    println!(
+        "  steady window from {:.3} s: x mean {:.4} µm, x p-p {:.4} µm, y mean {:.4} µm, y p-p {:.4} µm",
+        s.steady_window_start, s.x_mean * um, s.x_pp * um, s.y_mean * um, s.y_pp * um
+    );
+    println!(
+        "  1X {:.2} Hz, cage {:.2} Hz, ball pass {:.2} Hz; max Q {:.3}, max elastoplastic balls {}",
+        s.shaft_frequency_hz,
+        s.cage_frequency_hz,
+        s.ball_pass_frequency_hz,
+        s.max_q,
+        s.max_elastoplastic_balls
+    );
+}
