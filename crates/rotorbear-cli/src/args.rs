@@ -13,8 +13,97 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Simulate one operating point and write its time series and summary.
+    /// Simulate one operating point and write its time series, summary and analysis.
     Simulate(SimulateArgs),
+    /// Recompute the analysis of a stored `simulate` output directory.
+    Analyze(AnalyzeArgs),
+    /// Run a 1-D or 2-D parameter sweep (parallel, resumable, shardable).
+    Sweep(SweepArgs),
+    /// Merge the shard directories of a sweep into one.
+    Merge(MergeArgs),
+    /// Write (and optionally submit) Slurm batch scripts that run a sweep as a job array.
+    Slurm(SlurmArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct AnalyzeArgs {
+    /// A directory written by `rotorbear simulate --out` (needs timeseries.csv undecimated and summary.json).
+    pub dir: PathBuf,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args, Clone)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Swept key and values: KEY=START:STOP:STEP (STOP included) or KEY=V1,V2,…; give one or two.
+    #[arg(long, value_name = "KEY=RANGE", required = true)]
+    pub param: Vec<String>,
+    /// Output directory.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Continuation along the last --param: each point starts from the previous one's final state.
+    #[arg(long, value_enum, default_value = "none")]
+    pub follow: FollowArg,
+    /// Run only shard K of N (a deterministic, contiguous 1/N of the points).
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Continue an interrupted sweep in --out.
+    #[arg(long)]
+    pub resume: bool,
+    /// Allow grids of more than 10 million points.
+    #[arg(long)]
+    pub force: bool,
+    /// Highest frequency kept in spectra.csv (Hz).
+    #[arg(long, default_value_t = 1000.0)]
+    pub spectrum_fmax: f64,
+    /// Spectrum bins kept per point in spectra.csv.
+    #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u64).range(1..))]
+    pub spectrum_bins: u64,
+    /// No progress bar or summary line.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum FollowArg {
+    None,
+    Up,
+    Down,
+    Both,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Shard directories written by `rotorbear sweep --shard`.
+    #[arg(required = true)]
+    pub shards: Vec<PathBuf>,
+    /// Output directory of the merged tables.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SlurmArgs {
+    #[command(flatten)]
+    pub sweep: SweepArgs,
+    /// Number of array tasks (shards).
+    #[arg(long)]
+    pub tasks: u64,
+    /// Slurm partition.
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// CPUs per array task.
+    #[arg(long, default_value_t = 1)]
+    pub cpus_per_task: u32,
+    /// Submit the scripts with sbatch and print the job ids.
+    #[arg(long)]
+    pub submit: bool,
 }
 
 /// Which case to run, and overrides.
@@ -38,9 +127,12 @@ pub struct SimulateArgs {
     /// Keep every N-th sample in timeseries.csv.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     pub decimate: u64,
-    /// Write summary.json only (no timeseries.csv).
+    /// Write summary.json only (no timeseries.csv, no analysis): constant memory for long runs.
     #[arg(long)]
     pub summary_only: bool,
+    /// Skip the analysis (analysis.json, poincare.csv, spectrum.csv).
+    #[arg(long)]
+    pub no_analysis: bool,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
@@ -59,4 +151,15 @@ pub fn resolve_case(a: &CaseArgs) -> Result<rotorbear::case::Case, crate::CliErr
     }
     case.validate()?;
     Ok(case)
+}
+
+impl From<FollowArg> for rotorbear::sweep::Follow {
+    fn from(f: FollowArg) -> Self {
+        match f {
+            FollowArg::None => rotorbear::sweep::Follow::None,
+            FollowArg::Up => rotorbear::sweep::Follow::Up,
+            FollowArg::Down => rotorbear::sweep::Follow::Down,
+            FollowArg::Both => rotorbear::sweep::Follow::Both,
+        }
+    }
 }

@@ -3,9 +3,11 @@
 //! `main` only maps the result of [`run`] to an exit code: 0 on success, 2 for bad input
 //! (arguments, case files, values, or a run the input made diverge), 1 for anything else.
 
+mod analyze_cmd;
 mod args;
 mod output;
 mod simulate_cmd;
+mod sweep_cmd;
 
 use std::process::ExitCode;
 
@@ -23,6 +25,10 @@ fn run() -> Result<(), CliError> {
     let cli = <args::Cli as clap::Parser>::parse();
     match cli.command {
         args::Command::Simulate(a) => simulate_cmd::simulate(a),
+        args::Command::Analyze(a) => analyze_cmd::analyze(a),
+        args::Command::Sweep(a) => sweep_cmd::sweep(a),
+        args::Command::Merge(a) => sweep_cmd::merge(a),
+        args::Command::Slurm(a) => sweep_cmd::slurm(a),
     }
 }
 

@@ -46,7 +46,12 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
         )?),
         _ => None,
     };
-    let mut observers: Vec<&mut dyn simulate::Observer> = Vec::new();
+    let analyse = out.is_some() && !a.summary_only && !a.no_analysis;
+    let mut recorder = simulate::Recorder::new(
+        if analyse { rotorbear::analysis::window_start(&case) } else { f64::INFINITY },
+        1,
+    );
+    let mut observers: Vec<&mut dyn simulate::Observer> = vec![&mut recorder];
     if let Some(t) = ts.as_mut() {
         observers.push(t);
     }

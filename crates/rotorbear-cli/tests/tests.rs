@@ -162,3 +162,259 @@ fn unknown_flags_exit_with_code_2() {
     let o = rotorbear(&["frobnicate"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+const DETERMINISTIC_TABLES: [&str; 8] = [
+    "points.csv",
+    "peaks.csv",
+    "poincare.csv",
+    "spectra.csv",
+    "points.parquet",
+    "peaks.parquet",
+    "poincare.parquet",
+    "spectra.parquet",
+];
+
+/// A small, quick sweep: 8 masses, short runs.
+fn small_sweep_args(out: &Path) -> Vec<String> {
+    [
+        "sweep",
+        "--quiet",
+        "--param",
+        "rotor.mass=1.0:1.7:0.1",
+        "--set",
+        "simulation.duration=0.3",
+        "--set",
+        "rotor.damping=50",
+        "--out",
+        out.to_str().unwrap(),
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect()
+}
+
+fn run_with_threads(args: &[String], threads: &str) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rotorbear"))
+        .args(args)
+        .env("RAYON_NUM_THREADS", threads)
+        .output()
+        .unwrap()
+}
+
+fn assert_same_tables(a: &Path, b: &Path) {
+    for t in DETERMINISTIC_TABLES {
+        let x = std::fs::read(a.join(t)).unwrap_or_else(|e| panic!("{}: {e}", a.join(t).display()));
+        let y = std::fs::read(b.join(t)).unwrap_or_else(|e| panic!("{}: {e}", b.join(t).display()));
+        assert!(x == y, "{t} differs between {} and {}", a.display(), b.display());
+    }
+}
+
+#[test]
+fn sweeps_are_byte_identical_on_one_thread_and_many() {
+    let dir = tempfile::tempdir().unwrap();
+    let (one, many) = (dir.path().join("one"), dir.path().join("many"));
+    let o = run_with_threads(&small_sweep_args(&one), "1");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run_with_threads(&small_sweep_args(&many), "4");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_same_tables(&one, &many);
+    let points = std::fs::read_to_string(one.join("points.csv")).unwrap();
+    let mut lines = points.lines();
+    let header = lines.next().unwrap();
+    assert!(header.starts_with("point,branch,rotor.mass,x_mean,x_pp"), "{header}");
+    assert_eq!(lines.clone().count(), 8);
+    let first: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(first[2], "1e0");
+    assert!(points.contains(",ok,"), "every point succeeded");
+    assert!(one.join("timing.csv").exists());
+}
+
+#[test]
+fn shards_merge_into_the_single_machine_tables() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole");
+    assert!(rotorbear(&small_sweep_args(&whole).iter().map(|s| s.as_str()).collect::<Vec<_>>()).status.success());
+    let mut shard_dirs = Vec::new();
+    for k in 1..=3 {
+        let d = dir.path().join(format!("shard-{k}"));
+        let mut args = small_sweep_args(&d);
+        args.extend(["--shard".into(), format!("{k}/3")]);
+        let o = rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+        assert!(o.status.success(), "{}", stderr(&o));
+        shard_dirs.push(d);
+    }
+    let merged = dir.path().join("merged");
+    let mut args = vec!["merge".to_string(), "--out".into(), merged.to_str().unwrap().into()];
+    args.extend(shard_dirs.iter().rev().map(|d| d.to_str().unwrap().to_string()));
+    let o = rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_same_tables(&whole, &merged);
+    // Missing shard, and a shard of another sweep, are refused.
+    let o = rotorbear(&["merge", "--out", dir.path().join("m2").to_str().unwrap(), shard_dirs[0].to_str().unwrap(), shard_dirs[2].to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("missing"), "{}", stderr(&o));
+    let other = dir.path().join("other");
+    let mut args = small_sweep_args(&other);
+    args.extend(["--set".into(), "speed.rpm=3000".into(), "--shard".into(), "2/3".into()]);
+    assert!(rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>()).status.success());
+    let o = rotorbear(&["merge", "--out", dir.path().join("m3").to_str().unwrap(), shard_dirs[0].to_str().unwrap(), other.to_str().unwrap(), shard_dirs[2].to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("different sweep"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_sweep_killed_midway_resumes_to_the_uninterrupted_tables() {
+    let dir = tempfile::tempdir().unwrap();
+    let reference = dir.path().join("reference");
+    let mk = |out: &Path| {
+        let mut a = small_sweep_args(out);
+        a[3] = "rotor.mass=0.5:2.4:0.1".into(); // 20 points
+        a
+    };
+    let o = rotorbear(&mk(&reference).iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let killed = dir.path().join("killed");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rotorbear"))
+        .args(mk(&killed))
+        .env("RAYON_NUM_THREADS", "2")
+        .spawn()
+        .unwrap();
+    // Wait until a few tasks are on disk, then SIGKILL.
+    let progress = killed.join(".progress");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    loop {
+        let done = std::fs::read_to_string(&progress).map(|t| t.lines().count()).unwrap_or(0);
+        if done >= 3 || std::time::Instant::now() > deadline {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!killed.join("points.csv").exists(), "the run was killed before it finished");
+    // Resuming with other arguments is refused; with the same ones it completes.
+    let mut wrong = mk(&killed);
+    wrong.extend(["--resume".into(), "--set".into(), "speed.rpm=3000".into()]);
+    let o = rotorbear(&wrong.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let mut args = mk(&killed);
+    args.push("--resume".into());
+    let o = rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_same_tables(&reference, &killed);
+    assert!(!progress.exists());
+}
+
+#[test]
+fn continuation_both_ways_marks_every_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("both");
+    let mut args = small_sweep_args(&out);
+    args.extend(["--follow".into(), "both".into()]);
+    let o = rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let points = std::fs::read_to_string(out.join("points.csv")).unwrap();
+    let rows: Vec<&str> = points.lines().skip(1).collect();
+    assert_eq!(rows.len(), 16, "8 points, two branches");
+    assert_eq!(rows.iter().filter(|r| r.contains(",up,")).count(), 8);
+    assert!(rows.iter().all(|r| r.contains(",true,") || r.contains(",false,")), "{points}");
+}
+
+#[test]
+fn bad_sweep_input_is_refused_with_exit_code_2_and_nothing_written() {
+    for (param, needle) in [
+        ("rotor.mass=2:1:0.1", "inverted"),
+        ("rotor.mass=1:2:0", "STEP must be > 0"),
+        ("rotor.mass=", "not a number"),
+        ("rotor.colour=1:2:0.5", "unknown case key"),
+        ("contact.law=1,2", "not a numeric case key"),
+        ("rotor.mass=-1,1", "rotor.mass"),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("s");
+        let o = rotorbear(&["sweep", "--param", param, "--out", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{param}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{param}: {}", stderr(&o));
+        assert!(!out.exists(), "{param} left output behind");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("big");
+    let o = rotorbear(&["sweep", "--param", "rotor.mass=0:1:1e-4", "--param", "speed.rpm=0:10000:1", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
+    assert!(!out.exists());
+}
+
+/// Starts the one-node Slurm of scripts/slurm-local.sh. Returns why it cannot, outside CI.
+fn slurm_available() -> Result<(), String> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/slurm-local.sh");
+    let o = Command::new("bash").arg(&script).output().map_err(|e| format!("cannot run bash: {e}"))?;
+    match o.status.code() {
+        Some(0) => Ok(()),
+        code => Err(format!(
+            "scripts/slurm-local.sh exited with {code:?}: {}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        )),
+    }
+}
+
+fn wait_for_job(id: &str) -> String {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(600);
+    loop {
+        let o = Command::new("scontrol").args(["show", "job", "-o", id]).output().unwrap();
+        let text = String::from_utf8_lossy(&o.stdout).into_owned();
+        let active = ["PENDING", "RUNNING", "CONFIGURING", "COMPLETING", "REQUEUED"]
+            .iter()
+            .any(|s| text.contains(&format!("JobState={s}")));
+        if !active {
+            return text;
+        }
+        assert!(std::time::Instant::now() < deadline, "job {id} did not finish: {text}");
+        std::thread::sleep(std::time::Duration::from_millis(500));
+    }
+}
+
+#[test]
+fn a_sweep_runs_through_a_real_slurm_job_array_and_merges_like_a_local_run() {
+    if let Err(why) = slurm_available() {
+        if std::env::var_os("CI").is_some() {
+            panic!("Slurm must run in CI: {why}");
+        }
+        eprintln!("SKIPPED: Slurm cannot be started here: {why}");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let local = dir.path().join("local");
+    assert!(rotorbear(&small_sweep_args(&local).iter().map(|s| s.as_str()).collect::<Vec<_>>()).status.success());
+    let cluster = dir.path().join("cluster");
+    let mut args = small_sweep_args(&cluster);
+    args[0] = "slurm".into();
+    args.extend(["--tasks".into(), "3".into(), "--submit".into()]);
+    let o = rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    let id = |key: &str| {
+        stdout
+            .lines()
+            .find_map(|l| l.strip_prefix(key))
+            .unwrap_or_else(|| panic!("no {key} in {stdout}"))
+            .to_string()
+    };
+    let (array, merge) = (id("array_job_id="), id("merge_job_id="));
+    let a = wait_for_job(&array);
+    assert_eq!(a.matches("JobState=COMPLETED").count(), 3, "{a}");
+    let m = wait_for_job(&merge);
+    assert!(m.contains("JobState=COMPLETED") && m.contains("ExitCode=0:0"), "{m}");
+    // The merge ran only after every array task had ended (afterok).
+    let field = |text: &str, key: &str| -> Vec<String> {
+        text.split_whitespace().filter_map(|w| w.strip_prefix(key)).map(str::to_string).collect()
+    };
+    let last_end = field(&a, "EndTime=").into_iter().max().unwrap();
+    let merge_start = field(&m, "StartTime=").into_iter().next().unwrap();
+    assert!(merge_start >= last_end, "merge started {merge_start}, array ended {last_end}");
+    for k in 1..=3 {
+        assert!(cluster.join(format!("shards/shard-{k}/points.csv")).exists());
+    }
+    assert_same_tables(&local, &cluster);
+}

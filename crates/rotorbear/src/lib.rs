@@ -27,6 +27,7 @@ mod error;
 pub mod model;
 pub mod simulate;
 pub mod solver;
+pub mod sweep;
 pub mod test_problems;
 
 pub use error::{Error, Result};

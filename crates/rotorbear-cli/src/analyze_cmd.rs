@@ -1,0 +1,124 @@
+//! The analysis files of a run (`analysis.json`, `poincare.csv`, `spectrum.csv`) and
+//! `rotorbear analyze DIR`.
+
+use crate::args::AnalyzeArgs;
+use crate::output::OutputDir;
+use crate::CliError;
+use rotorbear::analysis::{self, AnalysisReport};
+use rotorbear::case::Case;
+use rotorbear::model::RotorBearing;
+use rotorbear::simulate::StoredSample;
+use rotorbear::solver::OdeSystem;
+use std::io::BufRead;
+
+/// Analyses `samples` (the steady window) and writes the three analysis files into `out`.
+pub fn write_analysis(out: &mut OutputDir, case: &Case, samples: &[StoredSample]) -> Result<AnalysisReport, CliError> {
+    let report = analysis::analyze(case, samples)?;
+    let json = serde_json::to_string_pretty(&report).expect("analysis serialises") + "\n";
+    out.write("analysis.json", json.as_bytes())?;
+    analysis::write_poincare_csv(out.file("poincare.csv")?, &report, "poincare.csv")?;
+    analysis::write_spectrum_csv(out.file("spectrum.csv")?, &report, "spectrum.csv")?;
+    Ok(report)
+}
+
+/// One line on the classification for the terminal.
+pub fn describe(report: &AnalysisReport) -> String {
+    let c = &report.classification;
+    let mut s = format!("  motion: {}", c.label);
+    if let Some(clock) = &c.period_clock {
+        s.push_str(&format!(" (on the {clock} clock)"));
+    }
+    if let Some(l) = &report.lyapunov {
+        s.push_str(&format!("; largest Lyapunov exponent {:.4} 1/s", l.exponent));
+    }
+    if let Some(z) = &report.zero_one {
+        s.push_str(&format!("; 0–1 test K = {:.3}", z.k));
+    }
+    if let Some(line) = report.spectrum.dominant_lines.first() {
+        s.push_str(&format!(
+            "; dominant line {:.2} Hz{}",
+            line.frequency_hz,
+            if line.label.is_empty() { String::new() } else { format!(" ({})", line.label) }
+        ));
+    }
+    s
+}
+
+fn missing(dir: &std::path::Path, what: &str) -> CliError {
+    CliError::Usage(format!("{}: {what}", dir.display()))
+}
+
+/// Reads the steady window of a stored run back, recomputing the accelerations from the model.
+pub fn load_run(dir: &std::path::Path) -> Result<(Case, Vec<StoredSample>), CliError> {
+    let summary_path = dir.join("summary.json");
+    let text = std::fs::read_to_string(&summary_path)
+        .map_err(|_| missing(dir, "no summary.json: not a `rotorbear simulate --out` directory"))?;
+    let summary: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| missing(dir, &format!("summary.json is not valid JSON: {e}")))?;
+    let case: Case = serde_json::from_value(summary["case"].clone())
+        .map_err(|e| missing(dir, &format!("summary.json holds no valid case: {e}")))?;
+    case.validate()?;
+    let ts_path = dir.join("timeseries.csv");
+    let file = std::fs::File::open(&ts_path).map_err(|_| {
+        missing(dir, "no timeseries.csv (the run was made with --summary-only); re-run `rotorbear simulate` without it")
+    })?;
+    let mut model = RotorBearing::from_case(&case)?;
+    let start = analysis::window_start(&case);
+    let dt = case.solver.dt;
+    let mut samples = Vec::new();
+    let mut last_t = f64::NAN;
+    for (n, line) in std::io::BufReader::new(file).lines().enumerate() {
+        let line = line.map_err(|e| CliError::Other(format!("{}: {e}", ts_path.display())))?;
+        if n == 0 {
+            if line != "t,x,vx,y,vy,elastoplastic_balls" {
+                return Err(missing(dir, "timeseries.csv has an unexpected header"));
+            }
+            continue;
+        }
+        let v: Vec<&str> = line.split(',').collect();
+        let bad = || missing(dir, &format!("timeseries.csv line {}: not `t,x,vx,y,vy,elastoplastic_balls`", n + 1));
+        if v.len() != 6 {
+            return Err(bad());
+        }
+        let num = |s: &str| s.parse::<f64>().map_err(|_| bad());
+        let t = num(v[0])?;
+        if n == 2 && ((t - last_t) - dt).abs() > 1e-6 * dt {
+            return Err(missing(
+                dir,
+                &format!(
+                    "timeseries.csv holds every {:.0}th sample (--decimate); the analysis needs every sample: re-run without --decimate",
+                    (t - last_t) / dt
+                ),
+            ));
+        }
+        last_t = t;
+        if t < start - 1e-9 * dt {
+            continue;
+        }
+        let state = [num(v[1])?, num(v[2])?, num(v[3])?, num(v[4])?];
+        let mut f = [0.0; 4];
+        model.rhs(t, &state, &mut f).map_err(|fault| CliError::Library(model.fault_error(t, fault)))?;
+        samples.push(StoredSample {
+            t,
+            state,
+            acceleration: [f[1], f[3]],
+            elastoplastic_balls: v[5].parse().map_err(|_| bad())?,
+        });
+    }
+    if samples.len() < 2 {
+        return Err(missing(dir, "timeseries.csv holds too few samples in the steady window"));
+    }
+    Ok((case, samples))
+}
+
+pub fn analyze(a: AnalyzeArgs) -> Result<(), CliError> {
+    let (case, samples) = load_run(&a.dir)?;
+    let mut out = OutputDir::create(&a.dir)?;
+    let report = write_analysis(&mut out, &case, &samples)?;
+    out.commit()?;
+    if !a.quiet {
+        println!("{}", describe(&report));
+        println!("wrote {0}/analysis.json, {0}/poincare.csv, {0}/spectrum.csv", a.dir.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,506 @@
+//! Parameter sweeps: parallel, deterministic, resumable and shardable.
+//!
+//! A sweep is a list of *tasks*: one grid point each, or, with continuation
+//! ([`Follow`]), one line of the grid along its innermost axis, run point after point from the
+//! previous point's final state. Workers take tasks from a shared counter (so they finish
+//! roughly in order) and a single writer appends each task's rows to the tables **in task
+//! order**, holding back only tasks that finished early. That makes the tables byte-identical
+//! whatever the thread count, and lets shards be concatenated.
+//!
+//! Crash safety: tables are written as `.NAME.csv.partial`; after each task the writer flushes
+//! them and appends the table lengths to `.progress`. `resume` truncates the tables to the
+//! last recorded lengths and continues with the next task, so a run killed at any moment loses
+//! only the tasks in flight. When every task is done the CSVs are renamed into place and
+//! converted to Parquet.
+
+pub mod grid;
+pub mod point;
+pub mod tables;
+
+pub use grid::{Axis, Grid};
+pub use point::{evaluate_point, PointOptions, PointResult};
+
+use crate::case::Case;
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::mpsc;
+use tables::{ColumnType, TableSchema};
+
+/// Continuation along the innermost axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Follow {
+    /// Every point starts from the case's initial state.
+    #[default]
+    None,
+    /// Each point starts from the previous point's final state, in increasing order.
+    Up,
+    /// The same in decreasing order.
+    Down,
+    /// Up, then down; points where the two branches differ are marked.
+    Both,
+}
+
+/// Everything that defines a sweep's results (written to `sweep.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepSpec {
+    /// Base case (swept keys are overridden per point).
+    pub case: Case,
+    /// The grid.
+    pub grid: Grid,
+    /// Continuation.
+    pub follow: Follow,
+    /// Per-point output options.
+    pub point: PointOptions,
+}
+
+/// Which part of the tasks this run does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 1-based shard number.
+    pub index: u64,
+    /// Number of shards.
+    pub count: u64,
+}
+
+impl Shard {
+    /// Parses `K/N`.
+    pub fn parse(s: &str) -> Result<Shard> {
+        let bad = || Error::invalid("--shard", s, "expected K/N with 1 ≤ K ≤ N, e.g. 2/8");
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count): (u64, u64) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+        if index == 0 || count == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// The contiguous task range `[start, end)` of this shard out of `tasks`.
+    pub fn range(&self, tasks: u64) -> (u64, u64) {
+        let start = tasks * (self.index - 1) / self.count;
+        let end = tasks * self.index / self.count;
+        (start, end)
+    }
+}
+
+/// The manifest `sweep.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// Version that wrote it.
+    pub rotorbear_version: String,
+    /// What the sweep computes.
+    pub spec: SweepSpec,
+    /// Number of tasks of the whole sweep.
+    pub tasks: u64,
+    /// This run's shard (None: all tasks).
+    pub shard: Option<Shard>,
+    /// First task of this run.
+    pub first_task: u64,
+    /// One past the last task of this run.
+    pub end_task: u64,
+}
+
+impl SweepSpec {
+    /// Number of tasks: grid points, or grid lines when following.
+    pub fn tasks(&self) -> u64 {
+        match self.follow {
+            Follow::None => self.grid.len(),
+            _ => self.grid.len() / self.grid.inner_len(),
+        }
+    }
+
+    /// The table schemas of this sweep.
+    pub fn schemas(&self) -> Vec<TableSchema> {
+        use ColumnType::*;
+        let cols = |v: &[(&str, ColumnType)]| v.iter().map(|(n, t)| (n.to_string(), *t)).collect::<Vec<_>>();
+        let mut points = cols(&[("point", Int), ("branch", Text)]);
+        for a in &self.grid.axes {
+            points.push((a.key.clone(), Float));
+        }
+        points.extend(cols(PointResult::COLUMNS));
+        vec![
+            TableSchema {
+                name: "points",
+                columns: points,
+            },
+            TableSchema {
+                name: "peaks",
+                columns: cols(&[("point", Int), ("branch", Text), ("axis", Text), ("value", Float)]),
+            },
+            TableSchema {
+                name: "poincare",
+                columns: cols(&[
+                    ("point", Int),
+                    ("branch", Text),
+                    ("clock", Text),
+                    ("t", Float),
+                    ("x", Float),
+                    ("vx", Float),
+                    ("y", Float),
+                    ("vy", Float),
+                ]),
+            },
+            TableSchema {
+                name: "spectra",
+                columns: cols(&[
+                    ("point", Int),
+                    ("branch", Text),
+                    ("frequency_hz", Float),
+                    ("amplitude_x", Float),
+                    ("amplitude_y", Float),
+                ]),
+            },
+            TableSchema {
+                name: "timing",
+                columns: cols(&[("point", Int), ("branch", Text), ("wall_seconds", Float)]),
+            },
+        ]
+    }
+
+    /// Runs task `task`: its rows, in table order.
+    fn run_task(&self, task: u64) -> Vec<PointResult> {
+        let g = &self.grid;
+        match self.follow {
+            Follow::None => vec![self.point(task, "single", None)],
+            follow => {
+                let n = g.inner_len();
+                let first = task * n;
+                let line = |indices: Vec<u64>, branch: &str| -> Vec<PointResult> {
+                    let mut state = None;
+                    let mut out = Vec::with_capacity(indices.len());
+                    for i in indices {
+                        let r = self.point(i, branch, state);
+                        state = r.final_state_if_ok();
+                        out.push(r);
+                    }
+                    out.sort_by_key(|r| r.point);
+                    out
+                };
+                let up: Vec<u64> = (first..first + n).collect();
+                let down: Vec<u64> = up.iter().rev().copied().collect();
+                match follow {
+                    Follow::Up => line(up, "up"),
+                    Follow::Down => line(down, "down"),
+                    _ => {
+                        let mut a = line(up, "up");
+                        let mut b = line(down, "down");
+                        for (u, d) in a.iter_mut().zip(b.iter_mut()) {
+                            let differ = u.differs_from(d);
+                            u.branches_differ = Some(differ);
+                            d.branches_differ = Some(differ);
+                        }
+                        a.extend(b);
+                        a
+                    }
+                }
+            }
+        }
+    }
+
+    fn point(&self, index: u64, branch: &str, start: Option<[f64; 4]>) -> PointResult {
+        let params = self.grid.point(index);
+        let started = std::time::Instant::now();
+        let outcome = self
+            .grid
+            .case_at(&self.case, index)
+            .and_then(|case| evaluate_point(&case, start, &self.point));
+        let mut r = match outcome {
+            Ok(r) => r,
+            Err(e) => PointResult::failed(e.to_string()),
+        };
+        r.point = index;
+        r.branch = branch.to_string();
+        r.params = params;
+        r.wall_seconds = started.elapsed().as_secs_f64();
+        r
+    }
+}
+
+/// Options of one sweep run.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Which shard to run.
+    pub shard: Option<Shard>,
+    /// Continue an interrupted run in the same directory.
+    pub resume: bool,
+}
+
+/// Table files of a sweep directory.
+fn table_paths(dir: &Path, name: &str) -> (PathBuf, PathBuf, PathBuf) {
+    (
+        dir.join(format!(".{name}.csv.partial")),
+        dir.join(format!("{name}.csv")),
+        dir.join(format!("{name}.parquet")),
+    )
+}
+
+/// Runs a sweep into `dir`; `progress(done, total)` is called after each task is written.
+/// Returns the number of tasks run now.
+pub fn run(spec: &SweepSpec, dir: &Path, options: &RunOptions, progress: &(dyn Fn(u64, u64) + Sync)) -> Result<u64> {
+    let tasks = spec.tasks();
+    let (first, end) = options.shard.map(|s| s.range(tasks)).unwrap_or((0, tasks));
+    if options.shard.is_some_and(|s| s.count > 1) && spec.follow != Follow::None && spec.grid.axes.len() == 1 {
+        return Err(Error::invalid(
+            "--shard",
+            format!("{}/{}", options.shard.unwrap().index, options.shard.unwrap().count),
+            "a 1-D sweep with --follow is one continuation line and cannot be sharded",
+        ));
+    }
+    let manifest = Manifest {
+        rotorbear_version: env!("CARGO_PKG_VERSION").to_string(),
+        spec: spec.clone(),
+        tasks,
+        shard: options.shard,
+        first_task: first,
+        end_task: end,
+    };
+    let io = |p: &Path, source| Error::Io {
+        path: p.display().to_string(),
+        source,
+    };
+    let manifest_path = dir.join("sweep.json");
+    let progress_path = dir.join(".progress");
+    let schemas = spec.schemas();
+    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+    let mut next = first;
+    let mut lengths: Vec<u64> = Vec::new();
+    if options.resume {
+        let text = std::fs::read_to_string(&manifest_path).map_err(|e| io(&manifest_path, e))?;
+        let old: Manifest = serde_json::from_str(&text).map_err(|e| Error::invalid("--resume", dir.display(), format!("sweep.json is unreadable: {e}")))?;
+        if old.spec != manifest.spec || old.first_task != first || old.end_task != end {
+            return Err(Error::invalid(
+                "--resume",
+                dir.display(),
+                "the directory holds a different sweep (case, grid, options or shard differ); resume with the same arguments",
+            ));
+        }
+        if schemas.iter().all(|s| table_paths(dir, s.name).1.exists()) && !progress_path.exists() {
+            return Ok(0); // already complete
+        }
+        if let Ok(text) = std::fs::read_to_string(&progress_path) {
+            // last complete line: "task len0 len1 …"
+            for line in text.lines() {
+                let v: Vec<u64> = line.split(' ').filter_map(|p| p.parse().ok()).collect();
+                if v.len() == schemas.len() + 1 && line.ends_with(|c: char| c.is_ascii_digit()) {
+                    next = v[0] + 1;
+                    lengths = v[1..].to_vec();
+                }
+            }
+        }
+    } else {
+        if manifest_path.exists() {
+            return Err(Error::invalid(
+                "--out",
+                dir.display(),
+                "already holds a sweep; pass --resume to continue it or choose another directory",
+            ));
+        }
+        let tmp = dir.join(".sweep.json.partial");
+        std::fs::write(&tmp, serde_json::to_string_pretty(&manifest).expect("serialisable") + "\n").map_err(|e| io(&tmp, e))?;
+        std::fs::rename(&tmp, &manifest_path).map_err(|e| io(&manifest_path, e))?;
+    }
+    // Open (and truncate to the recorded lengths) the partial tables.
+    let mut files = Vec::new();
+    for (k, s) in schemas.iter().enumerate() {
+        let (partial, _, _) = table_paths(dir, s.name);
+        let f = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .read(true)
+            .write(true)
+            .open(&partial)
+            .map_err(|e| io(&partial, e))?;
+        let keep = lengths.get(k).copied().unwrap_or(0);
+        f.set_len(keep).map_err(|e| io(&partial, e))?;
+        let mut w = std::io::BufWriter::new(f);
+        use std::io::Seek;
+        w.seek(std::io::SeekFrom::End(0)).map_err(|e| io(&partial, e))?;
+        if keep == 0 {
+            tables::append(&mut w, &(s.header() + "\n"), &partial)?;
+        }
+        files.push((partial, w));
+    }
+    let mut progress_file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&progress_path)
+        .map_err(|e| io(&progress_path, e))?;
+    if lengths.is_empty() {
+        progress_file.set_len(0).map_err(|e| io(&progress_path, e))?;
+    }
+    let total = end - first;
+    let ran = end.saturating_sub(next);
+    progress(next - first, total);
+
+    // Workers take tasks from a counter; the writer keeps task order.
+    let counter = AtomicU64::new(next);
+    let stop = AtomicBool::new(false);
+    let (tx, rx) = mpsc::sync_channel::<(u64, Vec<PointResult>)>(64);
+    let threads = rayon::current_num_threads().max(1);
+    let mut write_result: Result<()> = Ok(());
+    rayon::scope(|scope| {
+        for _ in 0..threads {
+            let tx = tx.clone();
+            let (counter, stop) = (&counter, &stop);
+            scope.spawn(move |_| loop {
+                if stop.load(Ordering::Relaxed) {
+                    break;
+                }
+                let t = counter.fetch_add(1, Ordering::Relaxed);
+                if t >= end {
+                    break;
+                }
+                let rows = spec.run_task(t);
+                if tx.send((t, rows)).is_err() {
+                    break;
+                }
+            });
+        }
+        drop(tx);
+        let mut pending: BTreeMap<u64, Vec<PointResult>> = BTreeMap::new();
+        let mut expected = next;
+        for (t, rows) in rx.iter() {
+            pending.insert(t, rows);
+            while let Some(rows) = pending.remove(&expected) {
+                if let Err(e) = write_task(&schemas, &mut files, &mut progress_file, &progress_path, expected, &rows) {
+                    write_result = Err(e);
+                    stop.store(true, Ordering::Relaxed);
+                    return;
+                }
+                expected += 1;
+                progress(expected - first, total);
+            }
+        }
+    });
+    write_result?;
+    // Finish: flush, rename, convert.
+    for ((partial, mut w), s) in files.into_iter().zip(&schemas) {
+        w.flush().map_err(|e| io(&partial, e))?;
+        drop(w);
+        let (_, csv, parquet) = table_paths(dir, s.name);
+        std::fs::rename(&partial, &csv).map_err(|e| io(&csv, e))?;
+        let tmp = dir.join(format!(".{}.parquet.partial", s.name));
+        tables::csv_to_parquet(s, &csv, &tmp)?;
+        std::fs::rename(&tmp, &parquet).map_err(|e| io(&parquet, e))?;
+    }
+    std::fs::remove_file(&progress_path).map_err(|e| io(&progress_path, e))?;
+    Ok(ran)
+}
+
+fn write_task(
+    schemas: &[TableSchema],
+    files: &mut [(PathBuf, std::io::BufWriter<std::fs::File>)],
+    progress_file: &mut std::fs::File,
+    progress_path: &Path,
+    task: u64,
+    rows: &[PointResult],
+) -> Result<()> {
+    let texts = PointResult::rows_text(rows);
+    debug_assert_eq!(texts.len(), schemas.len());
+    let mut line = format!("{task}");
+    for ((path, w), text) in files.iter_mut().zip(&texts) {
+        tables::append(w, text, path)?;
+        w.flush().map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            source: e,
+        })?;
+        let len = w.get_ref().metadata().map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            source: e,
+        })?;
+        line.push_str(&format!(" {}", len.len()));
+    }
+    line.push('\n');
+    progress_file.write_all(line.as_bytes()).map_err(|e| Error::Io {
+        path: progress_path.display().to_string(),
+        source: e,
+    })
+}
+
+/// Merges shard directories into `out`: tables identical to a single-machine run.
+///
+/// Refuses shards of different sweeps, incomplete shards, and sets that do not cover every
+/// task exactly once.
+pub fn merge(shards: &[PathBuf], out: &Path) -> Result<()> {
+    let io = |p: &Path, source| Error::Io {
+        path: p.display().to_string(),
+        source,
+    };
+    if shards.is_empty() {
+        return Err(Error::invalid("merge", "", "give at least one shard directory"));
+    }
+    let mut manifests = Vec::new();
+    for d in shards {
+        let p = d.join("sweep.json");
+        let text = std::fs::read_to_string(&p).map_err(|e| io(&p, e))?;
+        let m: Manifest = serde_json::from_str(&text)
+            .map_err(|e| Error::invalid("merge", p.display(), format!("not a sweep manifest: {e}")))?;
+        if d.join(".progress").exists() || !d.join("points.csv").exists() {
+            return Err(Error::invalid("merge", d.display(), "this shard is incomplete (run it to the end or --resume it)"));
+        }
+        manifests.push((d.clone(), m));
+    }
+    let first = &manifests[0].1;
+    for (d, m) in &manifests[1..] {
+        if m.spec != first.spec {
+            return Err(Error::invalid(
+                "merge",
+                d.display(),
+                format!("this shard belongs to a different sweep than {} (case, grid or options differ)", manifests[0].0.display()),
+            ));
+        }
+    }
+    manifests.sort_by_key(|(_, m)| m.first_task);
+    let mut expected = 0;
+    for (d, m) in &manifests {
+        if m.first_task != expected {
+            return Err(Error::invalid(
+                "merge",
+                d.display(),
+                if m.first_task < expected {
+                    format!("tasks from {} are given twice", m.first_task)
+                } else {
+                    format!("tasks {expected}..{} are missing", m.first_task)
+                },
+            ));
+        }
+        expected = m.end_task;
+    }
+    if expected != first.tasks {
+        return Err(Error::invalid("merge", out.display(), format!("tasks {expected}..{} are missing", first.tasks)));
+    }
+    std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
+    let schemas = first.spec.schemas();
+    for s in &schemas {
+        let (partial, csv, parquet) = table_paths(out, s.name);
+        let mut w = std::io::BufWriter::new(std::fs::File::create(&partial).map_err(|e| io(&partial, e))?);
+        tables::append(&mut w, &(s.header() + "\n"), &partial)?;
+        for (d, _) in &manifests {
+            let src = d.join(format!("{}.csv", s.name));
+            let r = std::io::BufReader::new(std::fs::File::open(&src).map_err(|e| io(&src, e))?);
+            for line in r.lines().skip(1) {
+                let line = line.map_err(|e| io(&src, e))?;
+                tables::append(&mut w, &(line + "\n"), &partial)?;
+            }
+        }
+        w.flush().map_err(|e| io(&partial, e))?;
+        drop(w);
+        std::fs::rename(&partial, &csv).map_err(|e| io(&csv, e))?;
+        let tmp = out.join(format!(".{}.parquet.partial", s.name));
+        tables::csv_to_parquet(s, &csv, &tmp)?;
+        std::fs::rename(&tmp, &parquet).map_err(|e| io(&parquet, e))?;
+    }
+    let merged = Manifest {
+        shard: None,
+        first_task: 0,
+        end_task: first.tasks,
+        ..first.clone()
+    };
+    let p = out.join("sweep.json");
+    std::fs::write(&p, serde_json::to_string_pretty(&merged).expect("serialisable") + "\n").map_err(|e| io(&p, e))?;
+    Ok(())
+}

@@ -1,0 +1,269 @@
+//! One sweep point: simulate, analyse, and reduce to table rows.
+
+use super::tables::{float, quote, ColumnType};
+use crate::analysis;
+use crate::case::Case;
+use crate::simulate::{self, Recorder};
+use crate::Result;
+use serde::{Deserialize, Serialize};
+
+/// What each point keeps for the companion tables.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointOptions {
+    /// Highest spectrum frequency kept (Hz).
+    pub spectrum_fmax: f64,
+    /// Spectrum bins kept per point at most; neighbouring bins are merged by their maximum so
+    /// lines survive the decimation.
+    pub spectrum_bins: usize,
+    /// Peaks of each axis kept per point at most (the last ones of the window).
+    pub max_peaks: usize,
+    /// Stroboscopic points of each clock kept per point at most (the last ones).
+    pub max_poincare: usize,
+}
+
+impl Default for PointOptions {
+    fn default() -> Self {
+        PointOptions {
+            spectrum_fmax: 1000.0,
+            spectrum_bins: 500,
+            max_peaks: 200,
+            max_poincare: 200,
+        }
+    }
+}
+
+/// The results of one point (one row of `points`, plus its companion rows).
+#[derive(Debug, Clone, Default)]
+pub struct PointResult {
+    /// Grid point index.
+    pub point: u64,
+    /// `single`, `up` or `down`.
+    pub branch: String,
+    /// Swept parameter values.
+    pub params: Vec<f64>,
+    /// Mean x over the steady window (m).
+    pub x_mean: f64,
+    /// Peak-to-peak x (m).
+    pub x_pp: f64,
+    /// Mean y (m).
+    pub y_mean: f64,
+    /// Peak-to-peak y (m).
+    pub y_pp: f64,
+    /// Most balls in elastoplastic contact at one instant of the window.
+    pub max_elastoplastic_balls: u32,
+    /// Largest Q in the window.
+    pub max_q: f64,
+    /// Motion class label (`period-1`, `quasi-periodic`, …), `error` if the point failed.
+    pub motion: String,
+    /// n of period-n.
+    pub period: Option<u32>,
+    /// Clock of the period.
+    pub period_clock: String,
+    /// Largest Lyapunov exponent (1/s).
+    pub lyapunov_exponent: f64,
+    /// 0–1 test K.
+    pub k01: f64,
+    /// Frequency of the largest spectral line (Hz).
+    pub dominant_frequency_hz: f64,
+    /// Its label.
+    pub dominant_label: String,
+    /// Spectral lines counted by the classifier.
+    pub line_count: Option<usize>,
+    /// With `--follow both`: whether the two branches differ here.
+    pub branches_differ: Option<bool>,
+    /// `ok`, or the error that stopped this point.
+    pub status: String,
+    /// State at the end [x, ẋ, y, ẏ].
+    pub final_state: [f64; 4],
+    /// Local maxima of x and y (axis `x`/`y`, value m).
+    pub peaks: Vec<(char, f64)>,
+    /// Stroboscopic points (clock, t, state).
+    pub poincare: Vec<(String, f64, [f64; 4])>,
+    /// Band-limited, decimated spectrum (Hz, m, m).
+    pub spectrum: Vec<(f64, f64, f64)>,
+    /// Wall time (s) — in `timing` only, so the other tables stay byte-identical.
+    pub wall_seconds: f64,
+}
+
+impl PointResult {
+    /// Columns of `points` after `point`, `branch` and the parameters.
+    pub const COLUMNS: &'static [(&'static str, ColumnType)] = &[
+        ("x_mean", ColumnType::Float),
+        ("x_pp", ColumnType::Float),
+        ("y_mean", ColumnType::Float),
+        ("y_pp", ColumnType::Float),
+        ("max_elastoplastic_balls", ColumnType::Int),
+        ("max_q", ColumnType::Float),
+        ("motion", ColumnType::Text),
+        ("period", ColumnType::Float),
+        ("period_clock", ColumnType::Text),
+        ("lyapunov_exponent", ColumnType::Float),
+        ("k01", ColumnType::Float),
+        ("dominant_frequency_hz", ColumnType::Float),
+        ("dominant_label", ColumnType::Text),
+        ("line_count", ColumnType::Float),
+        ("branches_differ", ColumnType::Text),
+        ("status", ColumnType::Text),
+        ("final_x", ColumnType::Float),
+        ("final_vx", ColumnType::Float),
+        ("final_y", ColumnType::Float),
+        ("final_vy", ColumnType::Float),
+    ];
+
+    /// A point that could not be computed.
+    pub fn failed(message: String) -> Self {
+        PointResult {
+            x_mean: f64::NAN,
+            x_pp: f64::NAN,
+            y_mean: f64::NAN,
+            y_pp: f64::NAN,
+            max_q: f64::NAN,
+            motion: "error".into(),
+            lyapunov_exponent: f64::NAN,
+            k01: f64::NAN,
+            dominant_frequency_hz: f64::NAN,
+            status: message,
+            final_state: [f64::NAN; 4],
+            ..Default::default()
+        }
+    }
+
+    /// The final state, when the point succeeded (continuation starts from it).
+    pub fn final_state_if_ok(&self) -> Option<[f64; 4]> {
+        (self.status == "ok").then_some(self.final_state)
+    }
+
+    /// Whether two branches at the same point differ: another motion class or period, or a
+    /// mean or peak-to-peak that differs by more than 1 % of the larger peak-to-peak.
+    pub fn differs_from(&self, other: &PointResult) -> bool {
+        if self.motion != other.motion || self.period != other.period {
+            return true;
+        }
+        let scale = self.x_pp.max(other.x_pp).max(self.y_pp.max(other.y_pp)).max(1e-300);
+        let d = |a: f64, b: f64| (a - b).abs() > 0.01 * scale;
+        d(self.x_mean, other.x_mean) || d(self.y_mean, other.y_mean) || d(self.x_pp, other.x_pp) || d(self.y_pp, other.y_pp)
+    }
+
+    /// Table texts (points, peaks, poincare, spectra, timing) of a task's rows.
+    pub fn rows_text(rows: &[PointResult]) -> Vec<String> {
+        let mut t = vec![String::new(); 5];
+        for r in rows {
+            let key = format!("{},{}", r.point, r.branch);
+            let mut line = key.clone();
+            for p in &r.params {
+                line.push(',');
+                line.push_str(&float(*p));
+            }
+            let opt = |v: Option<f64>| v.map(float).unwrap_or_default();
+            let cells = [
+                float(r.x_mean),
+                float(r.x_pp),
+                float(r.y_mean),
+                float(r.y_pp),
+                r.max_elastoplastic_balls.to_string(),
+                float(r.max_q),
+                quote(&r.motion),
+                opt(r.period.map(f64::from)),
+                quote(&r.period_clock),
+                float(r.lyapunov_exponent),
+                float(r.k01),
+                float(r.dominant_frequency_hz),
+                quote(&r.dominant_label),
+                opt(r.line_count.map(|c| c as f64)),
+                r.branches_differ.map(|b| b.to_string()).unwrap_or_default(),
+                quote(&r.status),
+                float(r.final_state[0]),
+                float(r.final_state[1]),
+                float(r.final_state[2]),
+                float(r.final_state[3]),
+            ];
+            for c in cells {
+                line.push(',');
+                line.push_str(&c);
+            }
+            t[0].push_str(&line);
+            t[0].push('\n');
+            for (axis, v) in &r.peaks {
+                t[1].push_str(&format!("{key},{axis},{}\n", float(*v)));
+            }
+            for (clock, time, s) in &r.poincare {
+                t[2].push_str(&format!(
+                    "{key},{clock},{},{},{},{},{}\n",
+                    float(*time),
+                    float(s[0]),
+                    float(s[1]),
+                    float(s[2]),
+                    float(s[3])
+                ));
+            }
+            for (f, ax, ay) in &r.spectrum {
+                t[3].push_str(&format!("{key},{},{},{}\n", float(*f), float(*ax), float(*ay)));
+            }
+            t[4].push_str(&format!("{key},{}\n", float(r.wall_seconds)));
+        }
+        t
+    }
+}
+
+fn last<T: Clone>(v: &[T], n: usize) -> &[T] {
+    &v[v.len().saturating_sub(n)..]
+}
+
+/// Simulates `case` (from `start`, or its initial state) and analyses its steady window.
+pub fn evaluate_point(case: &Case, start: Option<[f64; 4]>, options: &PointOptions) -> Result<PointResult> {
+    let mut model = crate::model::RotorBearing::from_case(case)?;
+    let mut rec = Recorder::new(analysis::window_start(case), 1);
+    let report = simulate::run_model(case, &mut model, start.unwrap_or(case.simulation.initial_state), &mut rec)?;
+    let a = analysis::analyze(case, &rec.samples)?;
+    let c = &a.classification;
+    let dominant = a.spectrum.dominant_lines.first();
+    let mut peaks: Vec<(char, f64)> = last(&a.peaks.x, options.max_peaks).iter().map(|v| ('x', *v)).collect();
+    peaks.extend(last(&a.peaks.y, options.max_peaks).iter().map(|v| ('y', *v)));
+    let mut poincare = Vec::new();
+    for s in a.sections.iter().filter(|s| s.clock == "shaft" || s.clock == "ball-pass") {
+        for p in last(&s.points, options.max_poincare) {
+            poincare.push((s.clock.clone(), p.t, p.state));
+        }
+    }
+    let bins = &a.spectrum_bins;
+    let keep = bins.frequencies.iter().take_while(|f| **f <= options.spectrum_fmax).count();
+    let group = keep.div_ceil(options.spectrum_bins.max(1)).max(1);
+    let mut spectrum = Vec::new();
+    let mut i = 0;
+    while i < keep {
+        let end = (i + group).min(keep);
+        let mut best = i;
+        for k in i..end {
+            if bins.amplitude_x[k].max(bins.amplitude_y[k]) > bins.amplitude_x[best].max(bins.amplitude_y[best]) {
+                best = k;
+            }
+        }
+        let ax = bins.amplitude_x[i..end].iter().fold(0.0_f64, |m, v| m.max(*v));
+        let ay = bins.amplitude_y[i..end].iter().fold(0.0_f64, |m, v| m.max(*v));
+        spectrum.push((bins.frequencies[best], ax, ay));
+        i = end;
+    }
+    Ok(PointResult {
+        x_mean: report.steady.x_mean,
+        x_pp: report.steady.x_pp,
+        y_mean: report.steady.y_mean,
+        y_pp: report.steady.y_pp,
+        max_elastoplastic_balls: report.steady.max_elastoplastic_balls,
+        max_q: report.steady.max_q,
+        motion: c.label.clone(),
+        period: c.period,
+        period_clock: c.period_clock.clone().unwrap_or_default(),
+        lyapunov_exponent: a.lyapunov.as_ref().map(|l| l.exponent).unwrap_or(f64::NAN),
+        k01: a.zero_one.as_ref().map(|z| z.k).unwrap_or(f64::NAN),
+        dominant_frequency_hz: dominant.map(|l| l.frequency_hz).unwrap_or(f64::NAN),
+        dominant_label: dominant.map(|l| l.label.clone()).unwrap_or_default(),
+        line_count: c.evidence.line_count,
+        status: "ok".into(),
+        final_state: report.final_state,
+        peaks,
+        poincare,
+        spectrum,
+        ..Default::default()
+    })
+}

@@ -1,0 +1,200 @@
+//! The sweep's tables: CSV rows written in point order, converted to Parquet when complete.
+
+use crate::{Error, Result};
+use std::io::{BufRead, Write};
+use std::path::Path;
+use std::sync::Arc;
+
+/// Column types of the tables.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColumnType {
+    /// 64-bit integer.
+    Int,
+    /// 64-bit float; empty cells are nulls.
+    Float,
+    /// UTF-8 text.
+    Text,
+}
+
+/// A table's name and columns.
+#[derive(Debug, Clone)]
+pub struct TableSchema {
+    /// File stem, e.g. `points`.
+    pub name: &'static str,
+    /// (column name, type).
+    pub columns: Vec<(String, ColumnType)>,
+}
+
+impl TableSchema {
+    /// The CSV header line (without newline).
+    pub fn header(&self) -> String {
+        self.columns.iter().map(|c| c.0.as_str()).collect::<Vec<_>>().join(",")
+    }
+}
+
+fn io(path: &Path, source: std::io::Error) -> Error {
+    Error::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+fn pq(path: &Path, e: parquet::errors::ParquetError) -> Error {
+    Error::Io {
+        path: path.display().to_string(),
+        source: std::io::Error::other(e.to_string()),
+    }
+}
+
+/// Converts a complete CSV table to Parquet (snappy-compressed, row groups of 65 536 rows),
+/// streaming: at most one row group is held in memory.
+pub fn csv_to_parquet(schema: &TableSchema, csv: &Path, out: &Path) -> Result<()> {
+    use parquet::basic::{LogicalType, Repetition, Type as Physical};
+    use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
+    use parquet::file::properties::WriterProperties;
+    use parquet::file::writer::SerializedFileWriter;
+    use parquet::schema::types::Type;
+
+    let fields = schema
+        .columns
+        .iter()
+        .map(|(name, t)| {
+            let b = match t {
+                ColumnType::Int => Type::primitive_type_builder(name, Physical::INT64).with_repetition(Repetition::REQUIRED),
+                ColumnType::Float => {
+                    Type::primitive_type_builder(name, Physical::DOUBLE).with_repetition(Repetition::OPTIONAL)
+                }
+                ColumnType::Text => Type::primitive_type_builder(name, Physical::BYTE_ARRAY)
+                    .with_repetition(Repetition::REQUIRED)
+                    .with_logical_type(Some(LogicalType::String)),
+            };
+            Arc::new(b.build().expect("valid column"))
+        })
+        .collect();
+    let message = Arc::new(
+        Type::group_type_builder(schema.name)
+            .with_fields(fields)
+            .build()
+            .expect("valid schema"),
+    );
+    let props = Arc::new(
+        WriterProperties::builder()
+            .set_compression(parquet::basic::Compression::SNAPPY)
+            .set_created_by(format!("rotorbear {}", env!("CARGO_PKG_VERSION")))
+            .build(),
+    );
+    let file = std::fs::File::create(out).map_err(|e| io(out, e))?;
+    let mut writer = SerializedFileWriter::new(file, message, props).map_err(|e| pq(out, e))?;
+    let reader = std::io::BufReader::new(std::fs::File::open(csv).map_err(|e| io(csv, e))?);
+    let mut lines = reader.lines();
+    lines.next();
+    let ncol = schema.columns.len();
+    let mut done = false;
+    while !done {
+        let mut cells: Vec<Vec<String>> = vec![Vec::new(); ncol];
+        let mut rows = 0;
+        while rows < 65_536 {
+            match lines.next() {
+                Some(line) => {
+                    let line = line.map_err(|e| io(csv, e))?;
+                    let parts: Vec<&str> = split_csv(&line);
+                    if parts.len() != ncol {
+                        return Err(Error::Analysis(format!(
+                            "{}: a row has {} cells, the header {ncol}",
+                            csv.display(),
+                            parts.len()
+                        )));
+                    }
+                    for (c, p) in cells.iter_mut().zip(parts) {
+                        c.push(p.to_string());
+                    }
+                    rows += 1;
+                }
+                None => {
+                    done = true;
+                    break;
+                }
+            }
+        }
+        if rows == 0 {
+            break;
+        }
+        let mut rg = writer.next_row_group().map_err(|e| pq(out, e))?;
+        let mut index = 0;
+        while let Some(mut col) = rg.next_column().map_err(|e| pq(out, e))? {
+            let values = &cells[index];
+            match schema.columns[index].1 {
+                ColumnType::Int => {
+                    let v: Vec<i64> = values.iter().map(|s| s.parse().unwrap_or(0)).collect();
+                    col.typed::<Int64Type>().write_batch(&v, None, None).map_err(|e| pq(out, e))?;
+                }
+                ColumnType::Float => {
+                    let parsed: Vec<Option<f64>> = values.iter().map(|s| s.parse().ok()).collect();
+                    let def: Vec<i16> = parsed.iter().map(|p| p.is_some() as i16).collect();
+                    let v: Vec<f64> = parsed.into_iter().flatten().collect();
+                    col.typed::<DoubleType>().write_batch(&v, Some(&def), None).map_err(|e| pq(out, e))?;
+                }
+                ColumnType::Text => {
+                    let v: Vec<ByteArray> = values.iter().map(|s| ByteArray::from(unquote(s).as_str())).collect();
+                    col.typed::<ByteArrayType>().write_batch(&v, None, None).map_err(|e| pq(out, e))?;
+                }
+            }
+            col.close().map_err(|e| pq(out, e))?;
+            index += 1;
+        }
+        rg.close().map_err(|e| pq(out, e))?;
+    }
+    writer.close().map_err(|e| pq(out, e))?;
+    Ok(())
+}
+
+/// Splits one CSV line on commas outside double quotes.
+pub fn split_csv(line: &str) -> Vec<&str> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    let mut quoted = false;
+    for (i, ch) in line.char_indices() {
+        match ch {
+            '"' => quoted = !quoted,
+            ',' if !quoted => {
+                out.push(&line[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    out.push(&line[start..]);
+    out
+}
+
+/// Removes CSV quoting.
+pub fn unquote(s: &str) -> String {
+    if s.len() >= 2 && s.starts_with('"') && s.ends_with('"') {
+        s[1..s.len() - 1].replace("\"\"", "\"")
+    } else {
+        s.to_string()
+    }
+}
+
+/// Quotes a text cell when it needs it.
+pub fn quote(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// A float cell: shortest round-trip text, empty for NaN.
+pub fn float(v: f64) -> String {
+    if v.is_nan() {
+        String::new()
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// Appends `text` to `w`, mapping errors to the path.
+pub fn append(w: &mut impl Write, text: &str, path: &Path) -> Result<()> {
+    w.write_all(text.as_bytes()).map_err(|e| io(path, e))
+}
