@@ -215,23 +215,83 @@ pub struct Simulation {
     pub initial_state: [f64; 4],
 }
 
-/// Post-processing settings.
+/// Post-processing settings (see [`crate::analysis`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Analysis {
     /// Share of the run, at its end, treated as steady state (0 < f ≤ 1).
     #[serde(default = "default_steady")]
     pub steady_fraction: f64,
+    /// Number of shaft revolutions at the end of the run treated as steady state (revolutions,
+    /// ≥ 0); 0 uses `steady_fraction` instead.
+    #[serde(default)]
+    pub steady_revolutions: f64,
+    /// Compute the largest Lyapunov exponent (Benettin, two extra trajectories over the steady
+    /// window: about twice the window's integration cost).
+    #[serde(default = "default_true")]
+    pub lyapunov: bool,
+    /// Lyapunov renormalisation interval (s), rounded to whole solver steps.
+    #[serde(default = "default_lyapunov_interval")]
+    pub lyapunov_interval: f64,
+    /// Lyapunov initial separation, relative to the attractor size (dimensionless, 0 < d₀ < 1).
+    #[serde(default = "default_lyapunov_perturbation")]
+    pub lyapunov_perturbation: f64,
+    /// Exponent per shaft period above which motion is called chaotic (dimensionless, ≥ 0).
+    #[serde(default = "default_lyapunov_threshold")]
+    pub lyapunov_threshold: f64,
+    /// Run the 0–1 test for chaos on the stroboscopic samples.
+    #[serde(default = "default_true")]
+    pub zero_one: bool,
+    /// Period-n tolerance: rms distance of section points to their class, relative to the
+    /// attractor size per component (dimensionless, 0 < tol < 1).
+    #[serde(default = "default_period_tolerance")]
+    pub period_tolerance: f64,
+    /// Largest n tested for period-n (1 … 64).
+    #[serde(default = "default_max_period")]
+    pub max_period: u32,
+    /// Spectral lines below this share of the largest line are ignored (dimensionless, 0 < r < 1).
+    #[serde(default = "default_line_threshold")]
+    pub line_threshold: f64,
 }
 
 fn default_steady() -> f64 {
     0.5
+}
+fn default_true() -> bool {
+    true
+}
+fn default_lyapunov_interval() -> f64 {
+    1e-3
+}
+fn default_lyapunov_perturbation() -> f64 {
+    1e-8
+}
+fn default_lyapunov_threshold() -> f64 {
+    0.02
+}
+fn default_period_tolerance() -> f64 {
+    1e-3
+}
+fn default_max_period() -> u32 {
+    12
+}
+fn default_line_threshold() -> f64 {
+    1e-3
 }
 
 impl Default for Analysis {
     fn default() -> Self {
         Analysis {
             steady_fraction: default_steady(),
+            steady_revolutions: 0.0,
+            lyapunov: true,
+            lyapunov_interval: default_lyapunov_interval(),
+            lyapunov_perturbation: default_lyapunov_perturbation(),
+            lyapunov_threshold: default_lyapunov_threshold(),
+            zero_one: true,
+            period_tolerance: default_period_tolerance(),
+            max_period: default_max_period(),
+            line_threshold: default_line_threshold(),
         }
     }
 }
@@ -546,6 +606,47 @@ impl Case {
                 "must lie in (0, 1]",
             ));
         }
+        let a = &self.analysis;
+        non_negative("analysis.steady_revolutions", a.steady_revolutions)?;
+        if a.steady_revolutions > 0.0 && self.speed.rpm > 0.0 {
+            let span = a.steady_revolutions * 60.0 / self.speed.rpm;
+            if span > self.simulation.duration {
+                return Err(Error::invalid(
+                    "analysis.steady_revolutions",
+                    a.steady_revolutions,
+                    format!(
+                        "{span:e} s of revolutions exceed simulation.duration = {}",
+                        self.simulation.duration
+                    ),
+                ));
+            }
+        }
+        positive("analysis.lyapunov_interval", a.lyapunov_interval)?;
+        if a.lyapunov_interval < self.solver.dt {
+            return Err(Error::invalid(
+                "analysis.lyapunov_interval",
+                a.lyapunov_interval,
+                format!("must be at least one solver step, solver.dt = {}", self.solver.dt),
+            ));
+        }
+        for (f, v) in [
+            ("analysis.lyapunov_perturbation", a.lyapunov_perturbation),
+            ("analysis.period_tolerance", a.period_tolerance),
+            ("analysis.line_threshold", a.line_threshold),
+        ] {
+            positive(f, v)?;
+            if v >= 1.0 {
+                return Err(Error::invalid(f, v, "must lie in (0, 1)"));
+            }
+        }
+        non_negative("analysis.lyapunov_threshold", a.lyapunov_threshold)?;
+        if !(1..=64).contains(&a.max_period) {
+            return Err(Error::invalid(
+                "analysis.max_period",
+                a.max_period,
+                "must lie in 1 … 64",
+            ));
+        }
         Ok(())
     }
 }
@@ -658,5 +759,21 @@ mod tests {
             "analysis.steady_fraction",
         );
         check("solver.dt", "5", "solver.dt");
+        check("analysis.max_period", "0", "analysis.max_period");
+        check(
+            "analysis.period_tolerance",
+            "2",
+            "analysis.period_tolerance",
+        );
+        check(
+            "analysis.lyapunov_interval",
+            "1e-6",
+            "analysis.lyapunov_interval",
+        );
+        check(
+            "analysis.steady_revolutions",
+            "1e5",
+            "analysis.steady_revolutions",
+        );
     }
 }

@@ -20,6 +20,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod analysis;
 pub mod bearing;
 pub mod case;
 pub mod contact;

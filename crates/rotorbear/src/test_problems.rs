@@ -144,3 +144,48 @@ impl Logistic {
     /// Largest Lyapunov exponent at r = 4 is exactly ln 2 (conjugacy to the tent map).
     pub const LARGEST_LYAPUNOV_AT_4: f64 = std::f64::consts::LN_2;
 }
+
+/// Two sinusoidal tones per axis, with an incommensurate frequency ratio √2 by default: a
+/// quasi-periodic (2-torus) signal with an exact spectrum of two lines.
+#[derive(Debug, Clone, Copy)]
+pub struct TwoTone {
+    /// First frequency f₁ (Hz).
+    pub f1: f64,
+    /// Second frequency f₂ (Hz).
+    pub f2: f64,
+    /// Amplitudes of x at f₁ and f₂ (m).
+    pub x_amplitudes: [f64; 2],
+    /// Amplitudes of y at f₁ and f₂ (m).
+    pub y_amplitudes: [f64; 2],
+}
+
+impl TwoTone {
+    /// f₁ = 10 Hz, f₂ = 10√2 Hz.
+    pub fn sqrt2() -> Self {
+        TwoTone {
+            f1: 10.0,
+            f2: 10.0 * std::f64::consts::SQRT_2,
+            x_amplitudes: [1.0, 0.6],
+            y_amplitudes: [0.8, 0.3],
+        }
+    }
+
+    /// `([x, ẋ, y, ẏ], [ẍ, ÿ])` at time t (s): x = Σ a cos(2πf t + φ), y = Σ b sin(2πf t).
+    pub fn at(&self, t: f64) -> ([f64; 4], [f64; 2]) {
+        let mut s = [0.0; 4];
+        let mut a = [0.0; 2];
+        for (i, (f, phase)) in [(self.f1, 0.0), (self.f2, 0.4)].into_iter().enumerate() {
+            let w = 2.0 * std::f64::consts::PI * f;
+            let (sx, cx) = (w * t + phase).sin_cos();
+            let (sy, cy) = (w * t).sin_cos();
+            let (ax, ay) = (self.x_amplitudes[i], self.y_amplitudes[i]);
+            s[0] += ax * cx;
+            s[1] -= ax * w * sx;
+            s[2] += ay * sy;
+            s[3] += ay * w * cy;
+            a[0] -= ax * w * w * cx;
+            a[1] -= ay * w * w * sy;
+        }
+        (s, a)
+    }
+}

@@ -1,0 +1,491 @@
+//! Nonlinear-dynamics analysis of a steady-state window: peaks for bifurcation diagrams,
+//! peak-to-peak amplitudes, labelled spectra, Poincaré sections, the largest Lyapunov
+//! exponent, the 0–1 test for chaos, and an automatic motion classification with its evidence.
+//!
+//! Entry points:
+//! * [`analyze`] — everything for a rotor run, from the case and the samples a
+//!   [`crate::simulate::Recorder`] kept from [`window_start`] on; re-runs the model for the
+//!   Lyapunov exponent when `analysis.lyapunov` is on (about twice the window's cost).
+//! * [`analyze_series`] — the same on any uniformly sampled `[x, ẋ, y, ẏ]` record with given
+//!   clocks (test signals, stored runs), with an optional precomputed exponent.
+//! * [`write_poincare_csv`], [`write_spectrum_csv`], [`write_orbit_csv`] — the tables.
+//!
+//! Tolerances are relative to the attractor's size (per-component ranges of the window), so
+//! the verdict does not change when the signal is rescaled.
+
+pub mod classify;
+pub mod lyapunov;
+pub mod peaks;
+pub mod poincare;
+pub mod spectrum;
+pub mod zero_one;
+
+use crate::case::Case;
+use crate::model::RotorBearing;
+use crate::simulate::StoredSample;
+use crate::{Error, Result};
+use classify::{ClassifySettings, ClockEvidence, Evidence};
+use lyapunov::LyapunovEstimate;
+use peaks::Peaks;
+use poincare::SectionPoint;
+use serde::{Deserialize, Serialize};
+use spectrum::{Line, Spectrum};
+use zero_one::{ZeroOne, ZeroOneSettings};
+
+/// A stroboscopic clock: a name and a period.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Clock {
+    /// `shaft`, `ball-pass`, …
+    pub name: String,
+    /// Period (s).
+    pub period: f64,
+}
+
+/// Settings of [`analyze_series`] (from the case's `analysis.*` keys by
+/// [`AnalysisSettings::from_case`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnalysisSettings {
+    /// Forcing clocks, primary first; stroboscopic sections are taken on each.
+    pub clocks: Vec<Clock>,
+    /// Shaft frequency for line labels (Hz; 0: none).
+    pub shaft_hz: f64,
+    /// Ball-pass frequency for line labels (Hz; 0: none).
+    pub ball_pass_hz: f64,
+    /// Period the Lyapunov exponent is compared in (s).
+    pub reference_period: f64,
+    /// Period-n tolerance relative to the attractor size.
+    pub period_tolerance: f64,
+    /// Largest n tested.
+    pub max_period: u32,
+    /// Relative line threshold.
+    pub line_threshold: f64,
+    /// Run the 0–1 test.
+    pub zero_one: bool,
+    /// Classification thresholds.
+    pub classify: ClassifySettings,
+}
+
+impl AnalysisSettings {
+    /// Settings of a rotor case: clocks `shaft` (1/f_shaft) and `ball-pass` (1/f_bp).
+    pub fn from_case(case: &Case) -> Result<Self> {
+        let k = crate::bearing::Kinematics::new(&case.bearing, case.speed.rpm);
+        let (fs, fb) = (k.shaft_frequency(), k.ball_pass_frequency());
+        let mut clocks = Vec::new();
+        if fs > 0.0 {
+            clocks.push(Clock {
+                name: "shaft".into(),
+                period: 1.0 / fs,
+            });
+        }
+        if fb > 0.0 {
+            clocks.push(Clock {
+                name: "ball-pass".into(),
+                period: 1.0 / fb,
+            });
+        }
+        let a = &case.analysis;
+        Ok(AnalysisSettings {
+            clocks,
+            shaft_hz: fs,
+            ball_pass_hz: fb,
+            reference_period: if fs > 0.0 { 1.0 / fs } else { 1.0 },
+            period_tolerance: a.period_tolerance,
+            max_period: a.max_period,
+            line_threshold: a.line_threshold,
+            zero_one: a.zero_one,
+            classify: ClassifySettings {
+                lyapunov_threshold: a.lyapunov_threshold,
+                ..ClassifySettings::default()
+            },
+        })
+    }
+}
+
+/// The analysis window.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Window {
+    /// First sample time (s).
+    pub start: f64,
+    /// Last sample time (s).
+    pub end: f64,
+    /// Samples.
+    pub samples: usize,
+    /// Sample spacing (s).
+    pub dt: f64,
+}
+
+/// Peak-to-peak amplitudes.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct PeakToPeak {
+    /// x (m).
+    pub x: f64,
+    /// y (m).
+    pub y: f64,
+}
+
+/// Spectrum summary for `analysis.json`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SpectrumSummary {
+    /// Frequency resolution (Hz).
+    pub resolution_hz: f64,
+    /// Window function.
+    pub window: String,
+    /// Lines above the threshold.
+    pub line_count: usize,
+    /// Share of the AC power within ±3 bins of those lines.
+    pub line_power_fraction: f64,
+    /// The (up to 20) largest lines, labelled.
+    pub dominant_lines: Vec<Line>,
+}
+
+/// A named Poincaré section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Section {
+    /// `shaft`, `ball-pass` or `section-vx0` (ẋ = 0, ẍ < 0).
+    pub clock: String,
+    /// The points.
+    pub points: Vec<SectionPoint>,
+}
+
+/// Everything [`analyze`] computes; what `analysis.json` holds (the bulky section points and
+/// spectrum bins are skipped there and written by the CSV writers).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AnalysisReport {
+    /// The window analysed.
+    pub window: Window,
+    /// Motion classification with its evidence.
+    pub classification: classify::Classification,
+    /// Largest Lyapunov exponent with its convergence history, if computed.
+    pub lyapunov: Option<LyapunovEstimate>,
+    /// 0–1 test, if computed.
+    pub zero_one: Option<ZeroOne>,
+    /// Section the 0–1 test ran on.
+    pub zero_one_clock: Option<String>,
+    /// Local maxima of x and y.
+    pub peaks: Peaks,
+    /// Peak-to-peak amplitudes.
+    pub peak_to_peak: PeakToPeak,
+    /// Spectrum summary.
+    pub spectrum: SpectrumSummary,
+    /// Poincaré sections (not serialised; see [`write_poincare_csv`]).
+    #[serde(skip)]
+    pub sections: Vec<Section>,
+    /// Full spectrum (not serialised; see [`write_spectrum_csv`]).
+    #[serde(skip)]
+    pub spectrum_bins: Spectrum,
+}
+
+/// Start (s) of the steady window of a case: the last `analysis.steady_revolutions` shaft
+/// revolutions when that is > 0 (and the shaft turns), else the last `analysis.steady_fraction`.
+pub fn window_start(case: &Case) -> f64 {
+    let a = &case.analysis;
+    if a.steady_revolutions > 0.0 && case.speed.rpm > 0.0 {
+        (case.simulation.duration - a.steady_revolutions * 60.0 / case.speed.rpm).max(0.0)
+    } else {
+        crate::simulate::steady_start(case)
+    }
+}
+
+/// Analyses the steady window of a rotor run.
+///
+/// `samples` are the run's samples from [`window_start`] on (earlier ones are dropped), on a
+/// uniform grid as [`crate::simulate::Recorder`] keeps them. When `analysis.lyapunov` is on,
+/// the largest exponent is computed by [`lyapunov::rotor_largest_exponent`] from the first
+/// sample over the window's span (cost: two model integrations of the window).
+pub fn analyze(case: &Case, samples: &[StoredSample]) -> Result<AnalysisReport> {
+    case.validate()?;
+    let start = window_start(case);
+    let tol = 1e-9 * case.solver.dt;
+    let first = samples.partition_point(|s| s.t < start - tol);
+    let samples = &samples[first..];
+    let settings = AnalysisSettings::from_case(case)?;
+    let lyap = if case.analysis.lyapunov && samples.len() >= 2 {
+        let span = samples[samples.len() - 1].t - samples[0].t;
+        let scale = state_ranges(samples);
+        let s0 = samples[0];
+        Some(lyapunov::rotor_largest_exponent(
+            case,
+            s0.state,
+            s0.t,
+            scale,
+            lyapunov::RotorLyapunovSettings {
+                duration: span,
+                interval: case.analysis.lyapunov_interval,
+                perturbation: case.analysis.lyapunov_perturbation,
+                transient_fraction: 0.1,
+            },
+        )?)
+    } else {
+        None
+    };
+    // keep the model's sanity check: the case builds
+    let _ = RotorBearing::from_case(case)?;
+    analyze_series(samples, &settings, lyap)
+}
+
+/// Range max − min of each state component over the samples.
+pub fn state_ranges(samples: &[StoredSample]) -> [f64; 4] {
+    let mut out = [0.0; 4];
+    for (i, o) in out.iter_mut().enumerate() {
+        let v: Vec<f64> = samples.iter().map(|s| s.state[i]).collect();
+        *o = peaks::peak_to_peak(&v);
+    }
+    out
+}
+
+/// Analyses a uniformly sampled record of `[x, ẋ, y, ẏ]` with accelerations, given the clocks
+/// and an optional precomputed Lyapunov exponent (1/s).
+pub fn analyze_series(
+    samples: &[StoredSample],
+    settings: &AnalysisSettings,
+    lyapunov: Option<LyapunovEstimate>,
+) -> Result<AnalysisReport> {
+    let n = samples.len();
+    if n < 16 {
+        return Err(Error::Analysis(format!(
+            "the steady window holds {n} samples; at least 16 are needed (lengthen simulation.duration or raise analysis.steady_fraction)"
+        )));
+    }
+    let dt = (samples[n - 1].t - samples[0].t) / (n - 1) as f64;
+    if let Some(w) = samples
+        .windows(2)
+        .find(|w| ((w[1].t - w[0].t) - dt).abs() > 1e-6 * dt)
+    {
+        return Err(Error::Analysis(format!(
+            "samples are not uniformly spaced: step {:e} s at t = {:e} s, mean {dt:e} s",
+            w[1].t - w[0].t,
+            w[0].t
+        )));
+    }
+    if let Some(s) = samples.iter().find(|s| {
+        !(s.state.iter().all(|v| v.is_finite()) && s.acceleration.iter().all(|v| v.is_finite()))
+    }) {
+        return Err(Error::Analysis(format!(
+            "non-finite sample at t = {:e} s",
+            s.t
+        )));
+    }
+    let t: Vec<f64> = samples.iter().map(|s| s.t).collect();
+    let x: Vec<f64> = samples.iter().map(|s| s.state[0]).collect();
+    let y: Vec<f64> = samples.iter().map(|s| s.state[2]).collect();
+    let scale = state_ranges(samples);
+
+    let relative_fluctuation = [(0usize, &x), (2, &y)]
+        .iter()
+        .map(|(i, v)| {
+            let mean = v.iter().sum::<f64>() / n as f64;
+            let r = scale[*i];
+            if r == 0.0 {
+                0.0
+            } else {
+                r / (mean.abs() + r)
+            }
+        })
+        .fold(0.0_f64, f64::max);
+
+    // spectrum
+    let spec = Spectrum::of(&x, &y, dt)?;
+    let mut lines = spec.lines(settings.line_threshold);
+    let line_power_fraction = spec.line_power_fraction(&lines);
+    for l in &mut lines {
+        spectrum::label_line(
+            l,
+            settings.shaft_hz,
+            settings.ball_pass_hz,
+            0.25 * spec.resolution_hz,
+        );
+    }
+
+    // sections
+    let mut sections: Vec<Section> = settings
+        .clocks
+        .iter()
+        .map(|c| Section {
+            clock: c.name.clone(),
+            points: poincare::stroboscopic(samples, c.period),
+        })
+        .collect();
+    let hyper = Section {
+        clock: "section-vx0".into(),
+        points: poincare::hyperplane(samples, 1, true),
+    };
+    let mut clock_evidence = Vec::new();
+    for (i, sec) in sections.iter().enumerate() {
+        let pts: Vec<[f64; 4]> = sec.points.iter().map(|p| p.state).collect();
+        let other = settings
+            .clocks
+            .iter()
+            .enumerate()
+            .find(|(j, _)| *j != i)
+            .map(|(_, c)| c);
+        let phases: Option<Vec<f64>> =
+            other.map(|c| sec.points.iter().map(|p| (p.t / c.period).rem_euclid(1.0)).collect());
+        let test = poincare::period_test(
+            &pts,
+            phases.as_deref(),
+            scale,
+            settings.period_tolerance,
+            settings.max_period,
+        );
+        clock_evidence.push(ClockEvidence {
+            clock: sec.clock.clone(),
+            period_s: settings.clocks[i].period,
+            points: pts.len(),
+            clusters: poincare::cluster_count(&pts, scale, settings.period_tolerance),
+            period: test.period,
+            conditioned_on: other.map(|c| c.name.clone()),
+            harmonics: test.harmonics,
+            residuals: test.residuals,
+        });
+    }
+    if settings.clocks.is_empty() {
+        // autonomous: the hyperplane section carries the period test
+        let pts: Vec<[f64; 4]> = hyper.points.iter().map(|p| p.state).collect();
+        let test =
+            poincare::period_test(&pts, None, scale, settings.period_tolerance, settings.max_period);
+        clock_evidence.push(ClockEvidence {
+            clock: hyper.clock.clone(),
+            period_s: 0.0,
+            points: pts.len(),
+            clusters: poincare::cluster_count(&pts, scale, settings.period_tolerance),
+            period: test.period,
+            conditioned_on: None,
+            harmonics: 0,
+            residuals: test.residuals,
+        });
+    }
+
+    // 0–1 test on strobe samples (the oversampling guard): the first section with enough points
+    let mut notes = Vec::new();
+    let (mut zero_one, mut zero_one_clock) = (None, None);
+    if settings.zero_one {
+        let candidates = sections.iter().chain(std::iter::once(&hyper));
+        match candidates
+            .clone()
+            .find(|s| s.points.len() >= MIN_ZERO_ONE_POINTS)
+        {
+            Some(sec) => {
+                let phi: Vec<f64> = sec.points.iter().map(|p| p.state[0]).collect();
+                let z = zero_one::zero_one_test(&phi, ZeroOneSettings::default())?;
+                if z.points < 1000 {
+                    notes.push(format!(
+                        "the 0–1 test ran on only {} {} points (≥ 1000 make it reliable)",
+                        z.points, sec.clock
+                    ));
+                }
+                zero_one = Some(z);
+                zero_one_clock = Some(sec.clock.clone());
+            }
+            None => notes.push(format!(
+                "0–1 test skipped: no section has {MIN_ZERO_ONE_POINTS} points ({}); lengthen the steady window",
+                candidates
+                    .map(|s| format!("{} {}", s.clock, s.points.len()))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )),
+        }
+    }
+
+    let evidence = Evidence {
+        relative_fluctuation,
+        clocks: clock_evidence,
+        lyapunov_exponent: lyapunov.as_ref().map(|l| l.exponent),
+        reference_period: lyapunov.as_ref().map(|_| settings.reference_period),
+        lyapunov_per_period: lyapunov
+            .as_ref()
+            .map(|l| l.exponent * settings.reference_period),
+        zero_one_k: zero_one.as_ref().map(|z| z.k),
+        line_count: Some(lines.len()),
+        line_power_fraction: Some(line_power_fraction),
+        notes,
+    };
+    let classification = classify::decide(evidence, &settings.classify);
+    sections.push(hyper);
+    Ok(AnalysisReport {
+        window: Window {
+            start: samples[0].t,
+            end: samples[n - 1].t,
+            samples: n,
+            dt,
+        },
+        classification,
+        lyapunov,
+        zero_one,
+        zero_one_clock,
+        peaks: Peaks::of(&t, &x, &y),
+        peak_to_peak: PeakToPeak {
+            x: scale[0],
+            y: scale[2],
+        },
+        spectrum: SpectrumSummary {
+            resolution_hz: spec.resolution_hz,
+            window: "hann".into(),
+            line_count: lines.len(),
+            line_power_fraction,
+            dominant_lines: lines.into_iter().take(20).collect(),
+        },
+        sections,
+        spectrum_bins: spec,
+    })
+}
+
+/// Fewest section points the 0–1 test is run on.
+pub const MIN_ZERO_ONE_POINTS: usize = 100;
+
+fn io_err(path: &str) -> impl Fn(std::io::Error) -> Error + '_ {
+    move |source| Error::Io {
+        path: path.to_string(),
+        source,
+    }
+}
+
+/// Writes `poincare.csv`: `clock,index,t,x,vx,y,vy` (s, m, m/s), every section in turn.
+/// `path` names the destination in errors.
+pub fn write_poincare_csv(
+    mut w: impl std::io::Write,
+    report: &AnalysisReport,
+    path: &str,
+) -> Result<()> {
+    writeln!(w, "clock,index,t,x,vx,y,vy").map_err(io_err(path))?;
+    for s in &report.sections {
+        for p in &s.points {
+            let [x, vx, y, vy] = p.state;
+            writeln!(w, "{},{},{},{x:e},{vx:e},{y:e},{vy:e}", s.clock, p.index, p.t)
+                .map_err(io_err(path))?;
+        }
+    }
+    w.flush().map_err(io_err(path))
+}
+
+/// Writes `spectrum.csv`: `frequency_hz,amplitude_x,amplitude_y` (Hz, m, m).
+pub fn write_spectrum_csv(
+    mut w: impl std::io::Write,
+    report: &AnalysisReport,
+    path: &str,
+) -> Result<()> {
+    writeln!(w, "frequency_hz,amplitude_x,amplitude_y").map_err(io_err(path))?;
+    let s = &report.spectrum_bins;
+    for ((f, ax), ay) in s.frequencies.iter().zip(&s.amplitude_x).zip(&s.amplitude_y) {
+        writeln!(w, "{f},{ax:e},{ay:e}").map_err(io_err(path))?;
+    }
+    w.flush().map_err(io_err(path))
+}
+
+/// Writes orbit and phase-portrait data `t,x,vx,y,vy` (x–y orbit, x–ẋ and y–ẏ portraits),
+/// every `stride`-th sample of the window.
+pub fn write_orbit_csv(
+    mut w: impl std::io::Write,
+    samples: &[StoredSample],
+    stride: usize,
+    path: &str,
+) -> Result<()> {
+    writeln!(w, "t,x,vx,y,vy").map_err(io_err(path))?;
+    for s in samples.iter().step_by(stride.max(1)) {
+        let [x, vx, y, vy] = s.state;
+        writeln!(w, "{},{x:e},{vx:e},{y:e},{vy:e}", s.t).map_err(io_err(path))?;
+    }
+    w.flush().map_err(io_err(path))
+}
+
+#[cfg(test)]
+mod tests;

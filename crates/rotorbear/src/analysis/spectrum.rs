@@ -1,0 +1,270 @@
+//! Amplitude spectra and their labelled lines.
+//!
+//! One-sided amplitude spectrum of a uniformly sampled, mean-removed record through a Hann
+//! window, scaled by the window's coherent gain so that a sine of amplitude A centred on a bin
+//! reads A. Lines (local maxima above a threshold relative to the largest one) are refined by
+//! the exact two-bin Hann interpolation — offset δ = (2α − 1)/(1 + α) from the bin ratio α, and
+//! amplitude `A_k (1 − δ²)/sinc δ` — so a tone between bins also reads its amplitude (Harris,
+//! *Proc. IEEE* 66 (1978) 51; Grandke, *IEEE Trans. Instrum. Meas.* 32 (1983) 350).
+//! Lines are then labelled as combinations `m·f_shaft + k·f_ballpass` of the forcing clocks.
+
+use crate::{Error, Result};
+use realfft::RealFftPlanner;
+use serde::{Deserialize, Serialize};
+
+/// A one-sided amplitude spectrum of x and y.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Spectrum {
+    /// Frequency resolution 1/(N Δt) (Hz).
+    pub resolution_hz: f64,
+    /// Bin frequencies k/(N Δt), k = 0 … N/2 (Hz).
+    pub frequencies: Vec<f64>,
+    /// Amplitude of x per bin (m).
+    pub amplitude_x: Vec<f64>,
+    /// Amplitude of y per bin (m).
+    pub amplitude_y: Vec<f64>,
+}
+
+/// One spectral line.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Line {
+    /// Interpolated frequency (Hz).
+    pub frequency_hz: f64,
+    /// Interpolated amplitude of x (m).
+    pub amplitude_x: f64,
+    /// Interpolated amplitude of y (m).
+    pub amplitude_y: f64,
+    /// Label such as `1X`, `BPF`, `2BPF-1X`, or `""` when no combination of the clocks matches.
+    pub label: String,
+    /// Shaft-order m of the label `m·f_shaft + k·f_ballpass`.
+    pub shaft_order: Option<i32>,
+    /// Ball-pass order k of the label.
+    pub ball_pass_order: Option<i32>,
+}
+
+/// Hann-window one-sided amplitude spectrum of one real signal sampled at `dt` (s); the mean
+/// is removed first. Returns the amplitude per bin k = 0 … N/2.
+pub fn amplitude_spectrum(signal: &[f64], dt: f64) -> Result<Vec<f64>> {
+    let n = signal.len();
+    if n < 8 {
+        return Err(Error::Analysis(format!(
+            "a spectrum needs at least 8 samples, got {n}"
+        )));
+    }
+    if !(dt > 0.0 && dt.is_finite()) {
+        return Err(Error::Analysis(format!(
+            "sampling interval must be > 0, got {dt}"
+        )));
+    }
+    let mean = signal.iter().sum::<f64>() / n as f64;
+    let w: Vec<f64> = (0..n)
+        .map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / n as f64).cos())
+        .collect();
+    let gain: f64 = w.iter().sum();
+    let mut input: Vec<f64> = signal
+        .iter()
+        .zip(&w)
+        .map(|(v, w)| (v - mean) * w)
+        .collect();
+    let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
+    let mut out = fft.make_output_vec();
+    fft.process(&mut input, &mut out)
+        .map_err(|e| Error::Analysis(format!("FFT failed: {e}")))?;
+    Ok(out
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            // DC and Nyquist have no negative-frequency twin
+            let one_sided = if k == 0 || (n % 2 == 0 && k == n / 2) {
+                1.0
+            } else {
+                2.0
+            };
+            one_sided * c.norm() / gain
+        })
+        .collect())
+}
+
+impl Spectrum {
+    /// Spectrum of x and y sampled at `dt` (s).
+    pub fn of(x: &[f64], y: &[f64], dt: f64) -> Result<Self> {
+        let ax = amplitude_spectrum(x, dt)?;
+        let ay = amplitude_spectrum(y, dt)?;
+        let df = 1.0 / (x.len() as f64 * dt);
+        Ok(Spectrum {
+            resolution_hz: df,
+            frequencies: (0..ax.len()).map(|k| k as f64 * df).collect(),
+            amplitude_x: ax,
+            amplitude_y: ay,
+        })
+    }
+
+    fn combined(&self, k: usize) -> f64 {
+        self.amplitude_x[k].hypot(self.amplitude_y[k])
+    }
+
+    /// Lines: bins whose combined amplitude √(A_x² + A_y²) is a strict local maximum over ±2
+    /// bins (the Hann main lobe) and at least `relative_threshold` times the largest such
+    /// maximum; interpolated, largest first. The DC bin is excluded.
+    pub fn lines(&self, relative_threshold: f64) -> Vec<Line> {
+        let n = self.amplitude_x.len();
+        let a: Vec<f64> = (0..n).map(|k| self.combined(k)).collect();
+        let mut candidates = Vec::new();
+        for k in 2..n.saturating_sub(1) {
+            let lo = k.saturating_sub(2).max(1);
+            let hi = (k + 2).min(n - 1);
+            if a[k] > 0.0 && (lo..=hi).all(|j| j == k || a[j] < a[k]) {
+                candidates.push(k);
+            }
+        }
+        let top = candidates.iter().fold(0.0_f64, |m, &k| m.max(a[k]));
+        let mut lines: Vec<Line> = candidates
+            .into_iter()
+            .filter(|&k| a[k] >= relative_threshold * top)
+            .map(|k| {
+                let (left, right) = (a[k - 1], a[k + 1]);
+                let (alpha, side) = if right >= left {
+                    (right / a[k], 1.0)
+                } else {
+                    (left / a[k], -1.0)
+                };
+                let delta = ((2.0 * alpha - 1.0) / (1.0 + alpha)).clamp(0.0, 0.5);
+                let correction = hann_amplitude_correction(delta);
+                Line {
+                    frequency_hz: (k as f64 + side * delta) * self.resolution_hz,
+                    amplitude_x: self.amplitude_x[k] * correction,
+                    amplitude_y: self.amplitude_y[k] * correction,
+                    label: String::new(),
+                    shaft_order: None,
+                    ball_pass_order: None,
+                }
+            })
+            .collect();
+        lines.sort_by(|p, q| {
+            q.amplitude_x
+                .hypot(q.amplitude_y)
+                .total_cmp(&p.amplitude_x.hypot(p.amplitude_y))
+        });
+        lines
+    }
+
+    /// Share of the AC power (bins ≥ 1) that lies within ±3 bins of the given lines: near 1 for
+    /// a line spectrum (periodic or quasi-periodic motion), well below 1 for a broadband one.
+    pub fn line_power_fraction(&self, lines: &[Line]) -> f64 {
+        let n = self.amplitude_x.len();
+        let p: Vec<f64> = (0..n).map(|k| self.combined(k).powi(2)).collect();
+        let total: f64 = p[1..].iter().sum();
+        if total == 0.0 {
+            return 1.0;
+        }
+        let mut near = vec![false; n];
+        for l in lines {
+            let k = (l.frequency_hz / self.resolution_hz).round() as i64;
+            for j in (k - 3).max(1)..=(k + 3).min(n as i64 - 1) {
+                near[j as usize] = true;
+            }
+        }
+        p.iter().zip(&near).filter(|(_, &b)| b).map(|(p, _)| p).sum::<f64>() / total
+    }
+}
+
+/// Amplitude factor `(1 − δ²)/sinc δ` undoing the Hann scalloping loss at bin offset δ.
+fn hann_amplitude_correction(delta: f64) -> f64 {
+    if delta < 1e-12 {
+        return 1.0;
+    }
+    let x = std::f64::consts::PI * delta;
+    (1.0 - delta * delta) * x / x.sin()
+}
+
+/// Labels `line` as the simplest combination `m·f_shaft + k·f_ballpass` (|m| ≤ 12, 0 ≤ k ≤ 6,
+/// smallest |m| + |k| first) within `tolerance_hz`. A zero frequency drops that clock.
+pub fn label_line(line: &mut Line, shaft_hz: f64, ball_pass_hz: f64, tolerance_hz: f64) {
+    let mut best: Option<(i32, i32, f64)> = None;
+    for order in 1..=18 {
+        for k in 0..=order.min(6) {
+            let m_abs = order - k;
+            if m_abs > 12 {
+                continue;
+            }
+            for m in [m_abs, -m_abs] {
+                if (m == 0 && k == 0) || (m < 0 && m_abs == 0) {
+                    continue;
+                }
+                if (m != 0 && shaft_hz <= 0.0) || (k != 0 && ball_pass_hz <= 0.0) {
+                    continue;
+                }
+                let f = m as f64 * shaft_hz + k as f64 * ball_pass_hz;
+                let err = (line.frequency_hz - f).abs();
+                if f > 0.0 && err <= tolerance_hz && best.is_none_or(|(_, _, e)| err < e) {
+                    best = Some((m, k, err));
+                }
+            }
+        }
+        if best.is_some() {
+            break;
+        }
+    }
+    if let Some((m, k, _)) = best {
+        line.shaft_order = Some(m);
+        line.ball_pass_order = Some(k);
+        line.label = combination_label(m, k);
+    }
+}
+
+fn combination_label(m: i32, k: i32) -> String {
+    let bpf = match k {
+        0 => String::new(),
+        1 => "BPF".to_string(),
+        k => format!("{k}BPF"),
+    };
+    match (m, k) {
+        (m, 0) => format!("{m}X"),
+        (0, _) => bpf,
+        (m, _) if m > 0 => format!("{bpf}+{m}X"),
+        (m, _) => format!("{bpf}-{}X", -m),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn an_off_bin_sine_reads_its_amplitude_and_frequency() {
+        let dt = 1e-3;
+        let n = 4000;
+        for (f, a) in [(37.3, 2.5), (100.0, 0.7), (123.49, 1e-6)] {
+            let x: Vec<f64> = (0..n)
+                .map(|i| 5.0 + a * (2.0 * PI * f * i as f64 * dt + 0.3).sin())
+                .collect();
+            let s = Spectrum::of(&x, &x, dt).unwrap();
+            assert!((s.resolution_hz - 0.25).abs() < 1e-12);
+            let lines = s.lines(1e-3);
+            assert_eq!(lines.len(), 1, "{lines:?}");
+            assert!((lines[0].amplitude_x - a).abs() < 2e-3 * a, "{lines:?}");
+            assert!((lines[0].frequency_hz - f).abs() < 0.01, "{lines:?}");
+        }
+    }
+
+    #[test]
+    fn labels_name_combinations() {
+        let mut l = Line {
+            frequency_hz: 198.6 - 41.67,
+            amplitude_x: 1.0,
+            amplitude_y: 0.0,
+            label: String::new(),
+            shaft_order: None,
+            ball_pass_order: None,
+        };
+        label_line(&mut l, 41.667, 198.6, 0.1);
+        assert_eq!(l.label, "BPF-1X");
+        l.frequency_hz = 83.33;
+        label_line(&mut l, 41.667, 198.6, 0.1);
+        assert_eq!(l.label, "2X");
+        l.frequency_hz = 397.2;
+        label_line(&mut l, 41.667, 198.6, 0.1);
+        assert_eq!(l.label, "2BPF");
+    }
+}

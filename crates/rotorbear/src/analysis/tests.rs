@@ -1,0 +1,287 @@
+//! Validation of the analyses against answers that did not come from this code.
+
+use super::classify::{classify_map_orbit, ClassifySettings, Motion};
+use super::lyapunov::{benettin_flow, benettin_map, tangent_flow, tangent_map, BenettinSettings};
+use super::zero_one::{zero_one_test, ZeroOneSettings};
+use super::*;
+use crate::case::Case;
+use crate::simulate::{run, Recorder, StoredSample};
+use crate::solver::{Integrator, Rk4, Sampler};
+use crate::test_problems::{Henon, LinearOscillator, Logistic, Lorenz, TwoTone};
+
+fn within(value: f64, reference: f64, rel: f64) -> bool {
+    (value - reference).abs() <= rel * reference.abs()
+}
+
+#[test]
+fn lorenz_largest_exponent_benettin_and_tangent() {
+    let s = BenettinSettings {
+        perturbation: 1e-8,
+        step: 0.005,
+        steps_per_renormalisation: 20,
+        transient_renormalisations: 100,
+        renormalisations: 20_000, // 2000 time units
+    };
+    let sys = Lorenz::classical();
+    let b = benettin_flow(&sys, 0.0, [1.0, 1.0, 20.0], [1.0; 3], s).unwrap();
+    let t = tangent_flow(&sys, 0.0, [1.0, 1.0, 20.0], s).unwrap();
+    eprintln!("Lorenz: Benettin {} tangent {}", b.exponent, t.exponent);
+    assert!(within(b.exponent, Lorenz::LARGEST_LYAPUNOV, 0.03), "{}", b.exponent);
+    assert!(within(t.exponent, Lorenz::LARGEST_LYAPUNOV, 0.03), "{}", t.exponent);
+    assert!(b.history.len() <= 202 && b.history.last().unwrap().1 == b.exponent);
+}
+
+#[test]
+fn henon_largest_exponent() {
+    let h = Henon::classical();
+    let b = benettin_map(|p| h.map(p), [0.1, 0.1], [1.0, 1.0], 1e-9, 1000, 200_000).unwrap();
+    let t = tangent_map(|p| h.map(p), |p| h.jacobian(p), [0.1, 0.1], 1000, 200_000).unwrap();
+    eprintln!("Hénon: Benettin {} tangent {}", b.exponent, t.exponent);
+    assert!(within(b.exponent, Henon::LARGEST_LYAPUNOV, 0.03), "{}", b.exponent);
+    assert!(within(t.exponent, Henon::LARGEST_LYAPUNOV, 0.03), "{}", t.exponent);
+}
+
+fn logistic_orbit(r: f64, n: usize) -> Vec<[f64; 1]> {
+    let m = Logistic { r };
+    let mut x = 0.3141;
+    for _ in 0..10_000 {
+        x = m.map(x);
+    }
+    (0..n)
+        .map(|_| {
+            x = m.map(x);
+            [x]
+        })
+        .collect()
+}
+
+fn logistic_exponent(r: f64) -> f64 {
+    let m = Logistic { r };
+    benettin_map(|p| [m.map(p[0])], [0.3141], [1.0], 1e-10, 10_000, 200_000)
+        .unwrap()
+        .exponent
+}
+
+#[test]
+fn logistic_map_periods_chaos_and_zero_one() {
+    let settings = ClassifySettings::default();
+    for (r, motion, period) in [
+        (3.2, Motion::Periodic, Some(2)),
+        (3.5, Motion::Periodic, Some(4)),
+        (4.0, Motion::Chaotic, None),
+    ] {
+        let orbit = logistic_orbit(r, 2000);
+        let l = logistic_exponent(r);
+        let c = classify_map_orbit(&orbit, Some(l), 1e-3, 12, &settings).unwrap();
+        eprintln!("logistic r = {r}: {} λ = {l} K = {:?}", c.label, c.evidence.zero_one_k);
+        assert_eq!((c.motion, c.period), (motion, period), "r = {r}: {c:?}");
+    }
+    let l4 = logistic_exponent(4.0);
+    assert!(within(l4, Logistic::LARGEST_LYAPUNOV_AT_4, 0.03), "{l4}");
+    let phi = |r| -> Vec<f64> { logistic_orbit(r, 2000).iter().map(|p| p[0]).collect() };
+    let k4 = zero_one_test(&phi(4.0), ZeroOneSettings::default()).unwrap().k;
+    let k35 = zero_one_test(&phi(3.5), ZeroOneSettings::default()).unwrap().k;
+    eprintln!("0–1 test: K(4) = {k4}, K(3.5) = {k35}");
+    assert!(k4 > 0.9, "{k4}");
+    assert!(k35 < 0.1, "{k35}");
+}
+
+/// Integrates the oscillator with RK4 and keeps `[x, ẋ, 0, 0]` samples from `t_start`.
+fn oscillator_samples(osc: LinearOscillator, dt: f64, t_start: f64, t_end: f64) -> Vec<StoredSample> {
+    let mut out = Vec::new();
+    let mut osc = osc;
+    let mut sampler = Sampler::new(
+        0.0,
+        dt,
+        |_: &LinearOscillator, _i: u64, t: f64, y: &[f64; 2], f: &[f64; 2]| {
+            if t >= t_start - 1e-9 * dt {
+                out.push(StoredSample {
+                    t,
+                    state: [y[0], y[1], 0.0, 0.0],
+                    acceleration: [f[1], 0.0],
+                    elastoplastic_balls: 0,
+                });
+            }
+            Ok(())
+        },
+    );
+    Rk4::new(dt)
+        .integrate(&mut osc, 0.0, [0.0, 0.0], t_end, &mut sampler)
+        .unwrap();
+    drop(sampler);
+    out
+}
+
+fn forcing_settings(period: f64) -> AnalysisSettings {
+    AnalysisSettings {
+        clocks: vec![Clock {
+            name: "forcing".into(),
+            period,
+        }],
+        shaft_hz: 1.0 / period,
+        ball_pass_hz: 0.0,
+        reference_period: period,
+        period_tolerance: 1e-3,
+        max_period: 12,
+        line_threshold: 1e-3,
+        zero_one: true,
+        classify: ClassifySettings::default(),
+    }
+}
+
+#[test]
+fn linear_oscillator_strobe_fixed_point_and_spectrum_amplitude() {
+    let w = 2.0 * std::f64::consts::PI * 3.7;
+    let osc = LinearOscillator {
+        natural_frequency: 2.0 * std::f64::consts::PI * 5.0,
+        damping_ratio: 0.05,
+        forcing: 40.0,
+        forcing_frequency: w,
+    };
+    let samples = oscillator_samples(osc, 1e-3, 20.0, 60.0);
+    let period = 2.0 * std::f64::consts::PI / w;
+    let r = analyze_series(&samples, &forcing_settings(period), None).unwrap();
+    let (amp, _) = osc.steady_amplitude_phase();
+    let strobe = &r.sections[0];
+    assert_eq!(r.classification.evidence.clocks[0].clusters, 1);
+    assert_eq!((r.classification.motion, r.classification.period), (Motion::Periodic, Some(1)));
+    let mut worst = 0.0_f64;
+    for p in &strobe.points {
+        let exact = osc.steady_state(p.t);
+        worst = worst
+            .max((p.state[0] - exact[0]).abs() / amp)
+            .max((p.state[1] - exact[1]).abs() / (amp * w));
+    }
+    let line = &r.spectrum.dominant_lines[0];
+    eprintln!(
+        "oscillator: {} strobe points, worst relative deviation {worst:e}; line {} Hz amplitude {} vs {amp} ({:+e})",
+        strobe.points.len(),
+        line.frequency_hz,
+        line.amplitude_x,
+        line.amplitude_x / amp - 1.0
+    );
+    assert!(worst < 1e-6, "{worst}");
+    assert!(within(line.amplitude_x, amp, 0.01), "{line:?} vs {amp}");
+    assert_eq!(line.label, "1X");
+    assert!((line.frequency_hz - 3.7).abs() < 0.25 * r.spectrum.resolution_hz);
+}
+
+fn two_tone_samples(scale: f64) -> Vec<StoredSample> {
+    let tt = TwoTone::sqrt2();
+    let dt = 1e-3;
+    (0..100_000)
+        .map(|i| {
+            let t = i as f64 * dt;
+            let (s, a) = tt.at(t);
+            StoredSample {
+                t,
+                state: s.map(|v| v * scale),
+                acceleration: a.map(|v| v * scale),
+                elastoplastic_balls: 0,
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn two_incommensurate_tones_are_quasi_periodic_with_two_lines() {
+    let r = analyze_series(&two_tone_samples(1.0), &forcing_settings(0.1), None).unwrap();
+    let c = &r.classification;
+    eprintln!(
+        "two tones: {} K = {:?} lines {} residuals {:?}",
+        c.label, c.evidence.zero_one_k, r.spectrum.line_count, c.evidence.clocks[0].residuals
+    );
+    assert_eq!(c.motion, Motion::QuasiPeriodic, "{c:?}");
+    assert_eq!(r.spectrum.line_count, 2, "{:?}", r.spectrum.dominant_lines);
+    let f: Vec<f64> = r.spectrum.dominant_lines.iter().map(|l| l.frequency_hz).collect();
+    assert!((f[0] - 10.0).abs() < 0.01 && (f[1] - 10.0 * 2f64.sqrt()).abs() < 0.01, "{f:?}");
+    assert!(c.evidence.zero_one_k.unwrap() < 0.1);
+}
+
+#[test]
+fn classification_is_invariant_to_scaling_the_signal() {
+    for scale in [1e6, 1e-6] {
+        let a = analyze_series(&two_tone_samples(1.0), &forcing_settings(0.1), None).unwrap();
+        let b = analyze_series(&two_tone_samples(scale), &forcing_settings(0.1), None).unwrap();
+        assert_eq!(a.classification.label, b.classification.label);
+        assert_eq!(a.spectrum.line_count, b.spectrum.line_count);
+        let ka = a.classification.evidence.zero_one_k.unwrap();
+        let kb = b.classification.evidence.zero_one_k.unwrap();
+        assert!((ka - kb).abs() < 1e-9, "{ka} {kb}");
+    }
+    let w = 2.0 * std::f64::consts::PI * 3.7;
+    let osc = LinearOscillator {
+        natural_frequency: 2.0 * std::f64::consts::PI * 5.0,
+        damping_ratio: 0.05,
+        forcing: 40.0,
+        forcing_frequency: w,
+    };
+    let s = oscillator_samples(osc, 1e-3, 20.0, 40.0);
+    let big: Vec<StoredSample> = s
+        .iter()
+        .map(|p| StoredSample {
+            state: p.state.map(|v| v * 1e6),
+            acceleration: p.acceleration.map(|v| v * 1e6),
+            ..*p
+        })
+        .collect();
+    let period = 2.0 * std::f64::consts::PI / w;
+    let a = analyze_series(&s, &forcing_settings(period), None).unwrap();
+    let b = analyze_series(&big, &forcing_settings(period), None).unwrap();
+    assert_eq!(a.classification.label, "period-1");
+    assert_eq!(a.classification.label, b.classification.label);
+}
+
+fn paper_run(damping: f64) -> (Case, Vec<StoredSample>) {
+    let mut case = Case::builtin("paper-6804").unwrap();
+    case.set("rotor.damping", &damping.to_string()).unwrap();
+    let mut rec = Recorder::new(window_start(&case), 1);
+    run(&case, &mut rec).unwrap();
+    (case, rec.samples)
+}
+
+#[test]
+fn damped_paper_case_is_period_1_on_the_shaft_clock_with_a_ball_pass_line() {
+    let (case, samples) = paper_run(100.0);
+    let r = analyze(&case, &samples).unwrap();
+    let c = &r.classification;
+    eprintln!("damped paper case: {}", serde_json::to_string_pretty(&c).unwrap());
+    eprintln!("lines: {:?}", &r.spectrum.dominant_lines[..r.spectrum.dominant_lines.len().min(6)]);
+    eprintln!("lyapunov: {:?}", r.lyapunov.as_ref().map(|l| (l.exponent, l.spread_last_half)));
+    let shaft = &c.evidence.clocks[0];
+    assert_eq!(shaft.clock, "shaft");
+    assert_eq!(shaft.period, Some(1), "{shaft:?}");
+    assert_eq!((c.motion, c.period), (Motion::Periodic, Some(1)));
+    assert_eq!(r.spectrum.dominant_lines[0].label, "BPF", "{:?}", r.spectrum.dominant_lines);
+    assert!(r.spectrum.dominant_lines.iter().any(|l| l.label == "1X"));
+    assert!(r.lyapunov.unwrap().exponent < 0.0);
+}
+
+#[test]
+#[ignore = "measurement for the report, not a check"]
+fn undamped_paper_case_measurement() {
+    let (case, samples) = paper_run(0.0);
+    let r = analyze(&case, &samples).unwrap();
+    eprintln!("undamped: {}", serde_json::to_string_pretty(&r.classification).unwrap());
+    eprintln!("lines: {:?}", &r.spectrum.dominant_lines[..r.spectrum.dominant_lines.len().min(8)]);
+    eprintln!("lyapunov: {:?}", r.lyapunov.as_ref().map(|l| (l.exponent, l.spread_last_half, &l.history[l.history.len()-5..])));
+    eprintln!("K {:?} pp {:?}", r.zero_one, r.peak_to_peak);
+}
+
+#[test]
+fn csv_writers_write_headers_and_rows() {
+    let r = analyze_series(&two_tone_samples(1.0), &forcing_settings(0.1), None).unwrap();
+    let mut p = Vec::new();
+    write_poincare_csv(&mut p, &r, "poincare.csv").unwrap();
+    let p = String::from_utf8(p).unwrap();
+    assert!(p.starts_with("clock,index,t,x,vx,y,vy\nforcing,0,0,"));
+    assert!(p.contains("\nsection-vx0,0,"));
+    let mut s = Vec::new();
+    write_spectrum_csv(&mut s, &r, "spectrum.csv").unwrap();
+    let s = String::from_utf8(s).unwrap();
+    assert!(s.starts_with("frequency_hz,amplitude_x,amplitude_y\n0,"));
+    assert_eq!(s.lines().count(), 1 + 50_001);
+    let json = serde_json::to_string(&r).unwrap();
+    let back: AnalysisReport = serde_json::from_str(&json).unwrap();
+    assert_eq!(back.classification, r.classification);
+}
