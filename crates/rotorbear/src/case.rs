@@ -626,7 +626,10 @@ impl Case {
             return Err(Error::invalid(
                 "analysis.lyapunov_interval",
                 a.lyapunov_interval,
-                format!("must be at least one solver step, solver.dt = {}", self.solver.dt),
+                format!(
+                    "must be at least one solver step, solver.dt = {}",
+                    self.solver.dt
+                ),
             ));
         }
         for (f, v) in [

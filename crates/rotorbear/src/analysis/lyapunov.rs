@@ -92,10 +92,20 @@ pub struct BenettinSettings {
 
 struct NoSink;
 impl<const N: usize, S: OdeSystem<N>> StepSink<N, S> for NoSink {
-    fn start(&mut self, _: &mut S, _: f64, _: &[f64; N], _: &[f64; N]) -> std::result::Result<(), SolveError<S::Fault>> {
+    fn start(
+        &mut self,
+        _: &mut S,
+        _: f64,
+        _: &[f64; N],
+        _: &[f64; N],
+    ) -> std::result::Result<(), SolveError<S::Fault>> {
         Ok(())
     }
-    fn step(&mut self, _: &mut S, _: &StepView<N>) -> std::result::Result<(), SolveError<S::Fault>> {
+    fn step(
+        &mut self,
+        _: &mut S,
+        _: &StepView<N>,
+    ) -> std::result::Result<(), SolveError<S::Fault>> {
         Ok(())
     }
 }
@@ -211,7 +221,13 @@ pub fn benettin_map<const N: usize>(
             b[i] = a[i] + (b[i] - a[i]) * perturbation / d;
         }
     }
-    Ok(finish("benettin", sum, iterations as f64, iterations, history))
+    Ok(finish(
+        "benettin",
+        sum,
+        iterations as f64,
+        iterations,
+        history,
+    ))
 }
 
 /// A flow whose Jacobian ∂f/∂y is known, for the variational method.
@@ -253,7 +269,7 @@ pub fn tangent_flow<const N: usize, S: Jacobian<N> + Clone>(
     let interval = m as f64 * h;
     let mut y = y0;
     let mut v = [1.0 / (N as f64).sqrt(); N];
-    let mut f = |sys: &mut S, t: f64, y: &[f64; N], v: &[f64; N]| {
+    let f = |sys: &mut S, t: f64, y: &[f64; N], v: &[f64; N]| {
         let mut dy = [0.0; N];
         sys.rhs(t, y, &mut dy)
             .map_err(|fault| SolveError::Rhs { time: t, fault })?;
@@ -273,8 +289,18 @@ pub fn tangent_flow<const N: usize, S: Jacobian<N> + Clone>(
         for s in 0..m {
             let t = t0 + (k as u64 * m + s) as f64 * h;
             let (k1y, k1v) = f(&mut sys, t, &y, &v)?;
-            let (k2y, k2v) = f(&mut sys, t + 0.5 * h, &axpy(&y, 0.5 * h, &k1y), &axpy(&v, 0.5 * h, &k1v))?;
-            let (k3y, k3v) = f(&mut sys, t + 0.5 * h, &axpy(&y, 0.5 * h, &k2y), &axpy(&v, 0.5 * h, &k2v))?;
+            let (k2y, k2v) = f(
+                &mut sys,
+                t + 0.5 * h,
+                &axpy(&y, 0.5 * h, &k1y),
+                &axpy(&v, 0.5 * h, &k1v),
+            )?;
+            let (k3y, k3v) = f(
+                &mut sys,
+                t + 0.5 * h,
+                &axpy(&y, 0.5 * h, &k2y),
+                &axpy(&v, 0.5 * h, &k2v),
+            )?;
             let (k4y, k4v) = f(&mut sys, t + h, &axpy(&y, h, &k3y), &axpy(&v, h, &k3v))?;
             for i in 0..N {
                 y[i] += h / 6.0 * (k1y[i] + 2.0 * (k2y[i] + k3y[i]) + k4y[i]);
@@ -331,7 +357,13 @@ pub fn tangent_map<const N: usize>(
         history.push(((k + 1) as f64, sum / (k + 1) as f64));
         v.iter_mut().for_each(|a| *a /= norm);
     }
-    Ok(finish("tangent", sum, iterations as f64, iterations, history))
+    Ok(finish(
+        "tangent",
+        sum,
+        iterations as f64,
+        iterations,
+        history,
+    ))
 }
 
 impl Henon {
@@ -385,7 +417,8 @@ pub fn rotor_largest_exponent(
     }
     if scale.iter().all(|s| !(*s > 0.0)) {
         return Err(Error::Analysis(
-            "Lyapunov exponent: the attractor has zero size (an equilibrium); no separation scale".into(),
+            "Lyapunov exponent: the attractor has zero size (an equilibrium); no separation scale"
+                .into(),
         ));
     }
     let s = BenettinSettings {

@@ -318,8 +318,12 @@ pub fn analyze_series(
             .enumerate()
             .find(|(j, _)| *j != i)
             .map(|(_, c)| c);
-        let phases: Option<Vec<f64>> =
-            other.map(|c| sec.points.iter().map(|p| (p.t / c.period).rem_euclid(1.0)).collect());
+        let phases: Option<Vec<f64>> = other.map(|c| {
+            sec.points
+                .iter()
+                .map(|p| (p.t / c.period).rem_euclid(1.0))
+                .collect()
+        });
         let test = poincare::period_test(
             &pts,
             phases.as_deref(),
@@ -341,8 +345,13 @@ pub fn analyze_series(
     if settings.clocks.is_empty() {
         // autonomous: the hyperplane section carries the period test
         let pts: Vec<[f64; 4]> = hyper.points.iter().map(|p| p.state).collect();
-        let test =
-            poincare::period_test(&pts, None, scale, settings.period_tolerance, settings.max_period);
+        let test = poincare::period_test(
+            &pts,
+            None,
+            scale,
+            settings.period_tolerance,
+            settings.max_period,
+        );
         clock_evidence.push(ClockEvidence {
             clock: hyper.clock.clone(),
             period_s: 0.0,
@@ -450,8 +459,12 @@ pub fn write_poincare_csv(
     for s in &report.sections {
         for p in &s.points {
             let [x, vx, y, vy] = p.state;
-            writeln!(w, "{},{},{},{x:e},{vx:e},{y:e},{vy:e}", s.clock, p.index, p.t)
-                .map_err(io_err(path))?;
+            writeln!(
+                w,
+                "{},{},{},{x:e},{vx:e},{y:e},{vy:e}",
+                s.clock, p.index, p.t
+            )
+            .map_err(io_err(path))?;
         }
     }
     w.flush().map_err(io_err(path))

@@ -84,7 +84,10 @@ mod tests {
 
     #[test]
     fn strict_maxima_and_plateaus() {
-        assert_eq!(local_maxima(&[0.0, 1.0, 0.0, 2.0, 2.0, 2.0, 1.0]), vec![1, 4]);
+        assert_eq!(
+            local_maxima(&[0.0, 1.0, 0.0, 2.0, 2.0, 2.0, 1.0]),
+            vec![1, 4]
+        );
         // a plateau that then rises is a shoulder, not a peak
         assert_eq!(local_maxima(&[0.0, 1.0, 1.0, 2.0, 0.0]), vec![3]);
         // ends are not peaks

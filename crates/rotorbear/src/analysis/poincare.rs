@@ -143,7 +143,7 @@ pub fn period_test<const D: usize>(
             // harmonics such that the class has ≥ 2 points per unknown
             let mut h = match &phases {
                 None => 0,
-                Some(_) => ((idx.len() / 2).saturating_sub(1) / 2).min(8),
+                Some(_) => ((idx.len() / 2).saturating_sub(1) / 2).min(MAX_HARMONICS),
             };
             if r == 0 && n == 1 {
                 harmonics_n1 = h;
@@ -251,7 +251,11 @@ fn solve_spd(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
 
 /// Number of clusters of `points` (leader clustering: a point joins the first cluster whose
 /// leader lies within `tolerance` in the scaled rms distance, else founds a new one).
-pub fn cluster_count<const D: usize>(points: &[[f64; D]], scale: [f64; D], tolerance: f64) -> usize {
+pub fn cluster_count<const D: usize>(
+    points: &[[f64; D]],
+    scale: [f64; D],
+    tolerance: f64,
+) -> usize {
     let used: Vec<usize> = (0..D).filter(|&i| scale[i] > 0.0).collect();
     let dist = |a: &[f64; D], b: &[f64; D]| -> f64 {
         let s: f64 = used
@@ -309,7 +313,9 @@ mod tests {
 
     #[test]
     fn period_test_finds_n_and_conditions_on_the_other_clock() {
-        let p2: Vec<[f64; 1]> = (0..40).map(|k| [if k % 2 == 0 { 1.0 } else { -1.0 }]).collect();
+        let p2: Vec<[f64; 1]> = (0..40)
+            .map(|k| [if k % 2 == 0 { 1.0 } else { -1.0 }])
+            .collect();
         assert_eq!(period_test(&p2, None, [2.0], 1e-6, 8).period, Some(2));
         // a curve over an incommensurate phase: no period alone, period-1 given the phase
         let phase: Vec<f64> = (0..60).map(|k| (k as f64 * 2f64.sqrt()).fract()).collect();
@@ -318,7 +324,14 @@ mod tests {
             .map(|p| [(2.0 * PI * p).cos() + 0.2 * (4.0 * PI * p).sin()])
             .collect();
         assert_eq!(period_test(&pts, None, [2.4], 1e-3, 8).period, None);
-        assert_eq!(period_test(&pts, Some(&phase), [2.4], 1e-3, 8).period, Some(1));
+        assert_eq!(
+            period_test(&pts, Some(&phase), [2.4], 1e-3, 8).period,
+            Some(1)
+        );
         assert_eq!(cluster_count(&p2, [2.0], 1e-3), 2);
     }
 }
+
+/// Most Fourier harmonics of the other clock's phase fitted by [`period_test`] (a class of m
+/// points gets at most (m/2 − 1)/2, so there are ≥ 2 points per unknown).
+pub const MAX_HARMONICS: usize = 16;

@@ -61,11 +61,7 @@ pub fn amplitude_spectrum(signal: &[f64], dt: f64) -> Result<Vec<f64>> {
         .map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / n as f64).cos())
         .collect();
     let gain: f64 = w.iter().sum();
-    let mut input: Vec<f64> = signal
-        .iter()
-        .zip(&w)
-        .map(|(v, w)| (v - mean) * w)
-        .collect();
+    let mut input: Vec<f64> = signal.iter().zip(&w).map(|(v, w)| (v - mean) * w).collect();
     let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
     let mut out = fft.make_output_vec();
     fft.process(&mut input, &mut out)
@@ -164,7 +160,12 @@ impl Spectrum {
                 near[j as usize] = true;
             }
         }
-        p.iter().zip(&near).filter(|(_, &b)| b).map(|(p, _)| p).sum::<f64>() / total
+        p.iter()
+            .zip(&near)
+            .filter(|(_, &b)| b)
+            .map(|(p, _)| p)
+            .sum::<f64>()
+            / total
     }
 }
 
