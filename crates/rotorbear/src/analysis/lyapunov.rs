@@ -415,7 +415,7 @@ pub fn rotor_largest_exponent(
             steps as f64 * dt
         )));
     }
-    if scale.iter().all(|s| !(*s > 0.0)) {
+    if !scale.iter().any(|s| *s > 0.0) {
         return Err(Error::Analysis(
             "Lyapunov exponent: the attractor has zero size (an equilibrium); no separation scale"
                 .into(),

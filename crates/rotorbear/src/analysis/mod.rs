@@ -13,6 +13,9 @@
 //! Tolerances are relative to the attractor's size (per-component ranges of the window), so
 //! the verdict does not change when the signal is rescaled.
 
+// index loops read like the formulas they implement
+#![allow(clippy::needless_range_loop)]
+
 pub mod classify;
 pub mod lyapunov;
 pub mod peaks;

@@ -18,7 +18,7 @@ pub fn local_maxima(values: &[f64]) -> Vec<usize> {
     let mut i = 1;
     while i + 1 < n {
         let v = values[i];
-        if !(v > values[i - 1]) {
+        if v.partial_cmp(&values[i - 1]) != Some(std::cmp::Ordering::Greater) {
             i += 1;
             continue;
         }

@@ -221,7 +221,7 @@ fn solve_spd(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
         for k in 0..j {
             d -= a[j][k] * a[j][k];
         }
-        if !(d > 1e-9 * scale) {
+        if d.is_nan() || d <= 1e-9 * scale {
             return None;
         }
         let d = d.sqrt();
@@ -272,6 +272,10 @@ pub fn cluster_count<const D: usize>(
     }
     leaders.len()
 }
+
+/// Most Fourier harmonics of the other clock's phase fitted by [`period_test`] (a class of m
+/// points gets at most (m/2 − 1)/2, so there are ≥ 2 points per unknown).
+pub const MAX_HARMONICS: usize = 16;
 
 #[cfg(test)]
 mod tests {
@@ -331,7 +335,3 @@ mod tests {
         assert_eq!(cluster_count(&p2, [2.0], 1e-3), 2);
     }
 }
-
-/// Most Fourier harmonics of the other clock's phase fitted by [`period_test`] (a class of m
-/// points gets at most (m/2 − 1)/2, so there are ≥ 2 points per unknown).
-pub const MAX_HARMONICS: usize = 16;

@@ -118,25 +118,26 @@ fn oscillator_samples(
 ) -> Vec<StoredSample> {
     let mut out = Vec::new();
     let mut osc = osc;
-    let mut sampler = Sampler::new(
-        0.0,
-        dt,
-        |_: &LinearOscillator, _i: u64, t: f64, y: &[f64; 2], f: &[f64; 2]| {
-            if t >= t_start - 1e-9 * dt {
-                out.push(StoredSample {
-                    t,
-                    state: [y[0], y[1], 0.0, 0.0],
-                    acceleration: [f[1], 0.0],
-                    elastoplastic_balls: 0,
-                });
-            }
-            Ok(())
-        },
-    );
-    Rk4::new(dt)
-        .integrate(&mut osc, 0.0, [0.0, 0.0], t_end, &mut sampler)
-        .unwrap();
-    drop(sampler);
+    {
+        let mut sampler = Sampler::new(
+            0.0,
+            dt,
+            |_: &LinearOscillator, _i: u64, t: f64, y: &[f64; 2], f: &[f64; 2]| {
+                if t >= t_start - 1e-9 * dt {
+                    out.push(StoredSample {
+                        t,
+                        state: [y[0], y[1], 0.0, 0.0],
+                        acceleration: [f[1], 0.0],
+                        elastoplastic_balls: 0,
+                    });
+                }
+                Ok(())
+            },
+        );
+        Rk4::new(dt)
+            .integrate(&mut osc, 0.0, [0.0, 0.0], t_end, &mut sampler)
+            .unwrap();
+    }
     out
 }
 

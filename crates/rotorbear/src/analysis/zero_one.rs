@@ -126,7 +126,7 @@ pub fn zero_one_test(phi: &[f64], settings: ZeroOneSettings) -> Result<ZeroOne> 
     let mean = phi.iter().sum::<f64>() / n as f64;
     let sd = (phi.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
     let n_cut = n / 10;
-    if !(sd > 0.0) {
+    if sd.is_nan() || sd <= 0.0 {
         // a constant observable: regular
         return Ok(ZeroOne {
             k: 0.0,
