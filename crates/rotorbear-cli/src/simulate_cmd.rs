@@ -86,18 +86,24 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
     let json = serde_json::to_string_pretty(&summary).expect("summary serialises") + "\n";
     if let Some(mut o) = out {
         o.write("summary.json", json.as_bytes())?;
+        let analysis = if analyse {
+            Some(crate::analyze_cmd::write_analysis(&mut o, &case, &recorder.samples)?)
+        } else {
+            None
+        };
         let dir = o.path().display().to_string();
         o.commit()?;
         if !a.quiet {
             print_summary(&summary);
-            println!(
-                "wrote {dir}/{}summary.json",
-                if a.summary_only {
-                    ""
-                } else {
-                    "timeseries.csv, "
-                }
-            );
+            if let Some(r) = &analysis {
+                println!("{}", crate::analyze_cmd::describe(r));
+            }
+            let files = match (a.summary_only, analyse) {
+                (true, _) => "summary.json",
+                (false, false) => "timeseries.csv, summary.json",
+                (false, true) => "timeseries.csv, summary.json, analysis.json, poincare.csv, spectrum.csv",
+            };
+            println!("wrote {files} in {dir}");
         }
     } else if !a.quiet {
         print_summary(&summary);

@@ -281,11 +281,9 @@ fn paper_run(damping: f64, method: &str) -> (Case, Vec<StoredSample>) {
     (case, rec.samples)
 }
 
-/// The issue asks for period-1 on the shaft clock. Measured instead (see the report): the
-/// DOPRI5 solution is period-1 on the ball-pass clock (residual ~1e-6 as a function of the
-/// shaft phase) while the 42-point shaft strobe misses the 1e-3 tolerance (~4e-3, limited by the
-/// Fourier fit); the fixed-step RK4 solution carries a step-clock artifact near 113 Hz (5 % of
-/// the ball-pass line, halves when dt halves, absent with DOPRI5) and is not period-n at 1e-3.
+/// Period-1 on the shaft clock with both integrators at the calibrated S_y = 130 MPa. (With a
+/// softer S_y = 95 MPa the contact keeps switching regime, RK4 then carries a step-size
+/// artefact near 113 Hz and neither clock is period-n at the 1e-3 tolerance.)
 #[test]
 fn damped_paper_case_is_period_1_with_a_dominant_ball_pass_line_and_1x() {
     let (case, samples) = paper_run(100.0, "dopri5");
@@ -296,7 +294,7 @@ fn damped_paper_case_is_period_1_with_a_dominant_ball_pass_line_and_1x() {
         serde_json::to_string_pretty(&c).unwrap()
     );
     assert_eq!((c.motion, c.period), (Motion::Periodic, Some(1)), "{c:?}");
-    assert_eq!(c.period_clock.as_deref(), Some("ball-pass"));
+    assert_eq!(c.period_clock.as_deref(), Some("shaft"));
     assert_eq!(
         r.spectrum.dominant_lines[0].label, "BPF",
         "{:?}",
@@ -319,7 +317,8 @@ fn damped_paper_case_is_period_1_with_a_dominant_ball_pass_line_and_1x() {
             .map(|c| c.residuals[0])
             .collect::<Vec<_>>()
     );
-    assert_ne!(c.motion, Motion::Chaotic);
+    assert_eq!((c.motion, c.period), (Motion::Periodic, Some(1)), "{c:?}");
+    assert_eq!(c.period_clock.as_deref(), Some("shaft"));
     assert_eq!(r.spectrum.dominant_lines[0].label, "BPF");
     assert!(r.spectrum.dominant_lines.iter().any(|l| l.label == "1X"));
     assert!(r.lyapunov.unwrap().exponent < -10.0);

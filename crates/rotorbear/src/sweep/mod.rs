@@ -363,7 +363,7 @@ pub fn run(spec: &SweepSpec, dir: &Path, options: &RunOptions, progress: &(dyn F
         drop(tx);
         let mut pending: BTreeMap<u64, Vec<PointResult>> = BTreeMap::new();
         let mut expected = next;
-        for (t, rows) in rx.iter() {
+        for (t, rows) in rx {
             pending.insert(t, rows);
             while let Some(rows) = pending.remove(&expected) {
                 if let Err(e) = write_task(&schemas, &mut files, &mut progress_file, &progress_path, expected, &rows) {
@@ -444,7 +444,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<()> {
         }
         manifests.push((d.clone(), m));
     }
-    let first = &manifests[0].1;
+    let first = manifests[0].1.clone();
     for (d, m) in &manifests[1..] {
         if m.spec != first.spec {
             return Err(Error::invalid(
