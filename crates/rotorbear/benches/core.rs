@@ -1,0 +1,138 @@
+//! Criterion benchmarks of the hot path (issue 7): `cargo bench -p rotorbear --bench core`.
+//!
+//! - `contact/*`: one Komvopoulos–Ye evaluation per regime (a low-yield law reaches them all);
+//! - `rhs/paper`: one right-hand side of the paper case in its loaded steady state;
+//! - `simulate/paper-rk4-60000`: the paper case, 2 s at dt = 1/30000 (60 000 RK4 steps),
+//!   summary only; `simulate/minimal-rk4-60000` the same model in the hand-written kernel of
+//!   `minimal/kernel.rs`, so the general/minimal ratio is measured in one run;
+//! - `simulate/paper-dopri5`: the same 2 s with DOPRI5 at rtol = 1e-8, atol = 1e-14 m,
+//!   max step 1e-4 s (the case file's values), samples still on the 1/30000 grid;
+//! - `sweep/mass-231`: the paper's mass sweep, M = 0.20..=2.50 kg step 0.01, 2 s each.
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use rayon::prelude::*;
+use rotorbear::case::Case;
+use rotorbear::contact::{ContactLaw, KomvopoulosYe};
+use rotorbear::model::RotorBearing;
+use rotorbear::simulate::{self, Recorder};
+use rotorbear::solver::OdeSystem;
+use std::hint::black_box;
+use std::time::Duration;
+
+#[path = "minimal/kernel.rs"]
+#[allow(dead_code)]
+mod kernel;
+
+fn paper() -> Case {
+    Case::builtin("paper-6804").expect("built-in case")
+}
+
+fn summary_only(case: &Case) -> simulate::RunReport {
+    let mut nothing = Recorder::new(f64::INFINITY, 1);
+    simulate::run(case, &mut nothing).expect("the paper case runs")
+}
+
+fn contact(c: &mut Criterion) {
+    // S_y = 1 MPa puts Q = 1.78, 21 and 400 all below δ = R (as in the law's own tests).
+    let law = KomvopoulosYe::new(1e-3, 3e9, 1e6, 2.9);
+    let mut g = c.benchmark_group("contact");
+    for (name, q) in [
+        ("elastic", 1.0),
+        ("elastoplastic-small", 5.0),
+        ("elastoplastic-medium", 100.0),
+        ("elastoplastic-large", 1000.0),
+    ] {
+        let delta = law.interference_at_q(q);
+        g.bench_function(name, |b| b.iter(|| law.evaluate(black_box(delta))));
+    }
+    g.finish();
+}
+
+fn rhs(c: &mut Criterion) {
+    let case = paper();
+    // A loaded state: the end of a 0.5 s run (several balls in contact).
+    let mut short = case.clone();
+    short.set("simulation.duration", "0.5").unwrap();
+    let y = summary_only(&short).final_state;
+    let mut model = RotorBearing::from_case(&case).unwrap();
+    let h = case.solver.dt;
+    model.set_time_grid(0.0, 0.5 * h);
+    let mut k = 0u64;
+    c.bench_function("rhs/paper", |b| {
+        b.iter(|| {
+            // advance on the half-step grid, as inside RK4, so the phase clock does its work
+            k += 1;
+            let mut f = [0.0; 4];
+            model
+                .rhs(black_box(k as f64 * 0.5 * h), black_box(&y), &mut f)
+                .unwrap();
+            f
+        })
+    });
+}
+
+fn simulation(c: &mut Criterion) {
+    let case = paper();
+    let steps = summary_only(&case).solver.steps;
+    assert_eq!(steps, 60_000);
+    let p = kernel::Params::paper(case.rotor.mass);
+    let minimal = kernel::Kernel::new(p);
+    let (y0, h) = (case.simulation.initial_state, case.solver.dt);
+
+    let mut g = c.benchmark_group("simulate");
+    g.sample_size(20).measurement_time(Duration::from_secs(8));
+    g.bench_function("paper-rk4-60000", |b| {
+        b.iter(|| summary_only(black_box(&case)))
+    });
+    g.bench_function("minimal-rk4-60000", |b| {
+        b.iter(|| minimal.run(black_box(y0), black_box(h), black_box(steps)))
+    });
+    let mut dopri = case.clone();
+    dopri.set("solver.method", "dopri5").unwrap();
+    let r = summary_only(&dopri);
+    eprintln!(
+        "paper-dopri5 (rtol {:e}, atol {:e}): {} steps, {} rejected, {} rhs",
+        dopri.solver.tolerance,
+        dopri.solver.absolute_tolerance,
+        r.solver.steps,
+        r.solver.rejected_steps,
+        r.solver.rhs_evaluations
+    );
+    g.bench_function("paper-dopri5", |b| {
+        b.iter(|| summary_only(black_box(&dopri)))
+    });
+    g.finish();
+}
+
+fn sweep(c: &mut Criterion) {
+    // The sweep module does not exist yet; once it lands this switches to its API. Until then:
+    // one independent `simulate::run` per mass, in parallel over rayon's pool.
+    let base = paper();
+    let cases: Vec<Case> = (20..=250)
+        .map(|k| {
+            let mut case = base.clone();
+            case.set("rotor.mass", &format!("{}", k as f64 / 100.0))
+                .unwrap();
+            case
+        })
+        .collect();
+    assert_eq!(cases.len(), 231);
+    let mut g = c.benchmark_group("sweep");
+    g.sample_size(10).measurement_time(Duration::from_secs(30));
+    g.bench_function("mass-231", |b| {
+        b.iter_batched(
+            || (),
+            |()| {
+                cases
+                    .par_iter()
+                    .map(|case| summary_only(case).steady.x_pp)
+                    .collect::<Vec<f64>>()
+            },
+            BatchSize::PerIteration,
+        )
+    });
+    g.finish();
+}
+
+criterion_group!(benches, contact, rhs, simulation, sweep);
+criterion_main!(benches);
