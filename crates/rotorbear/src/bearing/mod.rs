@@ -118,6 +118,23 @@ impl PhaseClock {
             return self.phases;
         }
         if let Some(g) = self.grid {
+            // Fast path: the next grid point (RK4 walks the grid in order). The test is the one
+            // below with k = index + 1, so the outcome is identical; it skips `round`, a libm
+            // call on baseline x86-64.
+            if self.index != i64::MIN {
+                let k = self.index + 1;
+                if (t - (g.t0 + k as f64 * g.spacing)).abs() <= 1e-6 * g.spacing {
+                    if k % Self::RESYNC != 0 {
+                        self.rotate(&g);
+                        self.index = k;
+                        self.time = t;
+                    } else {
+                        self.exact(t);
+                        self.index = k;
+                    }
+                    return self.phases;
+                }
+            }
             let k = ((t - g.t0) * g.inv_spacing).round();
             if (t - (g.t0 + k * g.spacing)).abs() <= 1e-6 * g.spacing {
                 let k = k as i64;
@@ -126,15 +143,7 @@ impl PhaseClock {
                     return self.phases;
                 }
                 if k == self.index.wrapping_add(1) && k % Self::RESYNC != 0 {
-                    let [cw, sw, cc, sc] = self.phases;
-                    let (rw, rsw) = g.shaft_rotation;
-                    let (rc, rsc) = g.cage_rotation;
-                    self.phases = [
-                        cw * rw - sw * rsw,
-                        sw * rw + cw * rsw,
-                        cc * rc - sc * rsc,
-                        sc * rc + cc * rsc,
-                    ];
+                    self.rotate(&g);
                     self.index = k;
                     self.time = t;
                     return self.phases;
@@ -147,6 +156,20 @@ impl PhaseClock {
         self.exact(t);
         self.index = i64::MIN;
         self.phases
+    }
+
+    /// Advances the phases by one grid spacing.
+    #[inline]
+    fn rotate(&mut self, g: &Grid) {
+        let [cw, sw, cc, sc] = self.phases;
+        let (rw, rsw) = g.shaft_rotation;
+        let (rc, rsc) = g.cage_rotation;
+        self.phases = [
+            cw * rw - sw * rsw,
+            sw * rw + cw * rsw,
+            cc * rc - sc * rsc,
+            sc * rc + cc * rsc,
+        ];
     }
 
     fn exact(&mut self, t: f64) {
