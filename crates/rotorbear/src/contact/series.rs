@@ -61,6 +61,26 @@ impl BallContact {
         }
     }
 
+    /// (force, more plastic regime, larger Q) at total interference `delta` (m): what the
+    /// rotor's right-hand side keeps, without building both races' evaluations for the
+    /// symmetric contact (where both are the same value). Same numbers as [`Self::evaluate`].
+    #[inline]
+    pub(crate) fn evaluate_summary(
+        &self,
+        delta: f64,
+    ) -> Result<(f64, super::Regime, f64), ContactFault> {
+        match self {
+            BallContact::Symmetric(law) => {
+                let e = law.evaluate(0.5 * delta)?;
+                Ok((e.force, e.regime, e.q))
+            }
+            BallContact::Series { .. } => {
+                let e = self.evaluate(delta)?;
+                Ok((e.force, e.regime(), e.q()))
+            }
+        }
+    }
+
     /// Force and regimes at total interference `delta` (m).
     #[inline]
     pub fn evaluate(&self, delta: f64) -> Result<BallEval, ContactFault> {

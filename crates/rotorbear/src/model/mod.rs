@@ -3,7 +3,7 @@
 use crate::bearing::{Kinematics, PhaseClock};
 use crate::case::{Case, ContactGeometry, ContactLawKind};
 use crate::contact::{
-    effective_modulus, BallContact, BallEval, ContactFault, GrooveContact, Hertz, KomvopoulosYe,
+    effective_modulus, BallContact, ContactFault, GrooveContact, Hertz, KomvopoulosYe,
     Law, Race, Regime,
 };
 use crate::solver::OdeSystem;
@@ -222,17 +222,17 @@ impl OdeSystem<4> for RotorBearing {
             let st = sc * co + cc * so;
             let delta = px * ct + py * st - self.clearance;
             if delta > 0.0 {
-                let e: BallEval = self
+                let (force, regime, q) = self
                     .contact
-                    .evaluate(delta)
+                    .evaluate_summary(delta)
                     .map_err(|fault| RotorFault { ball: j + 1, fault })?;
-                fx += e.force * ct;
-                fy += e.force * st;
+                fx += force * ct;
+                fy += force * st;
                 *ball = BallState {
                     interference: delta,
-                    regime: e.regime(),
-                    q: e.q(),
-                    force: e.force,
+                    regime,
+                    q,
+                    force,
                 };
             } else if delta.is_nan() {
                 return Err(RotorFault {
