@@ -118,10 +118,12 @@ impl SteadyStats {
     }
 }
 
-impl Observer for SteadyStats {
-    fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
+impl SteadyStats {
+    /// `observe` with the sample's elastoplastic-ball count and largest Q already known.
+    #[inline]
+    fn observe_with(&mut self, s: &Sample<'_>, elastoplastic_balls: u32, max_q: f64) {
         if s.time < self.start {
-            return Ok(());
+            return;
         }
         let (x, y) = (s.state[0], s.state[2]);
         self.samples += 1;
@@ -132,10 +134,25 @@ impl Observer for SteadyStats {
         e[1] = e[1].max(x);
         e[2] = e[2].min(y);
         e[3] = e[3].max(y);
-        self.max_elastoplastic_balls = self.max_elastoplastic_balls.max(s.elastoplastic_balls());
-        self.max_q = self.max_q.max(s.max_q());
+        self.max_elastoplastic_balls = self.max_elastoplastic_balls.max(elastoplastic_balls);
+        self.max_q = self.max_q.max(max_q);
+    }
+}
+
+impl Observer for SteadyStats {
+    fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
+        self.observe_with(s, s.elastoplastic_balls(), s.max_q());
         Ok(())
     }
+}
+
+/// (elastoplastic balls, largest Q) in one pass; the same values as
+/// [`Sample::elastoplastic_balls`] and [`Sample::max_q`].
+#[inline]
+fn ball_summary(balls: &[BallState]) -> (u32, f64) {
+    balls.iter().fold((0, 0.0), |(n, q), b| {
+        (n + b.regime.is_elastoplastic() as u32, q.max(b.q))
+    })
 }
 
 /// Writes the time series as CSV (`t,x,vx,y,vy,elastoplastic_balls`), every `stride`-th sample.
@@ -243,8 +260,10 @@ pub fn run_model(
                 acceleration: [f[1], f[3]],
                 balls: sys.balls(),
             };
-            max_q_overall = max_q_overall.max(sample.max_q());
-            steady.observe(&sample)?;
+            // one pass over the balls per sample (the observers' own calls are theirs)
+            let (elastoplastic_balls, max_q) = ball_summary(sample.balls);
+            max_q_overall = max_q_overall.max(max_q);
+            steady.observe_with(&sample, elastoplastic_balls, max_q);
             observer.observe(&sample)
         };
     let dt = case.solver.dt;
