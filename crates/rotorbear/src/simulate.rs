@@ -278,8 +278,8 @@ pub fn run_model(
         )
         .integrate(model, 0.0, initial_state, t_end, &mut sampler),
     };
+    // the sampler (and its borrows of `steady`) ends here: it has no Drop
     let samples = sampler.samples();
-    drop(sampler);
     let (final_state, stats) = result.map_err(|e| match e {
         SolveError::Rhs { time, fault } => model.fault_error(time, fault),
         SolveError::NonFinite { time } => Error::Diverged { time },

@@ -24,8 +24,7 @@ fn minimal_bench_kernel_matches_the_library() {
             case.solver.dt,
             report.solver.steps,
         );
-        for i in 0..4 {
-            let (a, b) = (report.final_state[i], y[i]);
+        for (i, (&a, &b)) in report.final_state.iter().zip(y.iter()).enumerate() {
             let rel = (a - b).abs() / a.abs().max(b.abs());
             assert!(
                 rel < 1e-12,

@@ -3,8 +3,8 @@
 use crate::bearing::{Kinematics, PhaseClock};
 use crate::case::{Case, ContactGeometry, ContactLawKind};
 use crate::contact::{
-    effective_modulus, BallContact, ContactFault, GrooveContact, Hertz, KomvopoulosYe,
-    Law, Race, Regime,
+    effective_modulus, BallContact, ContactFault, GrooveContact, Hertz, KomvopoulosYe, Law, Race,
+    Regime,
 };
 use crate::solver::OdeSystem;
 use crate::{Error, Result};

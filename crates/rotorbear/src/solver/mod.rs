@@ -56,6 +56,7 @@ pub struct StepView<const N: usize> {
 
 impl<const N: usize> StepView<N> {
     /// State at `t ∈ [t0, t1]` from the step's interpolant.
+    #[allow(clippy::needless_range_loop)] // one index across four arrays reads as the formula
     pub fn interpolate(&self, t: f64) -> [f64; N] {
         let h = self.t1 - self.t0;
         let s = if h > 0.0 { (t - self.t0) / h } else { 1.0 };

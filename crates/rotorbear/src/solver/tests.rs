@@ -84,7 +84,6 @@ fn dense_output_is_accurate_between_steps() {
         .integrate(&mut sys, 0.0, [1.0, 0.0], 5.0, &mut sink)
         .unwrap();
     assert_eq!(sink.samples(), 501);
-    drop(sink);
     assert!(worst < 1e-7, "worst interpolation error {worst}");
 }
 
