@@ -211,41 +211,14 @@ impl OdeSystem<4> for RotorBearing {
     ) -> std::result::Result<(), RotorFault> {
         let [cw, sw, cc, sc] = self.clock.at(t);
         let (px, py) = (y[0], y[2]);
-        let (mut fx, mut fy) = (0.0, 0.0);
-        for (j, (&(co, so), ball)) in self
-            .ball_offsets
-            .iter()
-            .zip(self.balls.iter_mut())
-            .enumerate()
-        {
-            let ct = cc * co - sc * so;
-            let st = sc * co + cc * so;
-            let delta = px * ct + py * st - self.clearance;
-            if delta > 0.0 {
-                let (force, regime, q) = self
-                    .contact
-                    .evaluate_summary(delta)
-                    .map_err(|fault| RotorFault { ball: j + 1, fault })?;
-                fx += force * ct;
-                fy += force * st;
-                *ball = BallState {
-                    interference: delta,
-                    regime,
-                    q,
-                    force,
-                };
-            } else if delta.is_nan() {
-                return Err(RotorFault {
-                    ball: j + 1,
-                    fault: ContactFault::NonFinite,
-                });
-            } else {
-                *ball = BallState {
-                    interference: delta,
-                    ..BallState::default()
-                };
-            }
-        }
+        let (fx, fy) = ball_forces(
+            &self.ball_offsets,
+            &mut self.balls,
+            &self.contact,
+            self.clearance,
+            (cc, sc),
+            (px, py),
+        )?;
         let inv_m = 1.0 / self.mass;
         let a_u = self.unbalance_acceleration;
         dydt[0] = y[1];
@@ -258,4 +231,50 @@ impl OdeSystem<4> for RotorBearing {
     fn set_time_grid(&mut self, t0: f64, half_step: f64) {
         self.clock.set_grid(t0, half_step);
     }
+}
+
+/// Σ F_j (cos θ_j, sin θ_j) over the balls, recording each ball's state.
+///
+/// A separate function so that the per-ball stores into `balls` are known (by the reference
+/// arguments' no-alias guarantee) not to touch the contact law or the offsets, which then stay
+/// in registers across the loop instead of being reloaded after every store.
+#[inline]
+fn ball_forces(
+    offsets: &[(f64, f64)],
+    balls: &mut [BallState],
+    contact: &BallContact,
+    clearance: f64,
+    (cc, sc): (f64, f64),
+    (px, py): (f64, f64),
+) -> std::result::Result<(f64, f64), RotorFault> {
+    let (mut fx, mut fy) = (0.0, 0.0);
+    for (j, (&(co, so), ball)) in offsets.iter().zip(balls.iter_mut()).enumerate() {
+        let ct = cc * co - sc * so;
+        let st = sc * co + cc * so;
+        let delta = px * ct + py * st - clearance;
+        if delta > 0.0 {
+            let (force, regime, q) = contact
+                .evaluate_summary(delta)
+                .map_err(|fault| RotorFault { ball: j + 1, fault })?;
+            fx += force * ct;
+            fy += force * st;
+            *ball = BallState {
+                interference: delta,
+                regime,
+                q,
+                force,
+            };
+        } else if delta.is_nan() {
+            return Err(RotorFault {
+                ball: j + 1,
+                fault: ContactFault::NonFinite,
+            });
+        } else {
+            *ball = BallState {
+                interference: delta,
+                ..BallState::default()
+            };
+        }
+    }
+    Ok((fx, fy))
 }
