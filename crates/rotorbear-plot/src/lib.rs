@@ -1,0 +1,39 @@
+//! Publication figures for rotorbear runs and sweeps.
+//!
+//! Every figure of the paper's Figs. 3–16 — time histories, orbits, phase portraits,
+//! Poincaré maps, spectra, the four-panel layout, bifurcation diagrams, waterfalls,
+//! peak-to-peak curves, counts of balls in elastoplastic contact — plus a regime map for
+//! 2-D sweeps. The crate knows nothing of the simulator's files: callers fill the plain
+//! types of [`data`] (SI units) and call a `render_*` function with [`FigureOptions`].
+//!
+//! Drawing uses `plotters` on its pure-Rust bitmap and SVG backends with a bundled
+//! DejaVu Sans (registered through `ab_glyph`), so no system font library is needed.
+//!
+//! ```no_run
+//! use rotorbear_plot::{render_spectrum, FigureOptions, Format, Line, Spectrum};
+//! let s = Spectrum {
+//!     frequency_hz: (0..1000).map(|i| i as f64).collect(),
+//!     amplitude_x: vec![1e-7; 1000],
+//!     amplitude_y: vec![1e-7; 1000],
+//!     lines: vec![Line::new(41.67, "1X"), Line::new(198.6, "BPF")],
+//! };
+//! let opts = FigureOptions { format: Format::Svg, ..Default::default() };
+//! render_spectrum(&s, &opts, "figures/spectrum.svg")?;
+//! # Ok::<(), rotorbear_plot::PlotError>(())
+//! ```
+#![deny(missing_docs)]
+
+pub mod data;
+mod error;
+mod options;
+mod render;
+mod single;
+mod style;
+
+pub use data::*;
+pub use error::PlotError;
+pub use options::{case_title, Figure, FigureOptions, Format};
+pub use single::{
+    render_orbit, render_panel, render_phase, render_poincare, render_spectrum, render_timeseries,
+};
+pub use style::class_color;

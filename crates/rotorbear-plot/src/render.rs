@@ -1,0 +1,400 @@
+//! Backend dispatch, output writing and chart helpers shared by all figures.
+
+use std::ops::Range;
+use std::path::Path;
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::style::{decimals_for, ensure_font, fmt_tick, Theme, FONT, GRID, INK};
+use crate::{Figure, FigureOptions, Format, PlotError};
+
+/// A 2-D chart over f64 axes.
+pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// What a figure needs while drawing.
+pub(crate) struct Ctx<'o> {
+    pub opts: &'o FigureOptions,
+    pub theme: Theme,
+}
+
+/// A figure that can draw itself on any backend.
+pub(crate) trait Draw {
+    /// Panels across and down, to scale fonts.
+    fn grid(&self) -> (u32, u32);
+    /// Draws on a white, titled-by-caller root.
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx)
+        -> Result<(), PlotError>;
+}
+
+/// Maps a plotters error into ours; the figure name is filled in by [`render`].
+pub(crate) fn de<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> PlotError {
+    PlotError::Drawing {
+        figure: String::new(),
+        message: e.to_string(),
+    }
+}
+
+/// Draws `fig` and writes it to `path` in `opts.format`; nothing is left at `path` on error.
+pub(crate) fn render<D: Draw>(
+    fig: &D,
+    figure: Figure,
+    opts: &FigureOptions,
+    path: &Path,
+) -> Result<(), PlotError> {
+    opts.validate()?;
+    ensure_font()?;
+    let (dw, dh) = figure.default_size();
+    let (w, h) = (opts.width.unwrap_or(dw), opts.height.unwrap_or(dh));
+    let (cols, rows) = fig.grid();
+    let ctx = Ctx {
+        opts,
+        theme: Theme::new(w, h, cols, rows),
+    };
+    let name_error = |mut e: PlotError| {
+        if let PlotError::Drawing { figure: f, .. } = &mut e {
+            if f.is_empty() {
+                *f = figure.name().to_string();
+            }
+        }
+        e
+    };
+    let bytes = match opts.format {
+        Format::Png => {
+            let mut buf = vec![255u8; w as usize * h as usize * 3];
+            {
+                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+                root.fill(&WHITE).map_err(de).map_err(name_error)?;
+                fig.draw(&root, &ctx).map_err(name_error)?;
+                root.present().map_err(de).map_err(name_error)?;
+            }
+            encode_png(&buf, w, h, path)?
+        }
+        Format::Svg => {
+            let mut s = String::new();
+            {
+                let root = SVGBackend::with_string(&mut s, (w, h)).into_drawing_area();
+                root.fill(&WHITE).map_err(de).map_err(name_error)?;
+                fig.draw(&root, &ctx).map_err(name_error)?;
+                root.present().map_err(de).map_err(name_error)?;
+            }
+            s.into_bytes()
+        }
+    };
+    write_atomic(path, &bytes)
+}
+
+fn encode_png(rgb: &[u8], w: u32, h: u32, path: &Path) -> Result<Vec<u8>, PlotError> {
+    let mut out = Vec::with_capacity(rgb.len() / 8);
+    let err = |e: png::EncodingError| PlotError::Encode {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let mut enc = png::Encoder::new(&mut out, w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fast);
+    // 1 px = 0.1 mm at 254 dpi would be odd; record 300 dpi for print layout.
+    enc.set_pixel_dims(Some(png::PixelDimensions {
+        xppu: 11811,
+        yppu: 11811,
+        unit: png::Unit::Meter,
+    }));
+    let mut wr = enc.write_header().map_err(err)?;
+    wr.write_image_data(rgb).map_err(err)?;
+    wr.finish().map_err(err)?;
+    Ok(out)
+}
+
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
+    let io = |source| PlotError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    if let Some(dir) = path.parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir).map_err(io)?;
+        }
+    }
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".partial");
+    std::fs::write(&tmp, bytes).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io(e)
+    })
+}
+
+/// Puts the figure title on top (figure name, then the case from the options) and
+/// returns the area below, with margins.
+pub(crate) fn titled<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    ctx: &Ctx,
+    name: &str,
+) -> Result<DrawingArea<DB, Shift>, PlotError> {
+    let th = &ctx.theme;
+    let text = match &ctx.opts.title {
+        Some(t) if !t.is_empty() => format!("{name} — {t}"),
+        _ => name.to_string(),
+    };
+    let area = root.margin(th.margin / 2, th.margin / 2, th.margin, th.margin);
+    let font = (FONT, th.title, FontStyle::Bold).into_font().color(&INK);
+    let area = area.titled(&text, font).map_err(de)?;
+    Ok(area.margin(th.margin / 2, 0, 0, 0))
+}
+
+/// Axis labels and ranges of one 2-D panel.
+pub(crate) struct Panel<'s> {
+    pub caption: Option<&'s str>,
+    pub x: Range<f64>,
+    pub y: Range<f64>,
+    pub xdesc: &'s str,
+    pub ydesc: &'s str,
+}
+
+/// Formatter for ticks of `r` drawn with about `n` labels.
+pub(crate) fn tick_formatter(r: &Range<f64>, n: usize) -> impl Fn(&f64) -> String {
+    let d = decimals_for(r.start, r.end, n);
+    move |v: &f64| fmt_tick(*v, d)
+}
+
+/// Builds a boxed, gridded 2-D chart with readable ticks and labels.
+pub(crate) fn chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    th: &Theme,
+    p: &Panel,
+) -> Result<Chart<'a, DB>, PlotError> {
+    let (aw, ah) = area.dim_in_pixel();
+    let nx = ((aw as f64 / (th.tick * 5.5)) as usize).clamp(3, 10);
+    let ny = ((ah as f64 / (th.tick * 3.0)) as usize).clamp(3, 10);
+    let fx = tick_formatter(&p.x, nx);
+    let fy = tick_formatter(&p.y, ny);
+    // The y label area fits the widest tick label plus the rotated axis title.
+    let widest = [p.y.start, p.y.end, 0.5 * (p.y.start + p.y.end)]
+        .iter()
+        .map(|v| fy(v).chars().count())
+        .max()
+        .unwrap_or(4) as f64;
+    let y_area = (widest * th.tick * 0.62 + th.label * 1.9) as u32;
+    let x_area = (th.tick * 1.5 + th.label * 1.9) as u32;
+    let mut b = ChartBuilder::on(area);
+    b.margin_right((th.tick * 1.2) as u32)
+        .margin_top((th.tick * 0.6) as u32)
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_area);
+    if let Some(c) = p.caption {
+        b.caption(c, (FONT, th.caption).into_font().color(&INK));
+    }
+    let mut ch = b
+        .build_cartesian_2d(p.x.clone(), p.y.clone())
+        .map_err(de)?;
+    ch.configure_mesh()
+        .x_labels(nx)
+        .y_labels(ny)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .bold_line_style(GRID.stroke_width(1))
+        .light_line_style(TRANSPARENT)
+        .axis_style(INK.stroke_width(th.line.max(2) / 2 + 1))
+        .label_style((FONT, th.tick).into_font().color(&INK))
+        .axis_desc_style((FONT, th.label).into_font().color(&INK))
+        .x_desc(p.xdesc)
+        .y_desc(p.ydesc)
+        .set_all_tick_mark_size((th.tick * 0.35) as u32)
+        .draw()
+        .map_err(de)?;
+    Ok(ch)
+}
+
+/// Closes the plot box (top and right edges) after the series are drawn.
+pub(crate) fn close_box<DB: DrawingBackend>(ch: &Chart<DB>, th: &Theme) -> Result<(), PlotError> {
+    let (xr, yr) = ch.plotting_area().get_pixel_range();
+    let area = ch.plotting_area().strip_coord_spec();
+    let (w, h) = (xr.end - xr.start - 1, yr.end - yr.start - 1);
+    let _ = th;
+    area.draw(&Rectangle::new([(0, 0), (w, h)], INK.stroke_width(1)))
+        .map_err(de)
+}
+
+/// Reduces a densely sampled curve to what a plot of `px_x`×`px_y` pixels can show:
+/// a point is kept once it moves about half a pixel from the last one kept.
+pub(crate) fn thin(
+    pts: impl Iterator<Item = (f64, f64)>,
+    x: &Range<f64>,
+    y: &Range<f64>,
+    px: (u32, u32),
+) -> Vec<(f64, f64)> {
+    let sx = px.0 as f64 / (x.end - x.start).abs().max(f64::MIN_POSITIVE);
+    let sy = px.1 as f64 / (y.end - y.start).abs().max(f64::MIN_POSITIVE);
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for p in pts {
+        if !(p.0.is_finite() && p.1.is_finite()) {
+            continue;
+        }
+        match out.last() {
+            Some(q) if ((p.0 - q.0) * sx).abs() < 0.5 && ((p.1 - q.1) * sy).abs() < 0.5 => {}
+            _ => out.push(p),
+        }
+    }
+    out
+}
+
+/// Min/max decimation of `v(t)` to `cols` columns over `t ∈ r`: each column keeps its
+/// first, min, max and last samples in time order, so peaks survive.
+pub(crate) fn decimate_minmax(t: &[f64], v: &[f64], r: &Range<f64>, cols: usize) -> Vec<(f64, f64)> {
+    let cols = cols.max(1);
+    let n = t.len().min(v.len());
+    if n <= cols * 4 {
+        return (0..n)
+            .filter(|&i| t[i] >= r.start && t[i] <= r.end)
+            .map(|i| (t[i], v[i]))
+            .collect();
+    }
+    let w = (r.end - r.start) / cols as f64;
+    let mut out = Vec::with_capacity(cols * 4);
+    let mut i = 0;
+    while i < n && t[i] < r.start {
+        i += 1;
+    }
+    while i < n && t[i] <= r.end {
+        let col = ((t[i] - r.start) / w) as usize;
+        let start = i;
+        let (mut imin, mut imax) = (i, i);
+        while i < n && t[i] <= r.end && ((t[i] - r.start) / w) as usize == col {
+            if v[i] < v[imin] {
+                imin = i;
+            }
+            if v[i] > v[imax] {
+                imax = i;
+            }
+            i += 1;
+        }
+        let last = i - 1;
+        let mut idx = [start, imin, imax, last];
+        idx.sort_unstable();
+        let mut prev = usize::MAX;
+        for k in idx {
+            if k != prev {
+                out.push((t[k], v[k]));
+                prev = k;
+            }
+        }
+    }
+    out
+}
+
+/// Draws dots at data points, at most one per pixel per colour, so 10⁵–10⁶ points
+/// stay fast and SVG stays small. `pts` yields (x, y, palette index).
+pub(crate) fn draw_dots<DB: DrawingBackend>(
+    ch: &Chart<DB>,
+    pts: impl Iterator<Item = (f64, f64, u8)>,
+    palette: &[RGBColor],
+    dot: i32,
+) -> Result<(), PlotError> {
+    let (xr, yr) = ch.plotting_area().get_pixel_range();
+    let (w, h) = ((xr.end - xr.start).max(1), (yr.end - yr.start).max(1));
+    let mut grid = vec![0u8; (w * h) as usize];
+    let spec = ch.as_coord_spec();
+    for (x, y, c) in pts {
+        if !(x.is_finite() && y.is_finite()) {
+            continue;
+        }
+        let (px, py) = spec.translate(&(x, y));
+        let (u, v) = (px - xr.start, py - yr.start);
+        if u >= 0 && u < w && v >= 0 && v < h {
+            grid[(v * w + u) as usize] = c.saturating_add(1);
+        }
+    }
+    let area = ch.plotting_area().strip_coord_spec();
+    let r0 = dot / 2;
+    let r1 = dot - r0;
+    for v in 0..h {
+        for u in 0..w {
+            let c = grid[(v * w + u) as usize];
+            if c == 0 {
+                continue;
+            }
+            let color = palette[(c - 1) as usize % palette.len()];
+            area.draw(&Rectangle::new(
+                [(u - r0, v - r0), (u + r1, v + r1)],
+                color.filled(),
+            ))
+            .map_err(de)?;
+        }
+    }
+    Ok(())
+}
+
+/// A legend box in the top-right corner of the plot listing `(label, colour, kind)`.
+pub(crate) fn legend<DB: DrawingBackend>(
+    ch: &Chart<DB>,
+    th: &Theme,
+    items: &[(String, RGBColor, LegendMark)],
+) -> Result<(), PlotError> {
+    if items.is_empty() {
+        return Ok(());
+    }
+    let area = ch.plotting_area().strip_coord_spec();
+    let (w, _) = area.dim_in_pixel();
+    let font = (FONT, th.legend).into_font().color(&INK);
+    let row = (th.legend * 1.35) as i32;
+    let mark = (th.legend * 1.6) as i32;
+    let text_w = items
+        .iter()
+        .map(|(l, _, _)| area.estimate_text_size(l, &font).map(|s| s.0).unwrap_or(100))
+        .max()
+        .unwrap_or(100) as i32;
+    let pad = (th.legend * 0.5) as i32;
+    let bw = pad * 3 + mark + text_w;
+    let bh = pad * 2 + row * items.len() as i32;
+    let x0 = w as i32 - bw - pad;
+    let y0 = pad;
+    area.draw(&Rectangle::new(
+        [(x0, y0), (x0 + bw, y0 + bh)],
+        WHITE.mix(0.88).filled(),
+    ))
+    .map_err(de)?;
+    area.draw(&Rectangle::new(
+        [(x0, y0), (x0 + bw, y0 + bh)],
+        RGBColor(160, 160, 160).stroke_width(1),
+    ))
+    .map_err(de)?;
+    for (i, (label, color, kind)) in items.iter().enumerate() {
+        let cy = y0 + pad + row * i as i32 + row / 2;
+        let mx = x0 + pad;
+        match kind {
+            LegendMark::Line => area
+                .draw(&PathElement::new(
+                    vec![(mx, cy), (mx + mark, cy)],
+                    color.stroke_width(th.line + 1),
+                ))
+                .map_err(de)?,
+            LegendMark::Dot => {
+                let r = (th.legend * 0.3) as i32;
+                area.draw(&Rectangle::new(
+                    [(mx + mark / 2 - r, cy - r), (mx + mark / 2 + r, cy + r)],
+                    color.filled(),
+                ))
+                .map_err(de)?
+            }
+        }
+        area.draw(&Text::new(
+            label.clone(),
+            (mx + mark + pad, cy),
+            font.clone().pos(Pos::new(HPos::Left, VPos::Center)),
+        ))
+        .map_err(de)?;
+    }
+    Ok(())
+}
+
+/// How a legend entry is marked.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum LegendMark {
+    /// A line segment.
+    Line,
+    /// A square dot.
+    Dot,
+}
