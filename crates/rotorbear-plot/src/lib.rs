@@ -25,10 +25,13 @@
 
 pub mod data;
 mod error;
+pub mod fixtures;
 mod options;
 mod render;
 mod single;
 mod style;
+mod sweep;
+mod waterfall;
 
 pub use data::*;
 pub use error::PlotError;
@@ -37,3 +40,5 @@ pub use single::{
     render_orbit, render_panel, render_phase, render_poincare, render_spectrum, render_timeseries,
 };
 pub use style::class_color;
+pub use waterfall::{render_waterfall, render_waterfall_heatmap};
+pub use sweep::{render_bifurcation, render_elastoplastic_balls, render_peak_to_peak, render_regime_map};

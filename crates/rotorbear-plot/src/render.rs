@@ -152,6 +152,8 @@ pub(crate) struct Panel<'s> {
     pub y: Range<f64>,
     pub xdesc: &'s str,
     pub ydesc: &'s str,
+    /// Integer-valued y axis (counts): only whole-number ticks are labelled.
+    pub y_integer: bool,
 }
 
 /// Formatter for ticks of `r` drawn with about `n` labels.
@@ -170,7 +172,24 @@ pub(crate) fn chart<'a, DB: DrawingBackend>(
     let nx = ((aw as f64 / (th.tick * 5.5)) as usize).clamp(3, 10);
     let ny = ((ah as f64 / (th.tick * 3.0)) as usize).clamp(3, 10);
     let fx = tick_formatter(&p.x, nx);
-    let fy = tick_formatter(&p.y, ny);
+    let ny = if p.y_integer {
+        ((p.y.end - p.y.start).round() as usize + 1).clamp(2, ny.max(2))
+    } else {
+        ny
+    };
+    let fy0 = tick_formatter(&p.y, ny);
+    let y_integer = p.y_integer;
+    let fy = move |v: &f64| {
+        if y_integer {
+            if (v - v.round()).abs() < 1e-6 {
+                format!("{}", v.round() as i64)
+            } else {
+                String::new()
+            }
+        } else {
+            fy0(v)
+        }
+    };
     // The y label area fits the widest tick label plus the rotated axis title.
     let widest = [p.y.start, p.y.end, 0.5 * (p.y.start + p.y.end)]
         .iter()
@@ -397,4 +416,55 @@ pub(crate) enum LegendMark {
     Line,
     /// A square dot.
     Dot,
+}
+
+/// A one-line legend strip (for dense plots, where an inset box would hide data);
+/// returns the area below it.
+pub(crate) fn legend_row<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    th: &Theme,
+    items: &[(String, RGBColor, LegendMark)],
+) -> Result<DrawingArea<DB, Shift>, PlotError> {
+    if items.is_empty() {
+        return Ok(area.clone());
+    }
+    let row = (th.legend * 1.6) as u32;
+    let (top, rest) = area.split_vertically(row);
+    let font = (FONT, th.legend).into_font().color(&INK);
+    let mark = (th.legend * 1.2) as i32;
+    let gap = (th.legend * 1.2) as i32;
+    let widths: Vec<i32> = items
+        .iter()
+        .map(|(l, _, _)| top.estimate_text_size(l, &font).map(|s| s.0 as i32).unwrap_or(80))
+        .collect();
+    let total: i32 = widths.iter().map(|w| w + mark + gap / 2 + gap).sum::<i32>() - gap;
+    let (w, _) = top.dim_in_pixel();
+    let mut x = (w as i32 - total).max(0) / 2;
+    let cy = row as i32 / 2;
+    for ((label, color, kind), tw) in items.iter().zip(widths) {
+        match kind {
+            LegendMark::Line => top
+                .draw(&PathElement::new(
+                    vec![(x, cy), (x + mark, cy)],
+                    color.stroke_width(th.line + 1),
+                ))
+                .map_err(de)?,
+            LegendMark::Dot => {
+                let r = (th.legend * 0.32) as i32;
+                top.draw(&Rectangle::new(
+                    [(x + mark / 2 - r, cy - r), (x + mark / 2 + r, cy + r)],
+                    color.filled(),
+                ))
+                .map_err(de)?
+            }
+        }
+        top.draw(&Text::new(
+            label.clone(),
+            (x + mark + gap / 2, cy),
+            font.clone().pos(Pos::new(HPos::Left, VPos::Center)),
+        ))
+        .map_err(de)?;
+        x += mark + gap / 2 + tw + gap;
+    }
+    Ok(rest)
 }

@@ -126,6 +126,7 @@ fn time_panel<DB: DrawingBackend>(
             y: lo..hi,
             xdesc: "Time t (s)",
             ydesc,
+            y_integer: false,
         },
     )?;
     let mut ch = ch;
@@ -197,6 +198,7 @@ fn orbit_panel<DB: DrawingBackend>(
             y: yr.clone(),
             xdesc: "x (µm)",
             ydesc: "y (µm)",
+            y_integer: false,
         },
     )?;
     let px = ch.plotting_area().dim_in_pixel();
@@ -231,6 +233,7 @@ fn phase_panel<DB: DrawingBackend>(
             y: y0..y1,
             xdesc,
             ydesc,
+            y_integer: false,
         },
     )?;
     let px = ch.plotting_area().dim_in_pixel();
@@ -271,6 +274,7 @@ fn poincare_panel<DB: DrawingBackend>(
             y: y0..y1,
             xdesc,
             ydesc,
+            y_integer: false,
         },
     )?;
     // Few points (periodic motion) get big dots; clouds get small ones.
@@ -326,6 +330,7 @@ fn spectrum_panel<DB: DrawingBackend>(
             y: 0.0..top,
             xdesc: "Frequency f (Hz)",
             ydesc,
+            y_integer: false,
         },
     )?;
     let (pw, ph) = ch.plotting_area().dim_in_pixel();

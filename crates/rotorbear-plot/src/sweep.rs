@@ -1,0 +1,365 @@
+//! Sweep figures: bifurcation diagram, peak-to-peak curves, elastoplastic balls, regime map.
+
+use std::collections::BTreeSet;
+use std::ops::Range;
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::render::{chart, close_box, de, draw_dots, legend_row, render, Ctx, Draw, LegendMark, Panel};
+use crate::render::titled;
+use crate::style::{class_color, min_max, padded, FONT, INK, UM, X_COLOR, Y_COLOR};
+use crate::{
+    Axis, Bifurcation, ClassAt, ElastoplasticBalls, Figure, FigureOptions, MotionClass, PeakToPeak,
+    PlotError, RegimeMap, SweepParameter,
+};
+
+fn param_range(values: impl Iterator<Item = f64>, opts: &FigureOptions) -> Range<f64> {
+    if let Some((a, b)) = opts.xlim {
+        return a..b;
+    }
+    let (lo, hi) = min_max(values);
+    let (lo, hi) = padded(lo, hi, 0.015);
+    lo..hi
+}
+
+fn class_legend(classes: &BTreeSet<MotionClass>) -> Vec<(String, RGBColor, LegendMark)> {
+    classes
+        .iter()
+        .map(|c| (c.to_string(), class_color(*c), LegendMark::Dot))
+        .collect()
+}
+
+/// Class of the sweep value nearest `p` (classes sorted by parameter).
+fn class_near(classes: &[ClassAt], p: f64) -> MotionClass {
+    if classes.is_empty() {
+        return MotionClass::Unknown;
+    }
+    let i = classes.partition_point(|c| c.parameter < p);
+    let cand = [i.saturating_sub(1), i.min(classes.len() - 1)];
+    let best = cand
+        .iter()
+        .min_by(|&&a, &&b| {
+            (classes[a].parameter - p)
+                .abs()
+                .total_cmp(&(classes[b].parameter - p).abs())
+        })
+        .copied()
+        .unwrap_or(0);
+    classes[best].class
+}
+
+// ---------------------------------------------------------------- bifurcation
+
+struct BifurcationFig<'a> {
+    b: &'a Bifurcation,
+    classes: Vec<ClassAt>,
+}
+
+impl Draw for BifurcationFig<'_> {
+    fn grid(&self) -> (u32, u32) {
+        (1, 2)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+        let (b, th) = (self.b, &ctx.theme);
+        let mut area = titled(root, ctx, "Bifurcation diagram")?;
+        let present: BTreeSet<MotionClass> = self.classes.iter().map(|c| c.class).collect();
+        let palette: Vec<RGBColor> = if self.classes.is_empty() {
+            vec![INK]
+        } else {
+            area = legend_row(&area, th, &class_legend(&present))?;
+            present.iter().map(|c| class_color(*c)).collect()
+        };
+        let index_of = |c: MotionClass| present.iter().position(|p| *p == c).unwrap_or(0) as u8;
+        let xr = param_range(b.points.iter().map(|p| p.parameter), ctx.opts);
+        let parts = area.split_evenly((2, 1));
+        for (k, (axis, caption)) in [(Axis::X, "(a) x-direction"), (Axis::Y, "(b) y-direction")]
+            .into_iter()
+            .enumerate()
+        {
+            let (lo, hi) = min_max(
+                b.points
+                    .iter()
+                    .filter(|p| p.axis == axis && p.parameter >= xr.start && p.parameter <= xr.end)
+                    .map(|p| p.value * UM),
+            );
+            let (lo, hi) = padded(lo, hi, 0.05);
+            let ydesc = format!("Peaks of {} (µm)", axis.name());
+            let ch = chart(
+                &parts[k],
+                th,
+                &Panel {
+                    caption: Some(caption),
+                    x: xr.clone(),
+                    y: lo..hi,
+                    xdesc: &b.parameter.label(),
+                    ydesc: &ydesc,
+                    y_integer: false,
+                },
+            )?;
+            // Consecutive points usually share a parameter: look its class up once.
+            let mut last = (f64::NAN, 0u8);
+            let pts = b.points.iter().filter(|p| p.axis == axis).map(|p| {
+                let c = if self.classes.is_empty() {
+                    0
+                } else if p.parameter == last.0 {
+                    last.1
+                } else {
+                    let c = index_of(class_near(&self.classes, p.parameter));
+                    last = (p.parameter, c);
+                    c
+                };
+                (p.parameter, p.value * UM, c)
+            });
+            draw_dots(&ch, pts, &palette, th.dot)?;
+            close_box(&ch, th)?;
+        }
+        Ok(())
+    }
+}
+
+/// Bifurcation diagram (Figs. 7, 12): peak dots of x and y against the sweep parameter,
+/// coloured by motion class when `b.classes` is given. Dots are merged per pixel, so a
+/// 2000-value sweep with 200 peaks each draws in well under a second.
+pub fn render_bifurcation(b: &Bifurcation, opts: &FigureOptions, path: impl AsRef<Path>) -> Result<(), PlotError> {
+    let name = Figure::Bifurcation.name();
+    for axis in [Axis::X, Axis::Y] {
+        if !b.points.iter().any(|p| p.axis == axis) {
+            return Err(PlotError::invalid(name, "points", format!("has no {}-peaks", axis.name())));
+        }
+    }
+    let mut classes = b.classes.clone();
+    classes.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
+    render(&BifurcationFig { b, classes }, Figure::Bifurcation, opts, path.as_ref())
+}
+
+// ---------------------------------------------------------------- peak-to-peak
+
+struct PeakToPeakFig<'a>(&'a PeakToPeak);
+
+fn curve_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    ctx: &Ctx,
+    caption: &str,
+    param: &SweepParameter,
+    pts: &[(f64, f64)],
+    color: RGBColor,
+    ydesc: &str,
+    y_integer: Option<f64>,
+) -> Result<(), PlotError> {
+    let th = &ctx.theme;
+    let xr = param_range(pts.iter().map(|p| p.0), ctx.opts);
+    let (lo, hi) = min_max(pts.iter().filter(|p| p.0 >= xr.start && p.0 <= xr.end).map(|p| p.1));
+    let yr = match y_integer {
+        Some(top) => -0.3..(hi.max(top).max(1.0) + 0.5),
+        None => {
+            let (_, hi) = padded(lo.min(0.0), hi, 0.06);
+            0.0f64.min(lo)..hi
+        }
+    };
+    let mut ch = chart(
+        area,
+        th,
+        &Panel {
+            caption: Some(caption),
+            x: xr,
+            y: yr,
+            xdesc: &param.label(),
+            ydesc,
+            y_integer: y_integer.is_some(),
+        },
+    )?;
+    let (pw, _) = ch.plotting_area().dim_in_pixel();
+    let line = color.stroke_width(th.line);
+    if y_integer.is_some() {
+        // Counts hold between sweep values: draw steps.
+        let mut step = Vec::with_capacity(pts.len() * 2);
+        for (i, p) in pts.iter().enumerate() {
+            if i > 0 {
+                step.push((p.0, pts[i - 1].1));
+            }
+            step.push(*p);
+        }
+        ch.draw_series(LineSeries::new(step, line)).map_err(de)?;
+    } else {
+        ch.draw_series(LineSeries::new(pts.iter().copied(), line))
+            .map_err(de)?;
+    }
+    // Markers only while they stay apart.
+    if (pts.len() as u32) * 6 < pw {
+        let r = (th.dot * 2 + 1) as u32;
+        ch.draw_series(pts.iter().map(|p| Circle::new(*p, r, color.filled())))
+            .map_err(de)?;
+    }
+    close_box(&ch, th)
+}
+
+impl Draw for PeakToPeakFig<'_> {
+    fn grid(&self) -> (u32, u32) {
+        (1, 2)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+        let p = self.0;
+        let area = titled(root, ctx, "Peak-to-peak response")?;
+        let parts = area.split_evenly((2, 1));
+        let mut px: Vec<(f64, f64)> = p.points.iter().map(|q| (q.parameter, q.x * UM)).collect();
+        let mut py: Vec<(f64, f64)> = p.points.iter().map(|q| (q.parameter, q.y * UM)).collect();
+        px.sort_by(|a, b| a.0.total_cmp(&b.0));
+        py.sort_by(|a, b| a.0.total_cmp(&b.0));
+        curve_panel(&parts[0], ctx, "(a) x-direction", &p.parameter, &px, X_COLOR, "Peak-to-peak x (µm)", None)?;
+        curve_panel(&parts[1], ctx, "(b) y-direction", &p.parameter, &py, Y_COLOR, "Peak-to-peak y (µm)", None)
+    }
+}
+
+/// Peak-to-peak amplitude of x and y against the sweep parameter (Figs. 6, 11).
+pub fn render_peak_to_peak(p: &PeakToPeak, opts: &FigureOptions, path: impl AsRef<Path>) -> Result<(), PlotError> {
+    if p.points.is_empty() {
+        return Err(PlotError::invalid(Figure::PeakToPeak.name(), "points", "is empty"));
+    }
+    render(&PeakToPeakFig(p), Figure::PeakToPeak, opts, path.as_ref())
+}
+
+// ---------------------------------------------------------------- elastoplastic balls
+
+struct BallsFig<'a>(&'a ElastoplasticBalls);
+impl Draw for BallsFig<'_> {
+    fn grid(&self) -> (u32, u32) {
+        (1, 1)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+        let e = self.0;
+        let area = titled(root, ctx, "Balls in elastoplastic contact")?;
+        let mut pts: Vec<(f64, f64)> = e.points.iter().map(|q| (q.parameter, q.balls as f64)).collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let top = pts.iter().map(|p| p.1).fold(1.0f64, f64::max);
+        curve_panel(
+            &area,
+            ctx,
+            "Maximum number over the steady window",
+            &e.parameter,
+            &pts,
+            INK,
+            "Balls in elastoplastic contact",
+            Some(top),
+        )
+    }
+}
+
+/// Largest number of balls in elastoplastic contact against the sweep parameter (Fig. 16).
+pub fn render_elastoplastic_balls(
+    e: &ElastoplasticBalls,
+    opts: &FigureOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), PlotError> {
+    if e.points.is_empty() {
+        return Err(PlotError::invalid(Figure::ElastoplasticBalls.name(), "points", "is empty"));
+    }
+    render(&BallsFig(e), Figure::ElastoplasticBalls, opts, path.as_ref())
+}
+
+// ---------------------------------------------------------------- regime map
+
+/// Cell edges around sorted unique grid values (midpoints, extended at the ends).
+fn edges(values: &[f64]) -> Vec<f64> {
+    let n = values.len();
+    if n == 1 {
+        let d = if values[0] != 0.0 { values[0].abs() * 0.05 } else { 0.5 };
+        return vec![values[0] - d, values[0] + d];
+    }
+    let mut e = Vec::with_capacity(n + 1);
+    e.push(values[0] - 0.5 * (values[1] - values[0]));
+    for i in 1..n {
+        e.push(0.5 * (values[i - 1] + values[i]));
+    }
+    e.push(values[n - 1] + 0.5 * (values[n - 1] - values[n - 2]));
+    e
+}
+
+fn unique_sorted(v: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut v: Vec<f64> = v.filter(|x| x.is_finite()).collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300));
+    v
+}
+
+struct RegimeFig<'a>(&'a RegimeMap);
+impl Draw for RegimeFig<'_> {
+    fn grid(&self) -> (u32, u32) {
+        (1, 1)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+        let (r, th) = (self.0, &ctx.theme);
+        let area = titled(root, ctx, "Regime map")?;
+        let present: BTreeSet<MotionClass> = r.cells.iter().map(|c| c.class).collect();
+        let area = legend_row(&area, th, &class_legend(&present))?;
+        let av = unique_sorted(r.cells.iter().map(|c| c.a));
+        let bv = unique_sorted(r.cells.iter().map(|c| c.b));
+        let (ae, be) = (edges(&av), edges(&bv));
+        let xr = match ctx.opts.xlim {
+            Some((a, b)) => a..b,
+            None => ae[0]..ae[ae.len() - 1],
+        };
+        let mut ch = chart(
+            &area,
+            th,
+            &Panel {
+                caption: Some("Motion class"),
+                x: xr,
+                y: be[0]..be[be.len() - 1],
+                xdesc: &r.parameter_a.label(),
+                ydesc: &r.parameter_b.label(),
+                y_integer: false,
+            },
+        )?;
+        let locate = |v: &[f64], x: f64| v.partition_point(|&q| q < x - 1e-12 * x.abs().max(1e-300));
+        ch.draw_series(r.cells.iter().map(|c| {
+            let (i, j) = (locate(&av, c.a), locate(&bv, c.b));
+            Rectangle::new(
+                [(ae[i], be[j]), (ae[i + 1], be[j + 1])],
+                class_color(c.class).filled(),
+            )
+        }))
+        .map_err(de)?;
+        // Thin white borders separate cells of equal colour only when cells are big.
+        let (pw, ph) = ch.plotting_area().dim_in_pixel();
+        if av.len() * 12 < pw as usize && bv.len() * 12 < ph as usize {
+            ch.draw_series(r.cells.iter().map(|c| {
+                let (i, j) = (locate(&av, c.a), locate(&bv, c.b));
+                Rectangle::new([(ae[i], be[j]), (ae[i + 1], be[j + 1])], WHITE.stroke_width(1))
+            }))
+            .map_err(de)?;
+        }
+        let _ = FONT;
+        close_box(&ch, th)
+    }
+}
+
+/// Motion class over two swept parameters, one coloured cell per grid point.
+pub fn render_regime_map(r: &RegimeMap, opts: &FigureOptions, path: impl AsRef<Path>) -> Result<(), PlotError> {
+    if r.cells.is_empty() {
+        return Err(PlotError::invalid(Figure::RegimeMap.name(), "cells", "is empty"));
+    }
+    render(&RegimeFig(r), Figure::RegimeMap, opts, path.as_ref())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn class_lookup_takes_nearest() {
+        let c = [
+            ClassAt { parameter: 1.0, class: MotionClass::Period(1) },
+            ClassAt { parameter: 2.0, class: MotionClass::Chaotic },
+        ];
+        assert_eq!(class_near(&c, 1.4), MotionClass::Period(1));
+        assert_eq!(class_near(&c, 1.6), MotionClass::Chaotic);
+        assert_eq!(class_near(&c, 9.0), MotionClass::Chaotic);
+    }
+
+    #[test]
+    fn edges_bracket_values() {
+        assert_eq!(edges(&[0.0, 1.0, 3.0]), vec![-0.5, 0.5, 2.0, 4.0]);
+    }
+}

@@ -1,0 +1,387 @@
+//! Waterfalls (Figs. 5, 10): stacked spectra as a 3-D line plot, and as a heat map.
+
+use std::ops::Range;
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::render::{chart, close_box, de, render, tick_formatter, titled, Ctx, Draw, Panel};
+use crate::style::{fmt_tick, min_max, Theme, FONT, INK, UM, X_COLOR, Y_COLOR};
+use crate::{Axis, Figure, FigureOptions, Format, PlotError, Waterfall, WaterfallSlice};
+
+fn check(w: &Waterfall, figure: &str) -> Result<(), PlotError> {
+    if w.slices.len() < 2 {
+        return Err(PlotError::invalid(
+            figure,
+            "slices",
+            format!("has {} spectra, needs at least 2", w.slices.len()),
+        ));
+    }
+    for (i, s) in w.slices.iter().enumerate() {
+        let n = s.spectrum.frequency_hz.len();
+        if n < 2 || s.spectrum.amplitude_x.len() != n || s.spectrum.amplitude_y.len() != n {
+            return Err(PlotError::invalid(
+                figure,
+                &format!("slices[{i}].spectrum"),
+                "needs ≥ 2 bins and as many x and y amplitudes as frequencies",
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn amplitudes(s: &WaterfallSlice, axis: Axis) -> &[f64] {
+    match axis {
+        Axis::X => &s.spectrum.amplitude_x,
+        Axis::Y => &s.spectrum.amplitude_y,
+    }
+}
+
+/// Frequency range: `fmax`, else the common data range.
+fn freq_range(w: &Waterfall, opts: &FigureOptions) -> Range<f64> {
+    let (_, f1) = min_max(w.slices.iter().flat_map(|s| s.spectrum.frequency_hz.last().copied()));
+    let hi = opts.fmax.unwrap_or(f1);
+    0.0..if hi > 0.0 { hi } else { 1.0 }
+}
+
+/// Max amplitude of each of `bins` equal frequency bins over `fr`, µm.
+fn binned(s: &WaterfallSlice, axis: Axis, fr: &Range<f64>, bins: usize) -> Vec<f64> {
+    let mut out = vec![0.0f64; bins];
+    let w = (fr.end - fr.start) / bins as f64;
+    for (f, a) in s.spectrum.frequency_hz.iter().zip(amplitudes(s, axis)) {
+        if *f < fr.start || *f > fr.end || !a.is_finite() {
+            continue;
+        }
+        let k = (((f - fr.start) / w) as usize).min(bins - 1);
+        out[k] = out[k].max(a * UM);
+    }
+    out
+}
+
+/// Indices of at most `n` slices, evenly spread, always keeping the first and last.
+fn pick(len: usize, n: usize) -> Vec<usize> {
+    if len <= n {
+        return (0..len).collect();
+    }
+    let mut v: Vec<usize> = (0..n)
+        .map(|k| ((k as f64) * (len - 1) as f64 / (n - 1) as f64).round() as usize)
+        .collect();
+    v.dedup();
+    v
+}
+
+fn param_range(w: &Waterfall, opts: &FigureOptions) -> Range<f64> {
+    match opts.xlim {
+        Some((a, b)) => a..b,
+        None => {
+            let (a, b) = min_max(w.slices.iter().map(|s| s.parameter));
+            a..if b > a { b } else { a + 1.0 }
+        }
+    }
+}
+
+// ---------------------------------------------------------------- 3-D
+
+struct Waterfall3d<'a>(&'a Waterfall);
+
+fn waterfall_3d_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    th: &Theme,
+    caption: &str,
+    w: &Waterfall,
+    axis: Axis,
+    opts: &FigureOptions,
+    color: RGBColor,
+) -> Result<(), PlotError> {
+    let fr = freq_range(w, opts);
+    let pr = param_range(w, opts);
+    let slices: Vec<&WaterfallSlice> = w
+        .slices
+        .iter()
+        .filter(|s| s.parameter >= pr.start && s.parameter <= pr.end)
+        .collect();
+    let idx = pick(slices.len(), 60);
+    let bins = 500;
+    let curves: Vec<(f64, Vec<f64>)> = idx
+        .iter()
+        .map(|&i| (slices[i].parameter, binned(slices[i], axis, &fr, bins)))
+        .collect();
+    let amax = curves
+        .iter()
+        .flat_map(|c| c.1.iter().copied())
+        .fold(0.0f64, f64::max);
+    let amax = if amax > 0.0 { amax * 1.05 } else { 1.0 };
+
+    let area = area.titled(caption, (FONT, th.caption).into_font().color(&INK)).map_err(de)?;
+    let (aw, ah) = area.dim_in_pixel();
+    let mut ch = ChartBuilder::on(&area)
+        .margin((th.tick * 1.2) as u32)
+        .build_cartesian_3d(fr.clone(), 0.0..amax, pr.clone())
+        .map_err(de)?;
+    ch.with_projection(|mut p| {
+        p.yaw = 0.62;
+        p.pitch = 0.32;
+        p.scale = 0.78;
+        p.into_matrix()
+    });
+    let fx = tick_formatter(&fr, 5);
+    let fy = tick_formatter(&(0.0..amax), 4);
+    let fz = tick_formatter(&pr, 5);
+    ch.configure_axes()
+        .x_labels(5)
+        .y_labels(4)
+        .z_labels(5)
+        .x_formatter(&fx)
+        .y_formatter(&fy)
+        .z_formatter(&fz)
+        .max_light_lines(0)
+        .label_style((FONT, th.tick * 0.9).into_font().color(&INK))
+        .bold_grid_style(RGBColor(215, 215, 215).stroke_width(1))
+        .axis_panel_style(RGBColor(246, 246, 246).filled())
+        .tick_size((th.tick * 0.3) as i32)
+        .draw()
+        .map_err(de)?;
+
+    // Back to front, each slice hides what lies behind it (a white curtain under the curve).
+    let spec = ch.as_coord_spec().clone();
+    let depth = |z: f64| spec.translate(&(fr.start, 0.0, z)).1;
+    let mut order: Vec<usize> = (0..curves.len()).collect();
+    order.sort_by_key(|&i| depth(curves[i].0));
+    let df = (fr.end - fr.start) / bins as f64;
+    for i in order {
+        let (z, a) = (&curves[i].0, &curves[i].1);
+        let mut line: Vec<(f64, f64, f64)> = Vec::with_capacity(bins + 2);
+        line.push((fr.start, 0.0, *z));
+        line.extend(a.iter().enumerate().map(|(k, v)| (fr.start + (k as f64 + 0.5) * df, *v, *z)));
+        line.push((fr.end, 0.0, *z));
+        ch.draw_series(std::iter::once(Polygon::new(line.clone(), WHITE.filled())))
+            .map_err(de)?;
+        ch.draw_series(std::iter::once(PathElement::new(line, color.stroke_width(th.line.div_ceil(2)))))
+            .map_err(de)?;
+    }
+
+    // Axis titles next to the edges plotters labels.
+    let font = (FONT, th.label).into_font().color(&INK);
+    let root = area.clone();
+    let base = area.get_base_pixel();
+    let at = |p: (f64, f64, f64)| {
+        let (x, y) = spec.translate(&p);
+        (x - base.0, y - base.1)
+    };
+    let off = (th.tick * 2.6) as i32;
+    let (fx0, fy0) = at((0.5 * (fr.start + fr.end), 0.0, pr.start));
+    root.draw(&Text::new(
+        "Frequency f (Hz)",
+        (fx0 - off / 2, fy0 + off),
+        font.clone().pos(Pos::new(HPos::Right, VPos::Top)),
+    ))
+    .map_err(de)?;
+    let (zx0, zy0) = at((fr.end, 0.0, 0.5 * (pr.start + pr.end)));
+    root.draw(&Text::new(
+        w.parameter.label(),
+        (zx0 + off / 2, zy0 + off),
+        font.clone().pos(Pos::new(HPos::Left, VPos::Top)),
+    ))
+    .map_err(de)?;
+    let (yx0, yy0) = at((fr.start, amax, pr.start));
+    root.draw(&Text::new(
+        format!("Amplitude of {} (µm)", axis.name()),
+        (yx0.max(0), (yy0 - off / 2).max(0)),
+        font.pos(Pos::new(HPos::Left, VPos::Bottom)),
+    ))
+    .map_err(de)?;
+    let _ = (aw, ah);
+    Ok(())
+}
+
+impl Draw for Waterfall3d<'_> {
+    fn grid(&self) -> (u32, u32) {
+        (2, 1)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+        let area = titled(root, ctx, "Waterfall diagram")?;
+        let parts = area.split_evenly((1, 2));
+        waterfall_3d_panel(&parts[0], &ctx.theme, "(a) x-direction", self.0, Axis::X, ctx.opts, X_COLOR)?;
+        waterfall_3d_panel(&parts[1], &ctx.theme, "(b) y-direction", self.0, Axis::Y, ctx.opts, Y_COLOR)
+    }
+}
+
+/// Waterfall diagram (Figs. 5, 10): amplitude spectra of x and y stacked along the sweep
+/// parameter as 3-D lines with hidden parts removed; at most 60 slices are drawn, evenly
+/// spread. `opts.xlim` limits the parameter, `opts.fmax` the frequency.
+pub fn render_waterfall(w: &Waterfall, opts: &FigureOptions, path: impl AsRef<Path>) -> Result<(), PlotError> {
+    check(w, Figure::Waterfall.name())?;
+    render(&Waterfall3d(w), Figure::Waterfall, opts, path.as_ref())
+}
+
+// ---------------------------------------------------------------- heat map
+
+/// Decades of amplitude the colour scale spans below the maximum.
+const DECADES: f64 = 4.0;
+
+struct Heatmap<'a>(&'a Waterfall);
+
+fn heatmap_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    th: &Theme,
+    caption: &str,
+    w: &Waterfall,
+    axis: Axis,
+    opts: &FigureOptions,
+) -> Result<(), PlotError> {
+    let fr = freq_range(w, opts);
+    let pr = param_range(w, opts);
+    let (aw, _) = area.dim_in_pixel();
+    let (main, bar) = area.split_horizontally(aw - (th.tick * 7.5) as u32);
+    let mut ch = chart(
+        &main,
+        th,
+        &Panel {
+            caption: Some(caption),
+            x: pr.clone(),
+            y: fr.clone(),
+            xdesc: &w.parameter.label(),
+            ydesc: "Frequency f (Hz)",
+            y_integer: false,
+        },
+    )?;
+    let (pw, ph) = ch.plotting_area().dim_in_pixel();
+    let (max_cols, max_rows) = match opts.format {
+        Format::Png => (pw as usize, (ph as usize / 2).max(1)),
+        Format::Svg => (400.min(pw as usize), 200.min(ph as usize)),
+    };
+    let mut slices: Vec<&WaterfallSlice> = w
+        .slices
+        .iter()
+        .filter(|s| s.parameter >= pr.start && s.parameter <= pr.end)
+        .collect();
+    slices.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
+    let rows = max_rows;
+    // Columns: one per slice when they fit, else slices merged by max.
+    let pars: Vec<f64> = slices.iter().map(|s| s.parameter).collect();
+    let mut edges = Vec::with_capacity(pars.len() + 1);
+    edges.push(pars[0] - 0.5 * (pars.get(1).copied().unwrap_or(pars[0] + 1.0) - pars[0]));
+    for i in 1..pars.len() {
+        edges.push(0.5 * (pars[i - 1] + pars[i]));
+    }
+    let n = pars.len();
+    edges.push(pars[n - 1] + 0.5 * (pars[n - 1] - pars[n.saturating_sub(2)]).max(0.0));
+    let group = n.div_ceil(max_cols.max(1)).max(1);
+    let mut cols: Vec<(f64, f64, Vec<f64>)> = Vec::new();
+    for g in (0..n).step_by(group) {
+        let end = (g + group).min(n);
+        let mut m = vec![0.0f64; rows];
+        for s in &slices[g..end] {
+            for (k, v) in binned(s, axis, &fr, rows).into_iter().enumerate() {
+                m[k] = m[k].max(v);
+            }
+        }
+        cols.push((edges[g], edges[end], m));
+    }
+    let amax = cols
+        .iter()
+        .flat_map(|c| c.2.iter().copied())
+        .fold(0.0f64, f64::max);
+    let hi = if amax > 0.0 { amax.log10() } else { 0.0 };
+    let lo = hi - DECADES;
+    let cmap = ViridisRGB;
+    let color = |v: f64| {
+        let l = if v > 0.0 { v.log10() } else { lo };
+        let h = ((l - lo) / (hi - lo)).clamp(0.0, 1.0);
+        cmap.get_color(h as f32)
+    };
+    let df = (fr.end - fr.start) / rows as f64;
+    ch.draw_series(cols.iter().flat_map(|(a, b, m)| {
+        m.iter().enumerate().map(move |(k, v)| {
+            Rectangle::new(
+                [(*a, fr.start + k as f64 * df), (*b, fr.start + (k + 1) as f64 * df)],
+                color(*v).filled(),
+            )
+        })
+    }))
+    .map_err(de)?;
+    close_box(&ch, th)?;
+
+    // Colour bar with log ticks in µm, aligned with the plot box.
+    let (_, yr) = ch.plotting_area().get_pixel_range();
+    let base = main.get_base_pixel();
+    let (top, bottom) = (yr.start - base.1, main.dim_in_pixel().1 as i32 - (yr.end - base.1));
+    let bar = bar.margin(top.max(0) as u32, bottom.max(0) as u32, (th.tick * 0.8) as u32, 0);
+    let mut cb = ChartBuilder::on(&bar)
+        .y_label_area_size(0)
+        .right_y_label_area_size((th.tick * 4.2) as u32)
+        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .map_err(de)?;
+    let steps = 128;
+    cb.draw_series((0..steps).map(|k| {
+        let a = lo + (hi - lo) * k as f64 / steps as f64;
+        let b = lo + (hi - lo) * (k + 1) as f64 / steps as f64;
+        Rectangle::new([(0.0, a), (1.0, b)], cmap.get_color(((a - lo) / (hi - lo)) as f32).filled())
+    }))
+    .map_err(de)?;
+    let fmt_pow = |v: &f64| {
+        let e = v.round();
+        if (v - e).abs() > 1e-6 {
+            return String::new();
+        }
+        let d = if e < 0.0 { (-e) as usize } else { 0 };
+        fmt_tick(10f64.powf(e), d)
+    };
+    let n_ticks = (DECADES as usize + 1).max(2);
+    cb.configure_mesh()
+        .disable_x_mesh()
+        .disable_y_mesh()
+        .disable_x_axis()
+        .y_labels(n_ticks * 4)
+        .y_label_formatter(&fmt_pow)
+        .label_style((FONT, th.tick * 0.9).into_font().color(&INK))
+        .axis_style(INK.stroke_width(1))
+        .draw()
+        .map_err(de)?;
+    let cap = bar.strip_coord_spec();
+    let (_, bh) = cap.dim_in_pixel();
+    cap.draw(&Text::new(
+        "µm",
+        (0, bh as i32 + (th.tick * 0.3) as i32),
+        (FONT, th.tick * 0.9).into_font().color(&INK).pos(Pos::new(HPos::Left, VPos::Top)),
+    ))
+    .map_err(de)?;
+    Ok(())
+}
+
+impl Draw for Heatmap<'_> {
+    fn grid(&self) -> (u32, u32) {
+        (1, 2)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+        let area = titled(root, ctx, "Waterfall heat map (amplitude, log scale)")?;
+        let parts = area.split_evenly((2, 1));
+        heatmap_panel(&parts[0], &ctx.theme, "(a) x-direction", self.0, Axis::X, ctx.opts)?;
+        heatmap_panel(&parts[1], &ctx.theme, "(b) y-direction", self.0, Axis::Y, ctx.opts)
+    }
+}
+
+/// Waterfall as a heat map: frequency against the sweep parameter, colour = amplitude
+/// on a log scale spanning four decades below the maximum (viridis).
+pub fn render_waterfall_heatmap(
+    w: &Waterfall,
+    opts: &FigureOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), PlotError> {
+    check(w, Figure::WaterfallHeatmap.name())?;
+    render(&Heatmap(w), Figure::WaterfallHeatmap, opts, path.as_ref())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pick_keeps_ends() {
+        assert_eq!(pick(5, 10), vec![0, 1, 2, 3, 4]);
+        let p = pick(1000, 60);
+        assert_eq!((p[0], *p.last().unwrap(), p.len()), (0, 999, 60));
+    }
+}
