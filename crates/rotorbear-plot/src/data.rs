@@ -275,7 +275,7 @@ pub struct ElastoplasticBalls {
     pub parameter: SweepParameter,
     /// One point per sweep value.
     pub points: Vec<ElastoplasticPoint>,
-    /// Number of balls in the bearing, if known (sets the top of the count axis).
+    /// Number of balls in the bearing, if known (named in the caption).
     pub ball_count: Option<u32>,
 }
 

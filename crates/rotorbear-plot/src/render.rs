@@ -8,7 +8,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::style::{decimals_for, ensure_font, fmt_tick, Theme, FONT, GRID, INK};
+use crate::style::{decimals_for, ensure_font, fmt_tick, step_decimals, Theme, FONT, GRID, INK};
 use crate::{Figure, FigureOptions, Format, PlotError};
 
 /// A 2-D chart over f64 axes.
@@ -157,8 +157,14 @@ pub(crate) struct Panel<'s> {
 }
 
 /// Formatter for ticks of `r` drawn with about `n` labels.
+/// Uses the ticks plotters will draw, so the decimals match their step.
 pub(crate) fn tick_formatter(r: &Range<f64>, n: usize) -> impl Fn(&f64) -> String {
-    let d = decimals_for(r.start, r.end, n);
+    let kp = RangedCoordf64::from(r.clone()).key_points(n);
+    let d = if kp.len() >= 2 {
+        step_decimals(kp[1] - kp[0])
+    } else {
+        decimals_for(r.start, r.end, n)
+    };
     move |v: &f64| fmt_tick(*v, d)
 }
 
@@ -195,7 +201,8 @@ pub(crate) fn chart<'a, DB: DrawingBackend>(
         .iter()
         .map(|v| fy(v).chars().count())
         .max()
-        .unwrap_or(4) as f64;
+        .unwrap_or(4)
+        .max(5) as f64;
     let y_area = (widest * th.tick * 0.62 + th.label * 1.9) as u32;
     let x_area = (th.tick * 1.5 + th.label * 1.9) as u32;
     let mut b = ChartBuilder::on(area);
@@ -346,74 +353,9 @@ pub(crate) fn draw_dots<DB: DrawingBackend>(
     Ok(())
 }
 
-/// A legend box in the top-right corner of the plot listing `(label, colour, kind)`.
-pub(crate) fn legend<DB: DrawingBackend>(
-    ch: &Chart<DB>,
-    th: &Theme,
-    items: &[(String, RGBColor, LegendMark)],
-) -> Result<(), PlotError> {
-    if items.is_empty() {
-        return Ok(());
-    }
-    let area = ch.plotting_area().strip_coord_spec();
-    let (w, _) = area.dim_in_pixel();
-    let font = (FONT, th.legend).into_font().color(&INK);
-    let row = (th.legend * 1.35) as i32;
-    let mark = (th.legend * 1.6) as i32;
-    let text_w = items
-        .iter()
-        .map(|(l, _, _)| area.estimate_text_size(l, &font).map(|s| s.0).unwrap_or(100))
-        .max()
-        .unwrap_or(100) as i32;
-    let pad = (th.legend * 0.5) as i32;
-    let bw = pad * 3 + mark + text_w;
-    let bh = pad * 2 + row * items.len() as i32;
-    let x0 = w as i32 - bw - pad;
-    let y0 = pad;
-    area.draw(&Rectangle::new(
-        [(x0, y0), (x0 + bw, y0 + bh)],
-        WHITE.mix(0.88).filled(),
-    ))
-    .map_err(de)?;
-    area.draw(&Rectangle::new(
-        [(x0, y0), (x0 + bw, y0 + bh)],
-        RGBColor(160, 160, 160).stroke_width(1),
-    ))
-    .map_err(de)?;
-    for (i, (label, color, kind)) in items.iter().enumerate() {
-        let cy = y0 + pad + row * i as i32 + row / 2;
-        let mx = x0 + pad;
-        match kind {
-            LegendMark::Line => area
-                .draw(&PathElement::new(
-                    vec![(mx, cy), (mx + mark, cy)],
-                    color.stroke_width(th.line + 1),
-                ))
-                .map_err(de)?,
-            LegendMark::Dot => {
-                let r = (th.legend * 0.3) as i32;
-                area.draw(&Rectangle::new(
-                    [(mx + mark / 2 - r, cy - r), (mx + mark / 2 + r, cy + r)],
-                    color.filled(),
-                ))
-                .map_err(de)?
-            }
-        }
-        area.draw(&Text::new(
-            label.clone(),
-            (mx + mark + pad, cy),
-            font.clone().pos(Pos::new(HPos::Left, VPos::Center)),
-        ))
-        .map_err(de)?;
-    }
-    Ok(())
-}
-
 /// How a legend entry is marked.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum LegendMark {
-    /// A line segment.
-    Line,
     /// A square dot.
     Dot,
 }
@@ -443,12 +385,6 @@ pub(crate) fn legend_row<DB: DrawingBackend>(
     let cy = row as i32 / 2;
     for ((label, color, kind), tw) in items.iter().zip(widths) {
         match kind {
-            LegendMark::Line => top
-                .draw(&PathElement::new(
-                    vec![(x, cy), (x + mark, cy)],
-                    color.stroke_width(th.line + 1),
-                ))
-                .map_err(de)?,
             LegendMark::Dot => {
                 let r = (th.legend * 0.32) as i32;
                 top.draw(&Rectangle::new(

@@ -9,8 +9,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::render::{
-    chart, close_box, de, decimate_minmax, draw_dots, legend, render, thin, titled, Ctx, Draw,
-    LegendMark, Panel,
+    chart, close_box, de, decimate_minmax, draw_dots, render, thin, titled, Ctx, Draw, Panel,
 };
 use crate::style::{min_max, padded, Theme, FONT, INK, MARK, SHADE, UM, X_COLOR, Y_COLOR};
 use crate::{Figure, FigureOptions, Line, PlotError, PoincareSet, Spectrum, TimeSeries};
@@ -149,13 +148,6 @@ fn time_panel<DB: DrawingBackend>(
     let pts = decimate_minmax(&ts.t, &um, r, w as usize);
     ch.draw_series(LineSeries::new(pts, color.stroke_width(th.line.div_ceil(2))))
         .map_err(de)?;
-    if ts.steady_start.is_some_and(|s| s < r.end) {
-        legend(
-            &ch,
-            th,
-            &[("steady window".to_string(), SHADE, LegendMark::Dot)],
-        )?;
-    }
     close_box(&ch, th)
 }
 
@@ -401,8 +393,9 @@ impl Draw for TimeFig<'_> {
         let area = titled(root, ctx, "Time history")?;
         let parts = area.split_evenly((2, 1));
         let r = time_range(ts, ctx.opts);
-        time_panel(&parts[0], &ctx.theme, "(a) x-direction", ts, &ts.x, &r, X_COLOR, "x (µm)")?;
-        time_panel(&parts[1], &ctx.theme, "(b) y-direction", ts, &ts.y, &r, Y_COLOR, "y (µm)")
+        let shaded = if ts.steady_start.is_some_and(|s| s < r.end) { " (shaded: steady window)" } else { "" };
+        time_panel(&parts[0], &ctx.theme, &format!("(a) x-direction{shaded}"), ts, &ts.x, &r, X_COLOR, "x (µm)")?;
+        time_panel(&parts[1], &ctx.theme, &format!("(b) y-direction{shaded}"), ts, &ts.y, &r, Y_COLOR, "y (µm)")
     }
 }
 

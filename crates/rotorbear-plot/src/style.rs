@@ -76,12 +76,13 @@ impl Theme {
         // Panels shrink fonts a little, never below legibility.
         let per_panel = ((w / cols.max(1)) as f64 / 900.0)
             .min((h / rows.max(1)) as f64 / 560.0)
-            .clamp(0.55, 2.5);
+            .clamp(0.55, 1.4);
         let s = (w as f64 / 1800.0).min(h as f64 / 1200.0).clamp(0.5, 4.0);
         let p = 0.5 * (s + per_panel);
+        let caption = (32.0 * p).max(14.0);
         Theme {
-            title: (40.0 * s).max(16.0),
-            caption: (32.0 * p).max(14.0),
+            title: (40.0 * s).max(16.0).max(caption * 1.12),
+            caption,
             label: (30.0 * p).max(13.0),
             tick: (25.0 * p).max(12.0),
             legend: (25.0 * p).max(12.0),
@@ -107,6 +108,20 @@ pub(crate) fn decimals_for(lo: f64, hi: f64, n: usize) -> usize {
         .find(|s| *s >= raw * 0.999)
         .unwrap_or(mag * 10.0);
     (-step.log10().floor()).max(0.0) as usize
+}
+
+/// Fewest decimals that print every multiple of `step` exactly (2.5 → 1, 0.25 → 2).
+pub(crate) fn step_decimals(step: f64) -> usize {
+    let step = step.abs();
+    if !(step > 0.0) || !step.is_finite() {
+        return 2;
+    }
+    (0..12)
+        .find(|&d| {
+            let v = step * 10f64.powi(d as i32);
+            (v - v.round()).abs() < 1e-6 * v.max(1.0)
+        })
+        .unwrap_or(12)
 }
 
 /// Formats a tick value with `decimals` places, no `-0`.
@@ -152,6 +167,10 @@ mod tests {
         assert_eq!(decimals_for(0.0, 20000.0, 8), 0);
         assert_eq!(decimals_for(1.46, 1.48, 4), 3);
         assert_eq!(fmt_tick(-0.0001, 2), "0.00");
+        assert_eq!(step_decimals(0.5), 1);
+        assert_eq!(step_decimals(2.5), 1);
+        assert_eq!(step_decimals(0.25), 2);
+        assert_eq!(step_decimals(500.0), 0);
     }
 
     #[test]

@@ -233,10 +233,14 @@ impl Draw for BallsFig<'_> {
         let mut pts: Vec<(f64, f64)> = e.points.iter().map(|q| (q.parameter, q.balls as f64)).collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         let top = pts.iter().map(|p| p.1).fold(1.0f64, f64::max);
+        let caption = match e.ball_count {
+            Some(n) => format!("Maximum number over the steady window (bearing of {n} balls)"),
+            None => "Maximum number over the steady window".to_string(),
+        };
         curve_panel(
             &area,
             ctx,
-            "Maximum number over the steady window",
+            &caption,
             &e.parameter,
             &pts,
             INK,
@@ -304,7 +308,7 @@ impl Draw for RegimeFig<'_> {
             &area,
             th,
             &Panel {
-                caption: Some("Motion class"),
+                caption: None,
                 x: xr,
                 y: be[0]..be[be.len() - 1],
                 xdesc: &r.parameter_a.label(),

@@ -7,8 +7,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::render::{chart, close_box, de, render, tick_formatter, titled, Ctx, Draw, Panel};
-use crate::style::{fmt_tick, min_max, Theme, FONT, INK, UM, X_COLOR, Y_COLOR};
+use crate::render::{chart, close_box, de, render, titled, Ctx, Draw, Panel};
+use crate::style::{fmt_tick, min_max, step_decimals, Theme, FONT, INK, UM, X_COLOR, Y_COLOR};
 use crate::{Axis, Figure, FigureOptions, Format, PlotError, Waterfall, WaterfallSlice};
 
 fn check(w: &Waterfall, figure: &str) -> Result<(), PlotError> {
@@ -86,6 +86,47 @@ fn param_range(w: &Waterfall, opts: &FigureOptions) -> Range<f64> {
 
 struct Waterfall3d<'a>(&'a Waterfall);
 
+/// Oblique projection of (frequency, amplitude, parameter), each normalised to [0, 1],
+/// onto the panel: frequency to the right, parameter receding up-right, amplitude up.
+#[derive(Clone, Copy)]
+struct Oblique {
+    origin: (f64, f64),
+    width: f64,
+    height: f64,
+    depth: (f64, f64),
+}
+
+impl Oblique {
+    fn at(&self, f: f64, a: f64, p: f64) -> (i32, i32) {
+        (
+            (self.origin.0 + f * self.width + p * self.depth.0).round() as i32,
+            (self.origin.1 - a * self.height - p * self.depth.1).round() as i32,
+        )
+    }
+}
+
+fn nice_ticks(r: &Range<f64>, n: usize) -> Vec<f64> {
+    let span = r.end - r.start;
+    if !(span > 0.0) {
+        return vec![r.start];
+    }
+    let raw = span / n.max(1) as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    let first = (r.start / step).ceil() as i64;
+    let last = (r.end / step + 1e-9).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+fn ticks_formatter(ticks: &[f64]) -> impl Fn(&f64) -> String {
+    let d = if ticks.len() >= 2 { step_decimals(ticks[1] - ticks[0]) } else { 2 };
+    move |v: &f64| fmt_tick(*v, d)
+}
+
 fn waterfall_3d_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     th: &Theme,
@@ -97,13 +138,37 @@ fn waterfall_3d_panel<DB: DrawingBackend>(
 ) -> Result<(), PlotError> {
     let fr = freq_range(w, opts);
     let pr = param_range(w, opts);
-    let slices: Vec<&WaterfallSlice> = w
+    let mut slices: Vec<&WaterfallSlice> = w
         .slices
         .iter()
         .filter(|s| s.parameter >= pr.start && s.parameter <= pr.end)
         .collect();
+    slices.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
     let idx = pick(slices.len(), 60);
-    let bins = 500;
+    let area = area
+        .titled(caption, (FONT, th.caption).into_font().color(&INK))
+        .map_err(de)?;
+    let (aw, ah) = area.dim_in_pixel();
+    let (aw, ah) = (aw as f64, ah as f64);
+    let tick_font = (FONT, th.tick).into_font().color(&INK);
+    let label_font = (FONT, th.label).into_font().color(&INK);
+    let ptitle = w.parameter.label();
+    let left = th.tick * 3.0 + th.label * 1.6;
+    let bottom = th.tick * 1.8 + th.label * 2.2;
+    let top = th.tick * 1.0;
+    let avail_w = aw - left - th.tick * 1.0;
+    let depth_x = 0.24 * avail_w;
+    let right = th.tick * 3.2 + th.label * 1.6;
+    let width = aw - left - right - depth_x;
+    let depth_y = 0.24 * (ah - top - bottom);
+    let height = ah - top - bottom - depth_y;
+    let pj = Oblique {
+        origin: (left, ah - bottom),
+        width,
+        height,
+        depth: (depth_x, depth_y),
+    };
+    let bins = (width as usize / 2).clamp(50, 1000);
     let curves: Vec<(f64, Vec<f64>)> = idx
         .iter()
         .map(|&i| (slices[i].parameter, binned(slices[i], axis, &fr, bins)))
@@ -113,86 +178,108 @@ fn waterfall_3d_panel<DB: DrawingBackend>(
         .flat_map(|c| c.1.iter().copied())
         .fold(0.0f64, f64::max);
     let amax = if amax > 0.0 { amax * 1.05 } else { 1.0 };
+    let fnorm = |f: f64| (f - fr.start) / (fr.end - fr.start);
+    let pnorm = |p: f64| (p - pr.start) / (pr.end - pr.start);
+    let grid = RGBColor(215, 215, 215);
 
-    let area = area.titled(caption, (FONT, th.caption).into_font().color(&INK)).map_err(de)?;
-    let (aw, ah) = area.dim_in_pixel();
-    let mut ch = ChartBuilder::on(&area)
-        .margin((th.tick * 1.2) as u32)
-        .build_cartesian_3d(fr.clone(), 0.0..amax, pr.clone())
+    // Back wall (amplitude grid) and floor outline.
+    let wall = vec![pj.at(0.0, 0.0, 1.0), pj.at(1.0, 0.0, 1.0), pj.at(1.0, 1.0, 1.0), pj.at(0.0, 1.0, 1.0)];
+    area.draw(&Polygon::new(wall, RGBColor(247, 247, 247).filled())).map_err(de)?;
+    let side = vec![pj.at(0.0, 0.0, 0.0), pj.at(0.0, 0.0, 1.0), pj.at(0.0, 1.0, 1.0), pj.at(0.0, 1.0, 0.0)];
+    area.draw(&Polygon::new(side, RGBColor(250, 250, 250).filled())).map_err(de)?;
+    let aticks = nice_ticks(&(0.0..amax), 4);
+    let fa = ticks_formatter(&aticks);
+    for a in &aticks {
+        let an = a / amax;
+        area.draw(&PathElement::new(
+            vec![pj.at(0.0, an, 0.0), pj.at(0.0, an, 1.0), pj.at(1.0, an, 1.0)],
+            grid.stroke_width(1),
+        ))
         .map_err(de)?;
-    ch.with_projection(|mut p| {
-        p.yaw = 0.62;
-        p.pitch = 0.32;
-        p.scale = 0.78;
-        p.into_matrix()
-    });
-    let fx = tick_formatter(&fr, 5);
-    let fy = tick_formatter(&(0.0..amax), 4);
-    let fz = tick_formatter(&pr, 5);
-    ch.configure_axes()
-        .x_labels(5)
-        .y_labels(4)
-        .z_labels(5)
-        .x_formatter(&fx)
-        .y_formatter(&fy)
-        .z_formatter(&fz)
-        .max_light_lines(0)
-        .label_style((FONT, th.tick * 0.9).into_font().color(&INK))
-        .bold_grid_style(RGBColor(215, 215, 215).stroke_width(1))
-        .axis_panel_style(RGBColor(246, 246, 246).filled())
-        .tick_size((th.tick * 0.3) as i32)
-        .draw()
+    }
+    let fticks = nice_ticks(&fr, ((width / (th.tick * 3.5)) as usize).clamp(4, 10));
+    for f in &fticks {
+        area.draw(&PathElement::new(
+            vec![pj.at(fnorm(*f), 0.0, 1.0), pj.at(fnorm(*f), 1.0, 1.0)],
+            grid.stroke_width(1),
+        ))
         .map_err(de)?;
-
-    // Back to front, each slice hides what lies behind it (a white curtain under the curve).
-    let spec = ch.as_coord_spec().clone();
-    let depth = |z: f64| spec.translate(&(fr.start, 0.0, z)).1;
-    let mut order: Vec<usize> = (0..curves.len()).collect();
-    order.sort_by_key(|&i| depth(curves[i].0));
-    let df = (fr.end - fr.start) / bins as f64;
-    for i in order {
-        let (z, a) = (&curves[i].0, &curves[i].1);
-        let mut line: Vec<(f64, f64, f64)> = Vec::with_capacity(bins + 2);
-        line.push((fr.start, 0.0, *z));
-        line.extend(a.iter().enumerate().map(|(k, v)| (fr.start + (k as f64 + 0.5) * df, *v, *z)));
-        line.push((fr.end, 0.0, *z));
-        ch.draw_series(std::iter::once(Polygon::new(line.clone(), WHITE.filled())))
-            .map_err(de)?;
-        ch.draw_series(std::iter::once(PathElement::new(line, color.stroke_width(th.line.div_ceil(2)))))
-            .map_err(de)?;
     }
 
-    // Axis titles next to the edges plotters labels.
-    let font = (FONT, th.label).into_font().color(&INK);
-    let root = area.clone();
-    let base = area.get_base_pixel();
-    let at = |p: (f64, f64, f64)| {
-        let (x, y) = spec.translate(&p);
-        (x - base.0, y - base.1)
-    };
-    let off = (th.tick * 2.6) as i32;
-    let (fx0, fy0) = at((0.5 * (fr.start + fr.end), 0.0, pr.start));
-    root.draw(&Text::new(
+    // Slices back to front; each white curtain hides what lies behind it.
+    let line = color.stroke_width(th.line.div_ceil(2));
+    for (p, a) in curves.iter().rev() {
+        let pn = pnorm(*p);
+        let mut pts: Vec<(i32, i32)> = Vec::with_capacity(bins + 2);
+        pts.push(pj.at(0.0, 0.0, pn));
+        pts.extend(
+            a.iter()
+                .enumerate()
+                .map(|(k, v)| pj.at((k as f64 + 0.5) / bins as f64, v / amax, pn)),
+        );
+        pts.push(pj.at(1.0, 0.0, pn));
+        area.draw(&Polygon::new(pts.clone(), WHITE.filled())).map_err(de)?;
+        area.draw(&PathElement::new(pts, line)).map_err(de)?;
+    }
+
+    // Axes: frequency along the front, parameter along the right, amplitude at the front left.
+    let axis_style = INK.stroke_width(th.line.div_ceil(2).max(1));
+    let tk = (th.tick * 0.4) as i32;
+    area.draw(&PathElement::new(vec![pj.at(0.0, 0.0, 0.0), pj.at(1.0, 0.0, 0.0)], axis_style))
+        .map_err(de)?;
+    let ff = ticks_formatter(&fticks);
+    for f in &fticks {
+        let (x, y) = pj.at(fnorm(*f), 0.0, 0.0);
+        area.draw(&PathElement::new(vec![(x, y), (x, y + tk)], axis_style)).map_err(de)?;
+        area.draw(&Text::new(ff(f), (x, y + tk + 2), tick_font.clone().pos(Pos::new(HPos::Center, VPos::Top))))
+            .map_err(de)?;
+    }
+    let (mx, my) = pj.at(0.5, 0.0, 0.0);
+    area.draw(&Text::new(
         "Frequency f (Hz)",
-        (fx0 - off / 2, fy0 + off),
-        font.clone().pos(Pos::new(HPos::Right, VPos::Top)),
+        (mx, my + tk + (th.tick * 1.6) as i32),
+        label_font.clone().pos(Pos::new(HPos::Center, VPos::Top)),
     ))
     .map_err(de)?;
-    let (zx0, zy0) = at((fr.end, 0.0, 0.5 * (pr.start + pr.end)));
-    root.draw(&Text::new(
-        w.parameter.label(),
-        (zx0 + off / 2, zy0 + off),
-        font.clone().pos(Pos::new(HPos::Left, VPos::Top)),
+
+    area.draw(&PathElement::new(vec![pj.at(1.0, 0.0, 0.0), pj.at(1.0, 0.0, 1.0)], axis_style))
+        .map_err(de)?;
+    let pticks = nice_ticks(&pr, 5);
+    let fp = ticks_formatter(&pticks);
+    for p in &pticks {
+        let (x, y) = pj.at(1.0, 0.0, pnorm(*p));
+        area.draw(&PathElement::new(vec![(x, y), (x + tk, y)], axis_style)).map_err(de)?;
+        area.draw(&Text::new(fp(p), (x + tk + 3, y), tick_font.clone().pos(Pos::new(HPos::Left, VPos::Center))))
+            .map_err(de)?;
+    }
+    let (_, my) = pj.at(1.0, 0.0, 0.5);
+    area.draw(&Text::new(
+        ptitle,
+        ((aw - th.label * 1.5) as i32, my),
+        label_font
+            .clone()
+            .transform(FontTransform::Rotate90)
+            .pos(Pos::new(HPos::Center, VPos::Top)),
     ))
     .map_err(de)?;
-    let (yx0, yy0) = at((fr.start, amax, pr.start));
-    root.draw(&Text::new(
+
+    area.draw(&PathElement::new(vec![pj.at(0.0, 0.0, 0.0), pj.at(0.0, 1.0, 0.0)], axis_style))
+        .map_err(de)?;
+    for a in &aticks {
+        let (x, y) = pj.at(0.0, a / amax, 0.0);
+        area.draw(&PathElement::new(vec![(x - tk, y), (x, y)], axis_style)).map_err(de)?;
+        area.draw(&Text::new(fa(a), (x - tk - 3, y), tick_font.clone().pos(Pos::new(HPos::Right, VPos::Center))))
+            .map_err(de)?;
+    }
+    let (x0, y0) = pj.at(0.0, 0.5, 0.0);
+    area.draw(&Text::new(
         format!("Amplitude of {} (µm)", axis.name()),
-        (yx0.max(0), (yy0 - off / 2).max(0)),
-        font.pos(Pos::new(HPos::Left, VPos::Bottom)),
+        (x0 - tk - (th.tick * 2.4) as i32 - (th.label * 1.3) as i32, y0),
+        label_font
+            .transform(FontTransform::Rotate270)
+            .pos(Pos::new(HPos::Center, VPos::Top)),
     ))
     .map_err(de)?;
-    let _ = (aw, ah);
     Ok(())
 }
 
