@@ -176,7 +176,7 @@ pub(crate) fn chart<'a, DB: DrawingBackend>(
 ) -> Result<Chart<'a, DB>, PlotError> {
     let (aw, ah) = area.dim_in_pixel();
     let nx = ((aw as f64 / (th.tick * 5.5)) as usize).clamp(3, 10);
-    let ny = ((ah as f64 / (th.tick * 3.0)) as usize).clamp(3, 10);
+    let ny = ((ah as f64 / (th.tick * 2.4)) as usize).clamp(3, 10);
     let fx = tick_formatter(&p.x, nx);
     let ny = if p.y_integer {
         ((p.y.end - p.y.start).round() as usize + 1).clamp(2, ny.max(2))
@@ -204,7 +204,7 @@ pub(crate) fn chart<'a, DB: DrawingBackend>(
         .unwrap_or(4)
         .max(5) as f64;
     let y_area = (widest * th.tick * 0.62 + th.label * 1.9) as u32;
-    let x_area = (th.tick * 1.5 + th.label * 1.9) as u32;
+    let x_area = (th.tick * 1.5 + th.label * 1.6) as u32;
     let mut b = ChartBuilder::on(area);
     b.margin_right((th.tick * 1.2) as u32)
         .margin_top((th.tick * 0.6) as u32)

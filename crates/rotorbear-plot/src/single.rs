@@ -179,7 +179,7 @@ fn orbit_panel<DB: DrawingBackend>(
     let (aw, ah) = area.dim_in_pixel();
     // Estimated plot box: area less label areas, caption and margins (see `chart`).
     let pw = aw as f64 - (7.0 * th.tick * 0.62 + th.label * 1.9) - th.tick * 1.2;
-    let ph = ah as f64 - (th.tick * 1.5 + th.label * 1.9) - th.caption * 1.6 - th.tick * 0.6;
+    let ph = ah as f64 - (th.tick * 1.5 + th.label * 1.6) - th.caption * 1.6 - th.tick * 0.6;
     let (xr, yr) = equal_aspect(xs, ys, pw, ph);
     let mut ch = chart(
         area,

@@ -1,1 +1,335 @@
+//! Integration tests: every figure renders, is not blank, carries its labels; errors are clear.
 
+use std::path::{Path, PathBuf};
+
+use rotorbear_plot::*;
+
+fn out_dir(test: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("rotorbear-plot").join(test);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Small fixtures for every figure.
+struct Fixture {
+    ts: TimeSeries,
+    spectrum: Spectrum,
+    poincare: Vec<PoincareSet>,
+    bifurcation: Bifurcation,
+    waterfall: Waterfall,
+    p2p: PeakToPeak,
+    balls: ElastoplasticBalls,
+    regime: RegimeMap,
+}
+
+fn fixture() -> Fixture {
+    Fixture {
+        ts: fixtures::timeseries(),
+        spectrum: fixtures::spectrum(),
+        poincare: fixtures::poincare(),
+        bifurcation: fixtures::bifurcation(120, 24),
+        waterfall: fixtures::waterfall(12),
+        p2p: fixtures::peak_to_peak(40),
+        balls: fixtures::elastoplastic_balls(40),
+        regime: fixtures::regime_map(12, 9),
+    }
+}
+
+fn draw(f: &Fixture, fig: Figure, opts: &FigureOptions, path: &Path) -> Result<(), PlotError> {
+    match fig {
+        Figure::Timeseries => render_timeseries(&f.ts, opts, path),
+        Figure::Orbit => render_orbit(&f.ts, opts, path),
+        Figure::Phase => render_phase(&f.ts, opts, path),
+        Figure::Poincare => render_poincare(&f.poincare, opts, path),
+        Figure::Spectrum => render_spectrum(&f.spectrum, opts, path),
+        Figure::Panel => render_panel(&f.ts, &f.poincare[0], &f.spectrum, opts, path),
+        Figure::Bifurcation => render_bifurcation(&f.bifurcation, opts, path),
+        Figure::Waterfall => render_waterfall(&f.waterfall, opts, path),
+        Figure::WaterfallHeatmap => render_waterfall_heatmap(&f.waterfall, opts, path),
+        Figure::PeakToPeak => render_peak_to_peak(&f.p2p, opts, path),
+        Figure::ElastoplasticBalls => render_elastoplastic_balls(&f.balls, opts, path),
+        Figure::RegimeMap => render_regime_map(&f.regime, opts, path),
+    }
+}
+
+struct Rgb {
+    w: usize,
+    h: usize,
+    data: Vec<u8>,
+}
+
+fn read_png(path: &Path) -> Rgb {
+    let dec = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let mut reader = dec.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb, "{}", path.display());
+    buf.truncate(info.buffer_size());
+    Rgb {
+        w: info.width as usize,
+        h: info.height as usize,
+        data: buf,
+    }
+}
+
+/// Luminance variance and distinct colours inside the central region (where the plots are).
+fn centre_stats(img: &Rgb) -> (f64, usize) {
+    let (x0, x1) = (img.w / 5, img.w * 4 / 5);
+    let (y0, y1) = (img.h / 5, img.h * 4 / 5);
+    let mut sum = 0.0;
+    let mut sum2 = 0.0;
+    let mut n = 0.0;
+    let mut colours = std::collections::HashSet::new();
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let i = 3 * (y * img.w + x);
+            let px = [img.data[i], img.data[i + 1], img.data[i + 2]];
+            let l = 0.299 * px[0] as f64 + 0.587 * px[1] as f64 + 0.114 * px[2] as f64;
+            sum += l;
+            sum2 += l * l;
+            n += 1.0;
+            colours.insert(px);
+        }
+    }
+    let mean = sum / n;
+    (sum2 / n - mean * mean, colours.len())
+}
+
+#[test]
+fn every_figure_renders_a_non_blank_png_at_least_1600_wide() {
+    let f = fixture();
+    let dir = out_dir("png");
+    let opts = FigureOptions {
+        title: Some(case_title("fixture", &[("N", "2500 rpm")])),
+        ..Default::default()
+    };
+    for fig in Figure::ALL {
+        let path = dir.join(fig.file_name(Format::Png));
+        draw(&f, fig, &opts, &path).unwrap_or_else(|e| panic!("{fig}: {e}"));
+        let img = read_png(&path);
+        assert!(img.w >= 1600, "{fig}: {} px wide", img.w);
+        let (var, colours) = centre_stats(&img);
+        assert!(var > 50.0, "{fig}: luminance variance {var} looks blank");
+        assert!(colours >= 2, "{fig}: {colours} colours in the plot area");
+        // Data, not just black and grey axes: some saturated pixel is drawn.
+        let coloured = img.data.chunks(3).any(|p| {
+            let (mx, mn) = (p.iter().max().unwrap(), p.iter().min().unwrap());
+            mx - mn > 60
+        });
+        let ink_only = [Figure::Orbit, Figure::ElastoplasticBalls];
+        assert!(coloured || ink_only.contains(&fig), "{fig}: no coloured pixel");
+    }
+}
+
+#[test]
+fn size_options_are_honoured() {
+    let f = fixture();
+    let dir = out_dir("size");
+    let path = dir.join("spectrum.png");
+    let opts = FigureOptions {
+        width: Some(2400),
+        height: Some(900),
+        fmax: Some(300.0),
+        ..Default::default()
+    };
+    render_spectrum(&f.spectrum, &opts, &path).unwrap();
+    let img = read_png(&path);
+    assert_eq!((img.w, img.h), (2400, 900));
+}
+
+/// Text nodes of an SVG, in document order.
+fn svg_texts(svg: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = svg;
+    while let Some(i) = rest.find("<text") {
+        rest = &rest[i..];
+        let open_end = rest.find('>').unwrap();
+        let close = rest.find("</text>").unwrap();
+        out.push(rest[open_end + 1..close].trim().to_string());
+        rest = &rest[close + 7..];
+    }
+    out
+}
+
+/// Element counts of an SVG by tag, sorted.
+fn svg_tags(svg: &str) -> Vec<(String, usize)> {
+    let mut m = std::collections::BTreeMap::new();
+    for part in svg.split('<').skip(1) {
+        let tag: String = part
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric())
+            .collect();
+        if !tag.is_empty() {
+            *m.entry(tag).or_insert(0) += 1;
+        }
+    }
+    m.into_iter().collect()
+}
+
+#[test]
+fn every_svg_carries_its_axis_labels_and_units() {
+    let f = fixture();
+    let dir = out_dir("svg");
+    let opts = FigureOptions {
+        format: Format::Svg,
+        ..Default::default()
+    };
+    let expect: &[(Figure, &[&str])] = &[
+        (Figure::Timeseries, &["Time t (s)", "x (µm)", "y (µm)"]),
+        (Figure::Orbit, &["x (µm)", "y (µm)"]),
+        (Figure::Phase, &["x (µm)", "ẋ (µm/s)", "y (µm)", "ẏ (µm/s)"]),
+        (Figure::Poincare, &["x (µm)", "ẋ (µm/s)", "ẏ (µm/s)", "shaft", "ball-pass"]),
+        (Figure::Spectrum, &["Frequency f (Hz)", "Amplitude of x (µm)", "1X", "BPF", "2 BPF"]),
+        (Figure::Panel, &["x (µm)", "ẋ (µm/s)", "Frequency f (Hz)", "Amplitude (µm)"]),
+        (Figure::Bifurcation, &["Rotor mass M (kg)", "Peaks of x (µm)", "Peaks of y (µm)", "chaotic", "period-3", "quasi-periodic"]),
+        (Figure::Waterfall, &["Frequency f (Hz)", "Rotor mass M (kg)", "Amplitude of x (µm)"]),
+        (Figure::WaterfallHeatmap, &["Frequency f (Hz)", "Rotor mass M (kg)", "µm"]),
+        (Figure::PeakToPeak, &["Rotor mass M (kg)", "Peak-to-peak x (µm)", "Peak-to-peak y (µm)"]),
+        (Figure::ElastoplasticBalls, &["Rotor mass M (kg)", "Balls in elastoplastic contact"]),
+        (Figure::RegimeMap, &["Rotor mass M (kg)", "Rotational speed N (rpm)", "period-1"]),
+    ];
+    assert_eq!(expect.len(), Figure::ALL.len());
+    for (fig, labels) in expect {
+        let path = dir.join(fig.file_name(Format::Svg));
+        draw(&f, *fig, &opts, &path).unwrap_or_else(|e| panic!("{fig}: {e}"));
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(svg.starts_with("<svg"), "{fig}");
+        let texts = svg_texts(&svg);
+        for l in *labels {
+            assert!(texts.iter().any(|t| t.contains(l)), "{fig}: no text `{l}` in {texts:?}");
+        }
+    }
+}
+
+#[test]
+fn displacements_are_drawn_in_micrometres() {
+    // The fixture's x sits near -6 µm: its ticks must read like -6, not -6e-6 or -0.000006.
+    let f = fixture();
+    let path = out_dir("units").join("t.svg");
+    let opts = FigureOptions {
+        format: Format::Svg,
+        ..Default::default()
+    };
+    render_timeseries(&f.ts, &opts, &path).unwrap();
+    let texts = svg_texts(&std::fs::read_to_string(&path).unwrap());
+    assert!(texts.iter().any(|t| t == "-6"), "{texts:?}");
+    assert!(!texts.iter().any(|t| t.contains("e-")), "{texts:?}");
+}
+
+#[test]
+fn snapshot_spectrum_svg_structure() {
+    let f = fixture();
+    let path = out_dir("snap-spectrum").join("s.svg");
+    let opts = FigureOptions {
+        format: Format::Svg,
+        title: Some("fixture, N = 2500 rpm".into()),
+        fmax: Some(800.0),
+        ..Default::default()
+    };
+    render_spectrum(&f.spectrum, &opts, &path).unwrap();
+    let svg = std::fs::read_to_string(&path).unwrap();
+    insta::assert_debug_snapshot!("spectrum_texts", svg_texts(&svg));
+    insta::assert_debug_snapshot!("spectrum_tags", svg_tags(&svg));
+}
+
+#[test]
+fn snapshot_peak_to_peak_svg_structure() {
+    let f = fixture();
+    let path = out_dir("snap-p2p").join("p.svg");
+    let opts = FigureOptions {
+        format: Format::Svg,
+        title: Some("fixture, N = 2500 rpm".into()),
+        ..Default::default()
+    };
+    render_peak_to_peak(&f.p2p, &opts, &path).unwrap();
+    let svg = std::fs::read_to_string(&path).unwrap();
+    insta::assert_debug_snapshot!("peak_to_peak_texts", svg_texts(&svg));
+    insta::assert_debug_snapshot!("peak_to_peak_tags", svg_tags(&svg));
+}
+
+#[test]
+fn mismatched_lengths_name_the_field_and_leave_no_file() {
+    let mut ts = fixtures::timeseries();
+    ts.vy.pop();
+    let path = out_dir("bad").join("t.png");
+    let err = render_timeseries(&ts, &FigureOptions::default(), &path).unwrap_err();
+    match &err {
+        PlotError::InvalidData { figure, field, .. } => {
+            assert_eq!((figure.as_str(), field.as_str()), ("timeseries", "vy"));
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(err.to_string().contains("vy"), "{err}");
+    assert!(!path.exists());
+}
+
+#[test]
+fn missing_poincare_sections_are_missing_data() {
+    let err = render_poincare(&[], &FigureOptions::default(), out_dir("none").join("p.png")).unwrap_err();
+    assert!(matches!(err, PlotError::MissingData { ref figure, .. } if figure == "poincare"), "{err:?}");
+    let e = PlotError::missing("bifurcation", "peaks.csv (per-point peaks of the sweep)");
+    assert_eq!(
+        e.to_string(),
+        "figure `bifurcation` needs peaks.csv (per-point peaks of the sweep), which is missing"
+    );
+}
+
+#[test]
+fn bad_options_are_rejected_before_drawing() {
+    let f = fixture();
+    let path = out_dir("opts").join("s.png");
+    for (opts, option) in [
+        (FigureOptions { width: Some(10), ..Default::default() }, "width"),
+        (FigureOptions { fmax: Some(-1.0), ..Default::default() }, "fmax"),
+        (FigureOptions { xlim: Some((5.0, 1.0)), ..Default::default() }, "xlim"),
+    ] {
+        let err = render_spectrum(&f.spectrum, &opts, &path).unwrap_err();
+        assert!(matches!(&err, PlotError::InvalidOption { option: o, .. } if o == option), "{err:?}");
+    }
+    assert!(!path.exists());
+}
+
+#[test]
+fn names_parse_back() {
+    for fig in Figure::ALL {
+        assert_eq!(fig.name().parse::<Figure>().unwrap(), fig);
+    }
+    assert!(matches!("orbits".parse::<Figure>(), Err(PlotError::UnknownFigure { .. })));
+    for c in [
+        MotionClass::Equilibrium,
+        MotionClass::Period(1),
+        MotionClass::Period(7),
+        MotionClass::QuasiPeriodic,
+        MotionClass::Chaotic,
+        MotionClass::Unknown,
+    ] {
+        assert_eq!(c.to_string().parse::<MotionClass>().unwrap(), c);
+    }
+    assert!("period-0".parse::<MotionClass>().is_err());
+    assert!("periodic".parse::<MotionClass>().is_err());
+    assert_eq!("svg".parse::<Format>().unwrap(), Format::Svg);
+}
+
+#[test]
+fn classes_get_distinct_colours() {
+    let classes = [
+        MotionClass::Equilibrium,
+        MotionClass::Period(1),
+        MotionClass::Period(2),
+        MotionClass::Period(3),
+        MotionClass::Period(4),
+        MotionClass::Period(5),
+        MotionClass::QuasiPeriodic,
+        MotionClass::Chaotic,
+        MotionClass::Unknown,
+    ];
+    let colours: std::collections::HashSet<_> = classes
+        .iter()
+        .map(|c| {
+            let k = class_color(*c);
+            (k.0, k.1, k.2)
+        })
+        .collect();
+    assert_eq!(colours.len(), classes.len());
+}
