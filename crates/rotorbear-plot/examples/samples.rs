@@ -5,14 +5,24 @@ use std::path::PathBuf;
 use rotorbear_plot::*;
 
 fn main() -> Result<(), PlotError> {
-    let dir = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "plot-samples".into()));
-    let run = case_title("6804 polymer bearing", &[("M", "1.5 kg"), ("N", "2500 rpm")]);
+    let dir = PathBuf::from(
+        std::env::args()
+            .nth(1)
+            .unwrap_or_else(|| "plot-samples".into()),
+    );
+    let run = case_title(
+        "6804 polymer bearing",
+        &[("M", "1.5 kg"), ("N", "2500 rpm")],
+    );
     let sweep = case_title("6804 polymer bearing", &[("N", "2500 rpm")]);
     let ts = fixtures::timeseries();
     let sp = fixtures::spectrum();
     let pc = fixtures::poincare();
     let only = std::env::var("ONLY").ok();
-    let want = |f: Figure| only.as_deref().is_none_or(|o| o.split(',').any(|n| n == f.name()));
+    let want = |f: Figure| {
+        only.as_deref()
+            .is_none_or(|o| o.split(',').any(|n| n == f.name()))
+    };
     for format in [Format::Png, Format::Svg] {
         let o = |t: &str| FigureOptions {
             format,
@@ -20,19 +30,73 @@ fn main() -> Result<(), PlotError> {
             ..Default::default()
         };
         let p = |f: Figure| dir.join(f.file_name(format));
-        if want(Figure::Timeseries) { render_timeseries(&ts, &o(&run), p(Figure::Timeseries))?; }
-        if want(Figure::Orbit) { render_orbit(&ts, &o(&run), p(Figure::Orbit))?; }
-        if want(Figure::Phase) { render_phase(&ts, &o(&run), p(Figure::Phase))?; }
-        if want(Figure::Poincare) { render_poincare(&pc, &o(&run), p(Figure::Poincare))?; }
-        if want(Figure::Spectrum) { render_spectrum(&sp, &o(&run), p(Figure::Spectrum))?; }
-        if want(Figure::Panel) { render_panel(&ts, &pc[0], &sp, &o(&run), p(Figure::Panel))?; }
-        if want(Figure::Bifurcation) { render_bifurcation(&fixtures::bifurcation(400, 60), &o(&sweep), p(Figure::Bifurcation))?; }
+        if want(Figure::Timeseries) {
+            render_timeseries(&ts, &o(&run), p(Figure::Timeseries))?;
+        }
+        if want(Figure::Orbit) {
+            render_orbit(&ts, &o(&run), p(Figure::Orbit))?;
+        }
+        if want(Figure::Phase) {
+            render_phase(&ts, &o(&run), p(Figure::Phase))?;
+        }
+        if want(Figure::Poincare) {
+            render_poincare(&pc, &o(&run), p(Figure::Poincare))?;
+        }
+        if want(Figure::Spectrum) {
+            render_spectrum(&sp, &o(&run), p(Figure::Spectrum))?;
+        }
+        if want(Figure::Panel) {
+            render_panel(&ts, &pc[0], &sp, &o(&run), p(Figure::Panel))?;
+        }
+        if want(Figure::Bifurcation) {
+            render_bifurcation(
+                &fixtures::bifurcation(400, 60),
+                &o(&sweep),
+                p(Figure::Bifurcation),
+            )?;
+        }
         let wf = fixtures::waterfall(47);
-        if want(Figure::Waterfall) { render_waterfall(&wf, &FigureOptions { fmax: Some(800.0), ..o(&sweep) }, p(Figure::Waterfall))?; }
-        if want(Figure::WaterfallHeatmap) { render_waterfall_heatmap(&wf, &FigureOptions { fmax: Some(800.0), ..o(&sweep) }, p(Figure::WaterfallHeatmap))?; }
-        if want(Figure::PeakToPeak) { render_peak_to_peak(&fixtures::peak_to_peak(93), &o(&sweep), p(Figure::PeakToPeak))?; }
-        if want(Figure::ElastoplasticBalls) { render_elastoplastic_balls(&fixtures::elastoplastic_balls(93), &o(&sweep), p(Figure::ElastoplasticBalls))?; }
-        if want(Figure::RegimeMap) { render_regime_map(&fixtures::regime_map(40, 30), &o("6804 polymer bearing"), p(Figure::RegimeMap))?; }
+        if want(Figure::Waterfall) {
+            render_waterfall(
+                &wf,
+                &FigureOptions {
+                    fmax: Some(800.0),
+                    ..o(&sweep)
+                },
+                p(Figure::Waterfall),
+            )?;
+        }
+        if want(Figure::WaterfallHeatmap) {
+            render_waterfall_heatmap(
+                &wf,
+                &FigureOptions {
+                    fmax: Some(800.0),
+                    ..o(&sweep)
+                },
+                p(Figure::WaterfallHeatmap),
+            )?;
+        }
+        if want(Figure::PeakToPeak) {
+            render_peak_to_peak(
+                &fixtures::peak_to_peak(93),
+                &o(&sweep),
+                p(Figure::PeakToPeak),
+            )?;
+        }
+        if want(Figure::ElastoplasticBalls) {
+            render_elastoplastic_balls(
+                &fixtures::elastoplastic_balls(93),
+                &o(&sweep),
+                p(Figure::ElastoplasticBalls),
+            )?;
+        }
+        if want(Figure::RegimeMap) {
+            render_regime_map(
+                &fixtures::regime_map(40, 30),
+                &o("6804 polymer bearing"),
+                p(Figure::RegimeMap),
+            )?;
+        }
     }
     println!("wrote {}", dir.display());
     Ok(())

@@ -133,7 +133,11 @@ impl FromStr for Axis {
         match s.trim() {
             "x" | "X" => Ok(Axis::X),
             "y" | "Y" => Ok(Axis::Y),
-            other => Err(PlotError::invalid("bifurcation", "axis", format!("is `{other}`, expected x or y"))),
+            other => Err(PlotError::invalid(
+                "bifurcation",
+                "axis",
+                format!("is `{other}`, expected x or y"),
+            )),
         }
     }
 }

@@ -123,7 +123,10 @@ fn spectrum_scaled(sx: f64, sy: f64, broadband: f64, seed: u64) -> Spectrum {
     let amp = |axis: Axis, s: f64, noise: &mut Noise| -> Vec<f64> {
         f.iter()
             .map(|&f| {
-                let peaks: f64 = terms(axis).iter().map(|(a, f0, _)| lorentz(f, *f0, *a * s, 1.5)).sum();
+                let peaks: f64 = terms(axis)
+                    .iter()
+                    .map(|(a, f0, _)| lorentz(f, *f0, *a * s, 1.5))
+                    .sum();
                 let floor = 2e-10 * (1.0 + noise.next());
                 let bb = broadband * s * 0.12e-6 * noise.next() * (-f / 600.0).exp();
                 peaks + floor + bb
@@ -145,7 +148,10 @@ pub fn poincare() -> Vec<PoincareSet> {
         clock: clock.to_string(),
         points: (0..n).map(|k| state(0.6 + k as f64 / hz)).collect(),
     };
-    vec![section("shaft", SHAFT_HZ, 400), section("ball-pass", BALL_PASS_HZ, 400)]
+    vec![
+        section("shaft", SHAFT_HZ, 400),
+        section("ball-pass", BALL_PASS_HZ, 400),
+    ]
 }
 
 /// Motion class of the fixture mass sweep (after the paper's Fig. 7 narrative).
@@ -189,7 +195,10 @@ pub fn bifurcation(n: usize, peaks: usize) -> Bifurcation {
     for i in 0..n {
         let m = mass_at(i, n);
         let class = class_for_mass(m);
-        classes.push(ClassAt { parameter: m, class });
+        classes.push(ClassAt {
+            parameter: m,
+            class,
+        });
         for axis in [Axis::X, Axis::Y] {
             let centre = match axis {
                 Axis::X => -4.0e-6 * m,
@@ -236,7 +245,11 @@ pub fn waterfall(n: usize) -> Waterfall {
         slices: (0..n)
             .map(|i| {
                 let m = mass_at(i, n);
-                let bb = if class_for_mass(m) == MotionClass::Chaotic { 1.0 } else { 0.0 };
+                let bb = if class_for_mass(m) == MotionClass::Chaotic {
+                    1.0
+                } else {
+                    0.0
+                };
                 let sx = resonance(Axis::X, m) / 1.0e-6 * 0.5;
                 let sy = resonance(Axis::Y, m) / 1.4e-6 * 0.5;
                 WaterfallSlice {

@@ -40,5 +40,7 @@ pub use single::{
     render_orbit, render_panel, render_phase, render_poincare, render_spectrum, render_timeseries,
 };
 pub use style::class_color;
+pub use sweep::{
+    render_bifurcation, render_elastoplastic_balls, render_peak_to_peak, render_regime_map,
+};
 pub use waterfall::{render_waterfall, render_waterfall_heatmap};
-pub use sweep::{render_bifurcation, render_elastoplastic_balls, render_peak_to_peak, render_regime_map};

@@ -25,8 +25,11 @@ pub(crate) trait Draw {
     /// Panels across and down, to scale fonts.
     fn grid(&self) -> (u32, u32);
     /// Draws on a white, titled-by-caller root.
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx)
-        -> Result<(), PlotError>;
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError>;
 }
 
 /// Maps a plotters error into ours; the figure name is filled in by [`render`].
@@ -213,9 +216,7 @@ pub(crate) fn chart<'a, DB: DrawingBackend>(
     if let Some(c) = p.caption {
         b.caption(c, (FONT, th.caption).into_font().color(&INK));
     }
-    let mut ch = b
-        .build_cartesian_2d(p.x.clone(), p.y.clone())
-        .map_err(de)?;
+    let mut ch = b.build_cartesian_2d(p.x.clone(), p.y.clone()).map_err(de)?;
     ch.configure_mesh()
         .x_labels(nx)
         .y_labels(ny)
@@ -269,7 +270,12 @@ pub(crate) fn thin(
 
 /// Min/max decimation of `v(t)` to `cols` columns over `t ∈ r`: each column keeps its
 /// first, min, max and last samples in time order, so peaks survive.
-pub(crate) fn decimate_minmax(t: &[f64], v: &[f64], r: &Range<f64>, cols: usize) -> Vec<(f64, f64)> {
+pub(crate) fn decimate_minmax(
+    t: &[f64],
+    v: &[f64],
+    r: &Range<f64>,
+    cols: usize,
+) -> Vec<(f64, f64)> {
     let cols = cols.max(1);
     let n = t.len().min(v.len());
     if n <= cols * 4 {
@@ -336,15 +342,23 @@ pub(crate) fn draw_dots<DB: DrawingBackend>(
     let area = ch.plotting_area().strip_coord_spec();
     let r0 = dot / 2;
     let r1 = dot - r0;
+    // One rectangle per horizontal run of equal colour keeps SVGs small.
     for v in 0..h {
-        for u in 0..w {
-            let c = grid[(v * w + u) as usize];
+        let row = &grid[(v * w) as usize..((v + 1) * w) as usize];
+        let mut u = 0;
+        while u < w {
+            let c = row[u as usize];
             if c == 0 {
+                u += 1;
                 continue;
+            }
+            let start = u;
+            while u < w && row[u as usize] == c {
+                u += 1;
             }
             let color = palette[(c - 1) as usize % palette.len()];
             area.draw(&Rectangle::new(
-                [(u - r0, v - r0), (u + r1, v + r1)],
+                [(start - r0, v - r0), (u - 1 + r1, v + r1)],
                 color.filled(),
             ))
             .map_err(de)?;
@@ -377,7 +391,11 @@ pub(crate) fn legend_row<DB: DrawingBackend>(
     let gap = (th.legend * 1.2) as i32;
     let widths: Vec<i32> = items
         .iter()
-        .map(|(l, _, _)| top.estimate_text_size(l, &font).map(|s| s.0 as i32).unwrap_or(80))
+        .map(|(l, _, _)| {
+            top.estimate_text_size(l, &font)
+                .map(|s| s.0 as i32)
+                .unwrap_or(80)
+        })
         .collect();
     let total: i32 = widths.iter().map(|w| w + mark + gap / 2 + gap).sum::<i32>() - gap;
     let (w, _) = top.dim_in_pixel();

@@ -17,7 +17,11 @@ use crate::{Figure, FigureOptions, Line, PlotError, PoincareSet, Spectrum, TimeS
 fn check_series(ts: &TimeSeries, figure: &str) -> Result<(), PlotError> {
     let n = ts.t.len();
     if n < 2 {
-        return Err(PlotError::invalid(figure, "t", format!("has {n} samples, needs at least 2")));
+        return Err(PlotError::invalid(
+            figure,
+            "t",
+            format!("has {n} samples, needs at least 2"),
+        ));
     }
     for (name, v) in [("x", &ts.x), ("vx", &ts.vx), ("y", &ts.y), ("vy", &ts.vy)] {
         if v.len() != n {
@@ -55,7 +59,10 @@ fn check_spectrum(s: &Spectrum, figure: &str) -> Result<(), PlotError> {
             format!("has {n} bins, needs at least 2"),
         ));
     }
-    for (name, v) in [("amplitude_x", &s.amplitude_x), ("amplitude_y", &s.amplitude_y)] {
+    for (name, v) in [
+        ("amplitude_x", &s.amplitude_x),
+        ("amplitude_y", &s.amplitude_y),
+    ] {
         if v.len() != n {
             return Err(PlotError::invalid(
                 figure,
@@ -102,6 +109,8 @@ fn time_range(ts: &TimeSeries, opts: &FigureOptions) -> Range<f64> {
 
 // ---------------------------------------------------------------- panels
 
+// Panel helpers take the panel's data and labels flat; a struct would only rename them.
+#[allow(clippy::too_many_arguments)]
 fn time_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     th: &Theme,
@@ -146,8 +155,11 @@ fn time_panel<DB: DrawingBackend>(
     let (w, _) = ch.plotting_area().dim_in_pixel();
     let um: Vec<f64> = v.iter().map(|v| v * UM).collect();
     let pts = decimate_minmax(&ts.t, &um, r, w as usize);
-    ch.draw_series(LineSeries::new(pts, color.stroke_width(th.line.div_ceil(2))))
-        .map_err(de)?;
+    ch.draw_series(LineSeries::new(
+        pts,
+        color.stroke_width(th.line.div_ceil(2)),
+    ))
+    .map_err(de)?;
     close_box(&ch, th)
 }
 
@@ -195,7 +207,10 @@ fn orbit_panel<DB: DrawingBackend>(
     )?;
     let px = ch.plotting_area().dim_in_pixel();
     let pts = thin(
-        ts.x[i0..].iter().zip(&ts.y[i0..]).map(|(x, y)| (x * UM, y * UM)),
+        ts.x[i0..]
+            .iter()
+            .zip(&ts.y[i0..])
+            .map(|(x, y)| (x * UM, y * UM)),
         &xr,
         &yr,
         px,
@@ -235,8 +250,11 @@ fn phase_panel<DB: DrawingBackend>(
         &(y0..y1),
         px,
     );
-    ch.draw_series(LineSeries::new(pts, color.stroke_width(th.line.div_ceil(2))))
-        .map_err(de)?;
+    ch.draw_series(LineSeries::new(
+        pts,
+        color.stroke_width(th.line.div_ceil(2)),
+    ))
+    .map_err(de)?;
     close_box(&ch, th)
 }
 
@@ -286,6 +304,8 @@ fn poincare_panel<DB: DrawingBackend>(
     close_box(&ch, th)
 }
 
+// Panel helpers take the panel's data and labels flat; a struct would only rename them.
+#[allow(clippy::too_many_arguments)]
 fn spectrum_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     th: &Theme,
@@ -355,8 +375,11 @@ fn spectrum_panel<DB: DrawingBackend>(
     let i1 = (f.partition_point(|&x| x <= fr.end) + 1).min(f.len());
     let um: Vec<f64> = a[i0..i1].iter().map(|v| v * UM).collect();
     let pts = decimate_minmax(&f[i0..i1], &um, fr, pw as usize);
-    ch.draw_series(LineSeries::new(pts, color.stroke_width(th.line.div_ceil(2))))
-        .map_err(de)?;
+    ch.draw_series(LineSeries::new(
+        pts,
+        color.stroke_width(th.line.div_ceil(2)),
+    ))
+    .map_err(de)?;
     close_box(&ch, th)
 }
 
@@ -370,7 +393,10 @@ fn label_levels(lines: &[&Line], fr: &Range<f64>, width_px: f64, th: &Theme) -> 
     for i in order {
         let x = (lines[i].frequency_hz - fr.start) * s;
         let half = lines[i].label.chars().count() as f64 * th.tick * 0.33 + th.tick * 0.3;
-        let lev = ends.iter().position(|&e| e < x - half).unwrap_or(ends.len());
+        let lev = ends
+            .iter()
+            .position(|&e| e < x - half)
+            .unwrap_or(ends.len());
         if lev == ends.len() {
             ends.push(x + half);
         } else {
@@ -388,14 +414,40 @@ impl Draw for TimeFig<'_> {
     fn grid(&self) -> (u32, u32) {
         (1, 2)
     }
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
         let ts = self.0;
         let area = titled(root, ctx, "Time history")?;
         let parts = area.split_evenly((2, 1));
         let r = time_range(ts, ctx.opts);
-        let shaded = if ts.steady_start.is_some_and(|s| s < r.end) { " (shaded: steady window)" } else { "" };
-        time_panel(&parts[0], &ctx.theme, &format!("(a) x-direction{shaded}"), ts, &ts.x, &r, X_COLOR, "x (µm)")?;
-        time_panel(&parts[1], &ctx.theme, &format!("(b) y-direction{shaded}"), ts, &ts.y, &r, Y_COLOR, "y (µm)")
+        let shaded = if ts.steady_start.is_some_and(|s| s < r.end) {
+            " (shaded: steady window)"
+        } else {
+            ""
+        };
+        time_panel(
+            &parts[0],
+            &ctx.theme,
+            &format!("(a) x-direction{shaded}"),
+            ts,
+            &ts.x,
+            &r,
+            X_COLOR,
+            "x (µm)",
+        )?;
+        time_panel(
+            &parts[1],
+            &ctx.theme,
+            &format!("(b) y-direction{shaded}"),
+            ts,
+            &ts.y,
+            &r,
+            Y_COLOR,
+            "y (µm)",
+        )
     }
 }
 
@@ -414,14 +466,22 @@ impl Draw for OrbitFig<'_> {
     fn grid(&self) -> (u32, u32) {
         (1, 1)
     }
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
         let area = titled(root, ctx, "Orbit")?;
         orbit_panel(&area, &ctx.theme, "Rotor centre, steady state", self.0)
     }
 }
 
 /// Orbit: y against x over the steady window, equal scales.
-pub fn render_orbit(ts: &TimeSeries, opts: &FigureOptions, path: impl AsRef<Path>) -> Result<(), PlotError> {
+pub fn render_orbit(
+    ts: &TimeSeries,
+    opts: &FigureOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), PlotError> {
     check_series(ts, Figure::Orbit.name())?;
     render(&OrbitFig(ts), Figure::Orbit, opts, path.as_ref())
 }
@@ -431,19 +491,43 @@ impl Draw for PhaseFig<'_> {
     fn grid(&self) -> (u32, u32) {
         (2, 1)
     }
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
         let ts = self.0;
         let i0 = steady_index(ts);
         let area = titled(root, ctx, "Phase portrait")?;
         let parts = area.split_evenly((1, 2));
         let th = &ctx.theme;
-        phase_panel(&parts[0], th, "(a) x-direction", &ts.x[i0..], &ts.vx[i0..], X_COLOR, ("x (µm)", "ẋ (µm/s)"))?;
-        phase_panel(&parts[1], th, "(b) y-direction", &ts.y[i0..], &ts.vy[i0..], Y_COLOR, ("y (µm)", "ẏ (µm/s)"))
+        phase_panel(
+            &parts[0],
+            th,
+            "(a) x-direction",
+            &ts.x[i0..],
+            &ts.vx[i0..],
+            X_COLOR,
+            ("x (µm)", "ẋ (µm/s)"),
+        )?;
+        phase_panel(
+            &parts[1],
+            th,
+            "(b) y-direction",
+            &ts.y[i0..],
+            &ts.vy[i0..],
+            Y_COLOR,
+            ("y (µm)", "ẏ (µm/s)"),
+        )
     }
 }
 
 /// Phase portraits x–ẋ and y–ẏ over the steady window, side by side.
-pub fn render_phase(ts: &TimeSeries, opts: &FigureOptions, path: impl AsRef<Path>) -> Result<(), PlotError> {
+pub fn render_phase(
+    ts: &TimeSeries,
+    opts: &FigureOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), PlotError> {
     check_series(ts, Figure::Phase.name())?;
     render(&PhaseFig(ts), Figure::Phase, opts, path.as_ref())
 }
@@ -453,7 +537,11 @@ impl Draw for PoincareFig<'_> {
     fn grid(&self) -> (u32, u32) {
         (2, self.0.len() as u32)
     }
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
         let area = titled(root, ctx, "Poincaré map")?;
         let rows = area.split_evenly((self.0.len(), 2));
         for (k, set) in self.0.iter().enumerate() {
@@ -505,7 +593,10 @@ pub fn render_poincare(
 ) -> Result<(), PlotError> {
     let name = Figure::Poincare.name();
     if sets.is_empty() {
-        return Err(PlotError::missing(name, "at least one Poincaré section (clock)"));
+        return Err(PlotError::missing(
+            name,
+            "at least one Poincaré section (clock)",
+        ));
     }
     for s in sets {
         check_poincare(s, name)?;
@@ -522,19 +613,47 @@ impl Draw for SpectrumFig<'_> {
     fn grid(&self) -> (u32, u32) {
         (1, 2)
     }
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
         let s = self.0;
         let area = titled(root, ctx, "Amplitude spectrum")?;
         let parts = area.split_evenly((2, 1));
         let fr = freq_range(s, ctx.opts);
         let th = &ctx.theme;
-        spectrum_panel(&parts[0], th, "(a) x-direction", &s.frequency_hz, &s.amplitude_x, &s.lines, &fr, X_COLOR, "Amplitude of x (µm)")?;
-        spectrum_panel(&parts[1], th, "(b) y-direction", &s.frequency_hz, &s.amplitude_y, &s.lines, &fr, Y_COLOR, "Amplitude of y (µm)")
+        spectrum_panel(
+            &parts[0],
+            th,
+            "(a) x-direction",
+            &s.frequency_hz,
+            &s.amplitude_x,
+            &s.lines,
+            &fr,
+            X_COLOR,
+            "Amplitude of x (µm)",
+        )?;
+        spectrum_panel(
+            &parts[1],
+            th,
+            "(b) y-direction",
+            &s.frequency_hz,
+            &s.amplitude_y,
+            &s.lines,
+            &fr,
+            Y_COLOR,
+            "Amplitude of y (µm)",
+        )
     }
 }
 
 /// Amplitude spectra of x and y with labelled lines (1X, ball pass, harmonics).
-pub fn render_spectrum(s: &Spectrum, opts: &FigureOptions, path: impl AsRef<Path>) -> Result<(), PlotError> {
+pub fn render_spectrum(
+    s: &Spectrum,
+    opts: &FigureOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), PlotError> {
     check_spectrum(s, Figure::Spectrum.name())?;
     render(&SpectrumFig(s), Figure::Spectrum, opts, path.as_ref())
 }
@@ -548,10 +667,18 @@ impl Draw for PanelFig<'_> {
     fn grid(&self) -> (u32, u32) {
         (4, 2)
     }
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
         let (ts, th) = (self.ts, &ctx.theme);
         let i0 = steady_index(ts);
-        let area = titled(root, ctx, "Orbit, phase portrait, Poincaré map and spectrum")?;
+        let area = titled(
+            root,
+            ctx,
+            "Orbit, phase portrait, Poincaré map and spectrum",
+        )?;
         let (w, _) = area.dim_in_pixel();
         let (left, right) = area.split_horizontally(w / 4);
         let (orbit_area, _) = {
@@ -567,12 +694,62 @@ impl Draw for PanelFig<'_> {
         let py: Vec<(f64, f64)> = self.poincare.points.iter().map(|p| (p.y, p.vy)).collect();
         let fr = freq_range(self.spectrum, ctx.opts);
         let s = self.spectrum;
-        phase_panel(&cells[0], th, "(b1) Phase portrait, x", &ts.x[i0..], &ts.vx[i0..], X_COLOR, ("x (µm)", "ẋ (µm/s)"))?;
-        poincare_panel(&cells[1], th, &format!("(c1) Poincaré map, x ({})", self.poincare.clock), &px, X_COLOR, ("x (µm)", "ẋ (µm/s)"))?;
-        spectrum_panel(&cells[2], th, "(d1) Spectrum, x", &s.frequency_hz, &s.amplitude_x, &s.lines, &fr, X_COLOR, "Amplitude (µm)")?;
-        phase_panel(&cells[3], th, "(b2) Phase portrait, y", &ts.y[i0..], &ts.vy[i0..], Y_COLOR, ("y (µm)", "ẏ (µm/s)"))?;
-        poincare_panel(&cells[4], th, &format!("(c2) Poincaré map, y ({})", self.poincare.clock), &py, Y_COLOR, ("y (µm)", "ẏ (µm/s)"))?;
-        spectrum_panel(&cells[5], th, "(d2) Spectrum, y", &s.frequency_hz, &s.amplitude_y, &s.lines, &fr, Y_COLOR, "Amplitude (µm)")
+        phase_panel(
+            &cells[0],
+            th,
+            "(b1) Phase portrait, x",
+            &ts.x[i0..],
+            &ts.vx[i0..],
+            X_COLOR,
+            ("x (µm)", "ẋ (µm/s)"),
+        )?;
+        poincare_panel(
+            &cells[1],
+            th,
+            &format!("(c1) Poincaré map, x ({})", self.poincare.clock),
+            &px,
+            X_COLOR,
+            ("x (µm)", "ẋ (µm/s)"),
+        )?;
+        spectrum_panel(
+            &cells[2],
+            th,
+            "(d1) Spectrum, x",
+            &s.frequency_hz,
+            &s.amplitude_x,
+            &s.lines,
+            &fr,
+            X_COLOR,
+            "Amplitude (µm)",
+        )?;
+        phase_panel(
+            &cells[3],
+            th,
+            "(b2) Phase portrait, y",
+            &ts.y[i0..],
+            &ts.vy[i0..],
+            Y_COLOR,
+            ("y (µm)", "ẏ (µm/s)"),
+        )?;
+        poincare_panel(
+            &cells[4],
+            th,
+            &format!("(c2) Poincaré map, y ({})", self.poincare.clock),
+            &py,
+            Y_COLOR,
+            ("y (µm)", "ẏ (µm/s)"),
+        )?;
+        spectrum_panel(
+            &cells[5],
+            th,
+            "(d2) Spectrum, y",
+            &s.frequency_hz,
+            &s.amplitude_y,
+            &s.lines,
+            &fr,
+            Y_COLOR,
+            "Amplitude (µm)",
+        )
     }
 }
 

@@ -96,7 +96,7 @@ impl Theme {
 /// Decimals to print tick labels of a range drawn with about `n` ticks.
 pub(crate) fn decimals_for(lo: f64, hi: f64, n: usize) -> usize {
     let span = (hi - lo).abs();
-    if !(span > 0.0) || !span.is_finite() {
+    if span.is_nan() || span <= 0.0 || span.is_infinite() {
         return 2;
     }
     let raw = span / n.max(1) as f64;
@@ -113,7 +113,7 @@ pub(crate) fn decimals_for(lo: f64, hi: f64, n: usize) -> usize {
 /// Fewest decimals that print every multiple of `step` exactly (2.5 → 1, 0.25 → 2).
 pub(crate) fn step_decimals(step: f64) -> usize {
     let step = step.abs();
-    if !(step > 0.0) || !step.is_finite() {
+    if step.is_nan() || step <= 0.0 || step.is_infinite() {
         return 2;
     }
     (0..12)
@@ -127,7 +127,10 @@ pub(crate) fn step_decimals(step: f64) -> usize {
 /// Formats a tick value with `decimals` places, no `-0`.
 pub(crate) fn fmt_tick(v: f64, decimals: usize) -> String {
     let s = format!("{:.*}", decimals, v);
-    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         s.trim_start_matches('-').to_string()
     } else {
         s
@@ -139,7 +142,11 @@ pub(crate) fn padded(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
     if !lo.is_finite() || !hi.is_finite() {
         return (-1.0, 1.0);
     }
-    let (lo, hi) = if hi > lo { (lo, hi) } else { (lo.min(hi), lo.max(hi)) };
+    let (lo, hi) = if hi > lo {
+        (lo, hi)
+    } else {
+        (lo.min(hi), lo.max(hi))
+    };
     let span = hi - lo;
     if span <= f64::EPSILON * lo.abs().max(hi.abs()).max(1e-300) * 16.0 {
         let d = if lo.abs() > 0.0 { lo.abs() * 0.05 } else { 1.0 };

@@ -7,8 +7,10 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::render::{chart, close_box, de, draw_dots, legend_row, render, Ctx, Draw, LegendMark, Panel};
 use crate::render::titled;
+use crate::render::{
+    chart, close_box, de, draw_dots, legend_row, render, Ctx, Draw, LegendMark, Panel,
+};
 use crate::style::{class_color, min_max, padded, FONT, INK, UM, X_COLOR, Y_COLOR};
 use crate::{
     Axis, Bifurcation, ClassAt, ElastoplasticBalls, Figure, FigureOptions, MotionClass, PeakToPeak,
@@ -61,7 +63,11 @@ impl Draw for BifurcationFig<'_> {
     fn grid(&self) -> (u32, u32) {
         (1, 2)
     }
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
         let (b, th) = (self.b, &ctx.theme);
         let mut area = titled(root, ctx, "Bifurcation diagram")?;
         let present: BTreeSet<MotionClass> = self.classes.iter().map(|c| c.class).collect();
@@ -122,22 +128,37 @@ impl Draw for BifurcationFig<'_> {
 /// Bifurcation diagram (Figs. 7, 12): peak dots of x and y against the sweep parameter,
 /// coloured by motion class when `b.classes` is given. Dots are merged per pixel, so a
 /// 2000-value sweep with 200 peaks each draws in well under a second.
-pub fn render_bifurcation(b: &Bifurcation, opts: &FigureOptions, path: impl AsRef<Path>) -> Result<(), PlotError> {
+pub fn render_bifurcation(
+    b: &Bifurcation,
+    opts: &FigureOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), PlotError> {
     let name = Figure::Bifurcation.name();
     for axis in [Axis::X, Axis::Y] {
         if !b.points.iter().any(|p| p.axis == axis) {
-            return Err(PlotError::invalid(name, "points", format!("has no {}-peaks", axis.name())));
+            return Err(PlotError::invalid(
+                name,
+                "points",
+                format!("has no {}-peaks", axis.name()),
+            ));
         }
     }
     let mut classes = b.classes.clone();
     classes.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
-    render(&BifurcationFig { b, classes }, Figure::Bifurcation, opts, path.as_ref())
+    render(
+        &BifurcationFig { b, classes },
+        Figure::Bifurcation,
+        opts,
+        path.as_ref(),
+    )
 }
 
 // ---------------------------------------------------------------- peak-to-peak
 
 struct PeakToPeakFig<'a>(&'a PeakToPeak);
 
+// Panel helpers take the panel's data and labels flat; a struct would only rename them.
+#[allow(clippy::too_many_arguments)]
 fn curve_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     ctx: &Ctx,
@@ -150,7 +171,11 @@ fn curve_panel<DB: DrawingBackend>(
 ) -> Result<(), PlotError> {
     let th = &ctx.theme;
     let xr = param_range(pts.iter().map(|p| p.0), ctx.opts);
-    let (lo, hi) = min_max(pts.iter().filter(|p| p.0 >= xr.start && p.0 <= xr.end).map(|p| p.1));
+    let (lo, hi) = min_max(
+        pts.iter()
+            .filter(|p| p.0 >= xr.start && p.0 <= xr.end)
+            .map(|p| p.1),
+    );
     let yr = match y_integer {
         Some(top) => -0.3..(hi.max(top).max(1.0) + 0.5),
         None => {
@@ -199,7 +224,11 @@ impl Draw for PeakToPeakFig<'_> {
     fn grid(&self) -> (u32, u32) {
         (1, 2)
     }
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
         let p = self.0;
         let area = titled(root, ctx, "Peak-to-peak response")?;
         let parts = area.split_evenly((2, 1));
@@ -207,15 +236,41 @@ impl Draw for PeakToPeakFig<'_> {
         let mut py: Vec<(f64, f64)> = p.points.iter().map(|q| (q.parameter, q.y * UM)).collect();
         px.sort_by(|a, b| a.0.total_cmp(&b.0));
         py.sort_by(|a, b| a.0.total_cmp(&b.0));
-        curve_panel(&parts[0], ctx, "(a) x-direction", &p.parameter, &px, X_COLOR, "Peak-to-peak x (µm)", None)?;
-        curve_panel(&parts[1], ctx, "(b) y-direction", &p.parameter, &py, Y_COLOR, "Peak-to-peak y (µm)", None)
+        curve_panel(
+            &parts[0],
+            ctx,
+            "(a) x-direction",
+            &p.parameter,
+            &px,
+            X_COLOR,
+            "Peak-to-peak x (µm)",
+            None,
+        )?;
+        curve_panel(
+            &parts[1],
+            ctx,
+            "(b) y-direction",
+            &p.parameter,
+            &py,
+            Y_COLOR,
+            "Peak-to-peak y (µm)",
+            None,
+        )
     }
 }
 
 /// Peak-to-peak amplitude of x and y against the sweep parameter (Figs. 6, 11).
-pub fn render_peak_to_peak(p: &PeakToPeak, opts: &FigureOptions, path: impl AsRef<Path>) -> Result<(), PlotError> {
+pub fn render_peak_to_peak(
+    p: &PeakToPeak,
+    opts: &FigureOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), PlotError> {
     if p.points.is_empty() {
-        return Err(PlotError::invalid(Figure::PeakToPeak.name(), "points", "is empty"));
+        return Err(PlotError::invalid(
+            Figure::PeakToPeak.name(),
+            "points",
+            "is empty",
+        ));
     }
     render(&PeakToPeakFig(p), Figure::PeakToPeak, opts, path.as_ref())
 }
@@ -227,10 +282,18 @@ impl Draw for BallsFig<'_> {
     fn grid(&self) -> (u32, u32) {
         (1, 1)
     }
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
         let e = self.0;
         let area = titled(root, ctx, "Balls in elastoplastic contact")?;
-        let mut pts: Vec<(f64, f64)> = e.points.iter().map(|q| (q.parameter, q.balls as f64)).collect();
+        let mut pts: Vec<(f64, f64)> = e
+            .points
+            .iter()
+            .map(|q| (q.parameter, q.balls as f64))
+            .collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         let top = pts.iter().map(|p| p.1).fold(1.0f64, f64::max);
         let caption = match e.ball_count {
@@ -257,9 +320,18 @@ pub fn render_elastoplastic_balls(
     path: impl AsRef<Path>,
 ) -> Result<(), PlotError> {
     if e.points.is_empty() {
-        return Err(PlotError::invalid(Figure::ElastoplasticBalls.name(), "points", "is empty"));
+        return Err(PlotError::invalid(
+            Figure::ElastoplasticBalls.name(),
+            "points",
+            "is empty",
+        ));
     }
-    render(&BallsFig(e), Figure::ElastoplasticBalls, opts, path.as_ref())
+    render(
+        &BallsFig(e),
+        Figure::ElastoplasticBalls,
+        opts,
+        path.as_ref(),
+    )
 }
 
 // ---------------------------------------------------------------- regime map
@@ -268,7 +340,11 @@ pub fn render_elastoplastic_balls(
 fn edges(values: &[f64]) -> Vec<f64> {
     let n = values.len();
     if n == 1 {
-        let d = if values[0] != 0.0 { values[0].abs() * 0.05 } else { 0.5 };
+        let d = if values[0] != 0.0 {
+            values[0].abs() * 0.05
+        } else {
+            0.5
+        };
         return vec![values[0] - d, values[0] + d];
     }
     let mut e = Vec::with_capacity(n + 1);
@@ -292,7 +368,11 @@ impl Draw for RegimeFig<'_> {
     fn grid(&self) -> (u32, u32) {
         (1, 1)
     }
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
         let (r, th) = (self.0, &ctx.theme);
         let area = titled(root, ctx, "Regime map")?;
         let present: BTreeSet<MotionClass> = r.cells.iter().map(|c| c.class).collect();
@@ -316,7 +396,8 @@ impl Draw for RegimeFig<'_> {
                 y_integer: false,
             },
         )?;
-        let locate = |v: &[f64], x: f64| v.partition_point(|&q| q < x - 1e-12 * x.abs().max(1e-300));
+        let locate =
+            |v: &[f64], x: f64| v.partition_point(|&q| q < x - 1e-12 * x.abs().max(1e-300));
         ch.draw_series(r.cells.iter().map(|c| {
             let (i, j) = (locate(&av, c.a), locate(&bv, c.b));
             Rectangle::new(
@@ -330,7 +411,10 @@ impl Draw for RegimeFig<'_> {
         if av.len() * 12 < pw as usize && bv.len() * 12 < ph as usize {
             ch.draw_series(r.cells.iter().map(|c| {
                 let (i, j) = (locate(&av, c.a), locate(&bv, c.b));
-                Rectangle::new([(ae[i], be[j]), (ae[i + 1], be[j + 1])], WHITE.stroke_width(1))
+                Rectangle::new(
+                    [(ae[i], be[j]), (ae[i + 1], be[j + 1])],
+                    WHITE.stroke_width(1),
+                )
             }))
             .map_err(de)?;
         }
@@ -340,9 +424,17 @@ impl Draw for RegimeFig<'_> {
 }
 
 /// Motion class over two swept parameters, one coloured cell per grid point.
-pub fn render_regime_map(r: &RegimeMap, opts: &FigureOptions, path: impl AsRef<Path>) -> Result<(), PlotError> {
+pub fn render_regime_map(
+    r: &RegimeMap,
+    opts: &FigureOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), PlotError> {
     if r.cells.is_empty() {
-        return Err(PlotError::invalid(Figure::RegimeMap.name(), "cells", "is empty"));
+        return Err(PlotError::invalid(
+            Figure::RegimeMap.name(),
+            "cells",
+            "is empty",
+        ));
     }
     render(&RegimeFig(r), Figure::RegimeMap, opts, path.as_ref())
 }
@@ -354,8 +446,14 @@ mod tests {
     #[test]
     fn class_lookup_takes_nearest() {
         let c = [
-            ClassAt { parameter: 1.0, class: MotionClass::Period(1) },
-            ClassAt { parameter: 2.0, class: MotionClass::Chaotic },
+            ClassAt {
+                parameter: 1.0,
+                class: MotionClass::Period(1),
+            },
+            ClassAt {
+                parameter: 2.0,
+                class: MotionClass::Chaotic,
+            },
         ];
         assert_eq!(class_near(&c, 1.4), MotionClass::Period(1));
         assert_eq!(class_near(&c, 1.6), MotionClass::Chaotic);

@@ -41,7 +41,11 @@ fn amplitudes(s: &WaterfallSlice, axis: Axis) -> &[f64] {
 
 /// Frequency range: `fmax`, else the common data range.
 fn freq_range(w: &Waterfall, opts: &FigureOptions) -> Range<f64> {
-    let (_, f1) = min_max(w.slices.iter().flat_map(|s| s.spectrum.frequency_hz.last().copied()));
+    let (_, f1) = min_max(
+        w.slices
+            .iter()
+            .flat_map(|s| s.spectrum.frequency_hz.last().copied()),
+    );
     let hi = opts.fmax.unwrap_or(f1);
     0.0..if hi > 0.0 { hi } else { 1.0 }
 }
@@ -107,7 +111,7 @@ impl Oblique {
 
 fn nice_ticks(r: &Range<f64>, n: usize) -> Vec<f64> {
     let span = r.end - r.start;
-    if !(span > 0.0) {
+    if span.is_nan() || span <= 0.0 {
         return vec![r.start];
     }
     let raw = span / n.max(1) as f64;
@@ -123,7 +127,11 @@ fn nice_ticks(r: &Range<f64>, n: usize) -> Vec<f64> {
 }
 
 fn ticks_formatter(ticks: &[f64]) -> impl Fn(&f64) -> String {
-    let d = if ticks.len() >= 2 { step_decimals(ticks[1] - ticks[0]) } else { 2 };
+    let d = if ticks.len() >= 2 {
+        step_decimals(ticks[1] - ticks[0])
+    } else {
+        2
+    };
     move |v: &f64| fmt_tick(*v, d)
 }
 
@@ -183,16 +191,32 @@ fn waterfall_3d_panel<DB: DrawingBackend>(
     let grid = RGBColor(215, 215, 215);
 
     // Back wall (amplitude grid) and floor outline.
-    let wall = vec![pj.at(0.0, 0.0, 1.0), pj.at(1.0, 0.0, 1.0), pj.at(1.0, 1.0, 1.0), pj.at(0.0, 1.0, 1.0)];
-    area.draw(&Polygon::new(wall, RGBColor(247, 247, 247).filled())).map_err(de)?;
-    let side = vec![pj.at(0.0, 0.0, 0.0), pj.at(0.0, 0.0, 1.0), pj.at(0.0, 1.0, 1.0), pj.at(0.0, 1.0, 0.0)];
-    area.draw(&Polygon::new(side, RGBColor(250, 250, 250).filled())).map_err(de)?;
+    let wall = vec![
+        pj.at(0.0, 0.0, 1.0),
+        pj.at(1.0, 0.0, 1.0),
+        pj.at(1.0, 1.0, 1.0),
+        pj.at(0.0, 1.0, 1.0),
+    ];
+    area.draw(&Polygon::new(wall, RGBColor(247, 247, 247).filled()))
+        .map_err(de)?;
+    let side = vec![
+        pj.at(0.0, 0.0, 0.0),
+        pj.at(0.0, 0.0, 1.0),
+        pj.at(0.0, 1.0, 1.0),
+        pj.at(0.0, 1.0, 0.0),
+    ];
+    area.draw(&Polygon::new(side, RGBColor(250, 250, 250).filled()))
+        .map_err(de)?;
     let aticks = nice_ticks(&(0.0..amax), 4);
     let fa = ticks_formatter(&aticks);
     for a in &aticks {
         let an = a / amax;
         area.draw(&PathElement::new(
-            vec![pj.at(0.0, an, 0.0), pj.at(0.0, an, 1.0), pj.at(1.0, an, 1.0)],
+            vec![
+                pj.at(0.0, an, 0.0),
+                pj.at(0.0, an, 1.0),
+                pj.at(1.0, an, 1.0),
+            ],
             grid.stroke_width(1),
         ))
         .map_err(de)?;
@@ -218,21 +242,30 @@ fn waterfall_3d_panel<DB: DrawingBackend>(
                 .map(|(k, v)| pj.at((k as f64 + 0.5) / bins as f64, v / amax, pn)),
         );
         pts.push(pj.at(1.0, 0.0, pn));
-        area.draw(&Polygon::new(pts.clone(), WHITE.filled())).map_err(de)?;
+        area.draw(&Polygon::new(pts.clone(), WHITE.filled()))
+            .map_err(de)?;
         area.draw(&PathElement::new(pts, line)).map_err(de)?;
     }
 
     // Axes: frequency along the front, parameter along the right, amplitude at the front left.
     let axis_style = INK.stroke_width(th.line.div_ceil(2).max(1));
     let tk = (th.tick * 0.4) as i32;
-    area.draw(&PathElement::new(vec![pj.at(0.0, 0.0, 0.0), pj.at(1.0, 0.0, 0.0)], axis_style))
-        .map_err(de)?;
+    area.draw(&PathElement::new(
+        vec![pj.at(0.0, 0.0, 0.0), pj.at(1.0, 0.0, 0.0)],
+        axis_style,
+    ))
+    .map_err(de)?;
     let ff = ticks_formatter(&fticks);
     for f in &fticks {
         let (x, y) = pj.at(fnorm(*f), 0.0, 0.0);
-        area.draw(&PathElement::new(vec![(x, y), (x, y + tk)], axis_style)).map_err(de)?;
-        area.draw(&Text::new(ff(f), (x, y + tk + 2), tick_font.clone().pos(Pos::new(HPos::Center, VPos::Top))))
+        area.draw(&PathElement::new(vec![(x, y), (x, y + tk)], axis_style))
             .map_err(de)?;
+        area.draw(&Text::new(
+            ff(f),
+            (x, y + tk + 2),
+            tick_font.clone().pos(Pos::new(HPos::Center, VPos::Top)),
+        ))
+        .map_err(de)?;
     }
     let (mx, my) = pj.at(0.5, 0.0, 0.0);
     area.draw(&Text::new(
@@ -242,15 +275,23 @@ fn waterfall_3d_panel<DB: DrawingBackend>(
     ))
     .map_err(de)?;
 
-    area.draw(&PathElement::new(vec![pj.at(1.0, 0.0, 0.0), pj.at(1.0, 0.0, 1.0)], axis_style))
-        .map_err(de)?;
+    area.draw(&PathElement::new(
+        vec![pj.at(1.0, 0.0, 0.0), pj.at(1.0, 0.0, 1.0)],
+        axis_style,
+    ))
+    .map_err(de)?;
     let pticks = nice_ticks(&pr, 5);
     let fp = ticks_formatter(&pticks);
     for p in &pticks {
         let (x, y) = pj.at(1.0, 0.0, pnorm(*p));
-        area.draw(&PathElement::new(vec![(x, y), (x + tk, y)], axis_style)).map_err(de)?;
-        area.draw(&Text::new(fp(p), (x + tk + 3, y), tick_font.clone().pos(Pos::new(HPos::Left, VPos::Center))))
+        area.draw(&PathElement::new(vec![(x, y), (x + tk, y)], axis_style))
             .map_err(de)?;
+        area.draw(&Text::new(
+            fp(p),
+            (x + tk + 3, y),
+            tick_font.clone().pos(Pos::new(HPos::Left, VPos::Center)),
+        ))
+        .map_err(de)?;
     }
     let (_, my) = pj.at(1.0, 0.0, 0.5);
     area.draw(&Text::new(
@@ -263,18 +304,29 @@ fn waterfall_3d_panel<DB: DrawingBackend>(
     ))
     .map_err(de)?;
 
-    area.draw(&PathElement::new(vec![pj.at(0.0, 0.0, 0.0), pj.at(0.0, 1.0, 0.0)], axis_style))
-        .map_err(de)?;
+    area.draw(&PathElement::new(
+        vec![pj.at(0.0, 0.0, 0.0), pj.at(0.0, 1.0, 0.0)],
+        axis_style,
+    ))
+    .map_err(de)?;
     for a in &aticks {
         let (x, y) = pj.at(0.0, a / amax, 0.0);
-        area.draw(&PathElement::new(vec![(x - tk, y), (x, y)], axis_style)).map_err(de)?;
-        area.draw(&Text::new(fa(a), (x - tk - 3, y), tick_font.clone().pos(Pos::new(HPos::Right, VPos::Center))))
+        area.draw(&PathElement::new(vec![(x - tk, y), (x, y)], axis_style))
             .map_err(de)?;
+        area.draw(&Text::new(
+            fa(a),
+            (x - tk - 3, y),
+            tick_font.clone().pos(Pos::new(HPos::Right, VPos::Center)),
+        ))
+        .map_err(de)?;
     }
     let (x0, y0) = pj.at(0.0, 0.5, 0.0);
     area.draw(&Text::new(
         format!("Amplitude of {} (µm)", axis.name()),
-        (x0 - tk - (th.tick * 2.4) as i32 - (th.label * 1.3) as i32, y0),
+        (
+            x0 - tk - (th.tick * 2.4) as i32 - (th.label * 1.3) as i32,
+            y0,
+        ),
         label_font
             .transform(FontTransform::Rotate270)
             .pos(Pos::new(HPos::Center, VPos::Top)),
@@ -287,18 +339,42 @@ impl Draw for Waterfall3d<'_> {
     fn grid(&self) -> (u32, u32) {
         (2, 1)
     }
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
         let area = titled(root, ctx, "Waterfall diagram")?;
         let parts = area.split_evenly((1, 2));
-        waterfall_3d_panel(&parts[0], &ctx.theme, "(a) x-direction", self.0, Axis::X, ctx.opts, X_COLOR)?;
-        waterfall_3d_panel(&parts[1], &ctx.theme, "(b) y-direction", self.0, Axis::Y, ctx.opts, Y_COLOR)
+        waterfall_3d_panel(
+            &parts[0],
+            &ctx.theme,
+            "(a) x-direction",
+            self.0,
+            Axis::X,
+            ctx.opts,
+            X_COLOR,
+        )?;
+        waterfall_3d_panel(
+            &parts[1],
+            &ctx.theme,
+            "(b) y-direction",
+            self.0,
+            Axis::Y,
+            ctx.opts,
+            Y_COLOR,
+        )
     }
 }
 
 /// Waterfall diagram (Figs. 5, 10): amplitude spectra of x and y stacked along the sweep
 /// parameter as 3-D lines with hidden parts removed; at most 60 slices are drawn, evenly
 /// spread. `opts.xlim` limits the parameter, `opts.fmax` the frequency.
-pub fn render_waterfall(w: &Waterfall, opts: &FigureOptions, path: impl AsRef<Path>) -> Result<(), PlotError> {
+pub fn render_waterfall(
+    w: &Waterfall,
+    opts: &FigureOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), PlotError> {
     check(w, Figure::Waterfall.name())?;
     render(&Waterfall3d(w), Figure::Waterfall, opts, path.as_ref())
 }
@@ -383,7 +459,10 @@ fn heatmap_panel<DB: DrawingBackend>(
     ch.draw_series(cols.iter().flat_map(|(a, b, m)| {
         m.iter().enumerate().map(move |(k, v)| {
             Rectangle::new(
-                [(*a, fr.start + k as f64 * df), (*b, fr.start + (k + 1) as f64 * df)],
+                [
+                    (*a, fr.start + k as f64 * df),
+                    (*b, fr.start + (k + 1) as f64 * df),
+                ],
                 color(*v).filled(),
             )
         })
@@ -394,8 +473,16 @@ fn heatmap_panel<DB: DrawingBackend>(
     // Colour bar with log ticks in µm, aligned with the plot box.
     let (_, yr) = ch.plotting_area().get_pixel_range();
     let base = main.get_base_pixel();
-    let (top, bottom) = (yr.start - base.1, main.dim_in_pixel().1 as i32 - (yr.end - base.1));
-    let bar = bar.margin(top.max(0) as u32, bottom.max(0) as u32, (th.tick * 0.8) as u32, 0);
+    let (top, bottom) = (
+        yr.start - base.1,
+        main.dim_in_pixel().1 as i32 - (yr.end - base.1),
+    );
+    let bar = bar.margin(
+        top.max(0) as u32,
+        bottom.max(0) as u32,
+        (th.tick * 0.8) as u32,
+        0,
+    );
     let mut cb = ChartBuilder::on(&bar)
         .y_label_area_size(0)
         .right_y_label_area_size((th.tick * 4.2) as u32)
@@ -405,7 +492,10 @@ fn heatmap_panel<DB: DrawingBackend>(
     cb.draw_series((0..steps).map(|k| {
         let a = lo + (hi - lo) * k as f64 / steps as f64;
         let b = lo + (hi - lo) * (k + 1) as f64 / steps as f64;
-        Rectangle::new([(0.0, a), (1.0, b)], cmap.get_color(((a - lo) / (hi - lo)) as f32).filled())
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            cmap.get_color(((a - lo) / (hi - lo)) as f32).filled(),
+        )
     }))
     .map_err(de)?;
     let fmt_pow = |v: &f64| {
@@ -432,7 +522,10 @@ fn heatmap_panel<DB: DrawingBackend>(
     cap.draw(&Text::new(
         "µm",
         (0, bh as i32 + (th.tick * 0.3) as i32),
-        (FONT, th.tick * 0.9).into_font().color(&INK).pos(Pos::new(HPos::Left, VPos::Top)),
+        (FONT, th.tick * 0.9)
+            .into_font()
+            .color(&INK)
+            .pos(Pos::new(HPos::Left, VPos::Top)),
     ))
     .map_err(de)?;
     Ok(())
@@ -442,11 +535,29 @@ impl Draw for Heatmap<'_> {
     fn grid(&self) -> (u32, u32) {
         (1, 2)
     }
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, ctx: &Ctx) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
         let area = titled(root, ctx, "Waterfall heat map (amplitude, log scale)")?;
         let parts = area.split_evenly((2, 1));
-        heatmap_panel(&parts[0], &ctx.theme, "(a) x-direction", self.0, Axis::X, ctx.opts)?;
-        heatmap_panel(&parts[1], &ctx.theme, "(b) y-direction", self.0, Axis::Y, ctx.opts)
+        heatmap_panel(
+            &parts[0],
+            &ctx.theme,
+            "(a) x-direction",
+            self.0,
+            Axis::X,
+            ctx.opts,
+        )?;
+        heatmap_panel(
+            &parts[1],
+            &ctx.theme,
+            "(b) y-direction",
+            self.0,
+            Axis::Y,
+            ctx.opts,
+        )
     }
 }
 

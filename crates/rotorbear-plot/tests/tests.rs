@@ -5,7 +5,9 @@ use std::path::{Path, PathBuf};
 use rotorbear_plot::*;
 
 fn out_dir(test: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("rotorbear-plot").join(test);
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("rotorbear-plot")
+        .join(test);
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
@@ -118,7 +120,10 @@ fn every_figure_renders_a_non_blank_png_at_least_1600_wide() {
             mx - mn > 60
         });
         let ink_only = [Figure::Orbit, Figure::ElastoplasticBalls];
-        assert!(coloured || ink_only.contains(&fig), "{fig}: no coloured pixel");
+        assert!(
+            coloured || ink_only.contains(&fig),
+            "{fig}: no coloured pixel"
+        );
     }
 }
 
@@ -179,15 +184,63 @@ fn every_svg_carries_its_axis_labels_and_units() {
         (Figure::Timeseries, &["Time t (s)", "x (µm)", "y (µm)"]),
         (Figure::Orbit, &["x (µm)", "y (µm)"]),
         (Figure::Phase, &["x (µm)", "ẋ (µm/s)", "y (µm)", "ẏ (µm/s)"]),
-        (Figure::Poincare, &["x (µm)", "ẋ (µm/s)", "ẏ (µm/s)", "shaft", "ball-pass"]),
-        (Figure::Spectrum, &["Frequency f (Hz)", "Amplitude of x (µm)", "1X", "BPF", "2 BPF"]),
-        (Figure::Panel, &["x (µm)", "ẋ (µm/s)", "Frequency f (Hz)", "Amplitude (µm)"]),
-        (Figure::Bifurcation, &["Rotor mass M (kg)", "Peaks of x (µm)", "Peaks of y (µm)", "chaotic", "period-3", "quasi-periodic"]),
-        (Figure::Waterfall, &["Frequency f (Hz)", "Rotor mass M (kg)", "Amplitude of x (µm)"]),
-        (Figure::WaterfallHeatmap, &["Frequency f (Hz)", "Rotor mass M (kg)", "µm"]),
-        (Figure::PeakToPeak, &["Rotor mass M (kg)", "Peak-to-peak x (µm)", "Peak-to-peak y (µm)"]),
-        (Figure::ElastoplasticBalls, &["Rotor mass M (kg)", "Balls in elastoplastic contact"]),
-        (Figure::RegimeMap, &["Rotor mass M (kg)", "Rotational speed N (rpm)", "period-1"]),
+        (
+            Figure::Poincare,
+            &["x (µm)", "ẋ (µm/s)", "ẏ (µm/s)", "shaft", "ball-pass"],
+        ),
+        (
+            Figure::Spectrum,
+            &[
+                "Frequency f (Hz)",
+                "Amplitude of x (µm)",
+                "1X",
+                "BPF",
+                "2 BPF",
+            ],
+        ),
+        (
+            Figure::Panel,
+            &["x (µm)", "ẋ (µm/s)", "Frequency f (Hz)", "Amplitude (µm)"],
+        ),
+        (
+            Figure::Bifurcation,
+            &[
+                "Rotor mass M (kg)",
+                "Peaks of x (µm)",
+                "Peaks of y (µm)",
+                "chaotic",
+                "period-3",
+                "quasi-periodic",
+            ],
+        ),
+        (
+            Figure::Waterfall,
+            &[
+                "Frequency f (Hz)",
+                "Rotor mass M (kg)",
+                "Amplitude of x (µm)",
+            ],
+        ),
+        (
+            Figure::WaterfallHeatmap,
+            &["Frequency f (Hz)", "Rotor mass M (kg)", "µm"],
+        ),
+        (
+            Figure::PeakToPeak,
+            &[
+                "Rotor mass M (kg)",
+                "Peak-to-peak x (µm)",
+                "Peak-to-peak y (µm)",
+            ],
+        ),
+        (
+            Figure::ElastoplasticBalls,
+            &["Rotor mass M (kg)", "Balls in elastoplastic contact"],
+        ),
+        (
+            Figure::RegimeMap,
+            &["Rotor mass M (kg)", "Rotational speed N (rpm)", "period-1"],
+        ),
     ];
     assert_eq!(expect.len(), Figure::ALL.len());
     for (fig, labels) in expect {
@@ -197,7 +250,10 @@ fn every_svg_carries_its_axis_labels_and_units() {
         assert!(svg.starts_with("<svg"), "{fig}");
         let texts = svg_texts(&svg);
         for l in *labels {
-            assert!(texts.iter().any(|t| t.contains(l)), "{fig}: no text `{l}` in {texts:?}");
+            assert!(
+                texts.iter().any(|t| t.contains(l)),
+                "{fig}: no text `{l}` in {texts:?}"
+            );
         }
     }
 }
@@ -266,8 +322,16 @@ fn mismatched_lengths_name_the_field_and_leave_no_file() {
 
 #[test]
 fn missing_poincare_sections_are_missing_data() {
-    let err = render_poincare(&[], &FigureOptions::default(), out_dir("none").join("p.png")).unwrap_err();
-    assert!(matches!(err, PlotError::MissingData { ref figure, .. } if figure == "poincare"), "{err:?}");
+    let err = render_poincare(
+        &[],
+        &FigureOptions::default(),
+        out_dir("none").join("p.png"),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, PlotError::MissingData { ref figure, .. } if figure == "poincare"),
+        "{err:?}"
+    );
     let e = PlotError::missing("bifurcation", "peaks.csv (per-point peaks of the sweep)");
     assert_eq!(
         e.to_string(),
@@ -280,12 +344,33 @@ fn bad_options_are_rejected_before_drawing() {
     let f = fixture();
     let path = out_dir("opts").join("s.png");
     for (opts, option) in [
-        (FigureOptions { width: Some(10), ..Default::default() }, "width"),
-        (FigureOptions { fmax: Some(-1.0), ..Default::default() }, "fmax"),
-        (FigureOptions { xlim: Some((5.0, 1.0)), ..Default::default() }, "xlim"),
+        (
+            FigureOptions {
+                width: Some(10),
+                ..Default::default()
+            },
+            "width",
+        ),
+        (
+            FigureOptions {
+                fmax: Some(-1.0),
+                ..Default::default()
+            },
+            "fmax",
+        ),
+        (
+            FigureOptions {
+                xlim: Some((5.0, 1.0)),
+                ..Default::default()
+            },
+            "xlim",
+        ),
     ] {
         let err = render_spectrum(&f.spectrum, &opts, &path).unwrap_err();
-        assert!(matches!(&err, PlotError::InvalidOption { option: o, .. } if o == option), "{err:?}");
+        assert!(
+            matches!(&err, PlotError::InvalidOption { option: o, .. } if o == option),
+            "{err:?}"
+        );
     }
     assert!(!path.exists());
 }
@@ -295,7 +380,10 @@ fn names_parse_back() {
     for fig in Figure::ALL {
         assert_eq!(fig.name().parse::<Figure>().unwrap(), fig);
     }
-    assert!(matches!("orbits".parse::<Figure>(), Err(PlotError::UnknownFigure { .. })));
+    assert!(matches!(
+        "orbits".parse::<Figure>(),
+        Err(PlotError::UnknownFigure { .. })
+    ));
     for c in [
         MotionClass::Equilibrium,
         MotionClass::Period(1),
