@@ -98,6 +98,44 @@ fn main() -> Result<(), PlotError> {
             )?;
         }
     }
+    // A period-3 section (three points, many visits) and a chaotic cloud, to check dot sizes.
+    let p3 = PoincareSet {
+        clock: "shaft".into(),
+        points: (0..300)
+            .map(|k| {
+                let j = (k % 3) as f64;
+                StatePoint {
+                    x: -6.0e-6 + 0.5e-6 * j,
+                    vx: -800e-6 + 700e-6 * j,
+                    y: 0.4e-6 * j,
+                    vy: 500e-6 - 600e-6 * j,
+                }
+            })
+            .collect(),
+    };
+    let mut z = 0.31f64;
+    let chaos = PoincareSet {
+        clock: "shaft".into(),
+        points: (0..3000)
+            .map(|_| {
+                z = 3.93 * z * (1.0 - z);
+                let w = (z * 7.3).fract();
+                StatePoint {
+                    x: -6.0e-6 + 1.5e-6 * z,
+                    vx: (w - 0.5) * 2500e-6,
+                    y: 1.2e-6 * (w - 0.5),
+                    vy: (z - 0.5) * 2000e-6,
+                }
+            })
+            .collect(),
+    };
+    let o = FigureOptions {
+        title: Some(run.clone()),
+        ..Default::default()
+    };
+    if want(Figure::Poincare) {
+        render_poincare(&[p3, chaos], &o, dir.join("poincare-period3-chaotic.png"))?;
+    }
     println!("wrote {}", dir.display());
     Ok(())
 }

@@ -287,20 +287,33 @@ fn poincare_panel<DB: DrawingBackend>(
             y_integer: false,
         },
     )?;
-    // Few points (periodic motion) get big dots; clouds get small ones.
-    let dot = if pts.len() < 64 {
-        th.dot * 4
-    } else if pts.len() < 2000 {
-        th.dot * 2
+    // Few distinct points (periodic motion) get big dots; clouds get small ones.
+    // Periodic motion visits a few points many times: draw each once, as a large disc.
+    let q = |v: f64, lo: f64, hi: f64| ((v * UM - lo) / (hi - lo) * 400.0).round() as i64;
+    let mut cells: Vec<((i64, i64), (f64, f64))> = pts
+        .iter()
+        .map(|p| ((q(p.0, x0, x1), q(p.1, y0, y1)), (p.0 * UM, p.1 * UM)))
+        .collect();
+    cells.sort_unstable_by_key(|c| c.0);
+    cells.dedup_by_key(|c| c.0);
+    let mut ch = ch;
+    if cells.len() < 64 {
+        let r = (th.dot * 4).max(4) as u32;
+        ch.draw_series(cells.iter().map(|c| Circle::new(c.1, r, color.filled())))
+            .map_err(de)?;
     } else {
-        th.dot + 1
-    };
-    draw_dots(
-        &ch,
-        pts.iter().map(|p| (p.0 * UM, p.1 * UM, 0u8)),
-        &[color],
-        dot,
-    )?;
+        let dot = if cells.len() < 2000 {
+            th.dot * 2
+        } else {
+            th.dot + 1
+        };
+        draw_dots(
+            &ch,
+            pts.iter().map(|p| (p.0 * UM, p.1 * UM, 0u8)),
+            &[color],
+            dot,
+        )?;
+    }
     close_box(&ch, th)
 }
 
