@@ -397,7 +397,7 @@ fn heatmap_panel<DB: DrawingBackend>(
     let fr = freq_range(w, opts);
     let pr = param_range(w, opts);
     let (aw, _) = area.dim_in_pixel();
-    let (main, bar) = area.split_horizontally(aw - (th.tick * 7.5) as u32);
+    let (main, bar) = area.split_horizontally(aw - (th.tick * 8.5) as u32);
     let mut ch = chart(
         &main,
         th,
@@ -423,14 +423,28 @@ fn heatmap_panel<DB: DrawingBackend>(
     slices.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
     let rows = max_rows;
     // Columns: one per slice when they fit, else slices merged by max.
+    if slices.is_empty() {
+        return Err(PlotError::InvalidOption {
+            option: "xlim".into(),
+            value: format!("{},{}", pr.start, pr.end),
+            reason: "leaves no spectrum to draw".into(),
+        });
+    }
     let pars: Vec<f64> = slices.iter().map(|s| s.parameter).collect();
-    let mut edges = Vec::with_capacity(pars.len() + 1);
-    edges.push(pars[0] - 0.5 * (pars.get(1).copied().unwrap_or(pars[0] + 1.0) - pars[0]));
-    for i in 1..pars.len() {
+    let n = pars.len();
+    let half = |i: usize, j: usize| 0.5 * (pars[j] - pars[i]).abs();
+    let (h0, h1) = if n > 1 {
+        (half(0, 1), half(n - 2, n - 1))
+    } else {
+        let d = 0.5 * (pr.end - pr.start);
+        (d, d)
+    };
+    let mut edges = Vec::with_capacity(n + 1);
+    edges.push(pars[0] - h0);
+    for i in 1..n {
         edges.push(0.5 * (pars[i - 1] + pars[i]));
     }
-    let n = pars.len();
-    edges.push(pars[n - 1] + 0.5 * (pars[n - 1] - pars[n.saturating_sub(2)]).max(0.0));
+    edges.push(pars[n - 1] + h1);
     let group = n.div_ceil(max_cols.max(1)).max(1);
     let mut cols: Vec<(f64, f64, Vec<f64>)> = Vec::new();
     for g in (0..n).step_by(group) {
@@ -485,7 +499,7 @@ fn heatmap_panel<DB: DrawingBackend>(
     );
     let mut cb = ChartBuilder::on(&bar)
         .y_label_area_size(0)
-        .right_y_label_area_size((th.tick * 4.2) as u32)
+        .right_y_label_area_size((th.tick * 4.6) as u32)
         .build_cartesian_2d(0.0..1.0, lo..hi)
         .map_err(de)?;
     let steps = 128;
@@ -518,14 +532,15 @@ fn heatmap_panel<DB: DrawingBackend>(
         .draw()
         .map_err(de)?;
     let cap = bar.strip_coord_spec();
-    let (_, bh) = cap.dim_in_pixel();
+    let (bw, bh) = cap.dim_in_pixel();
     cap.draw(&Text::new(
-        "µm",
-        (0, bh as i32 + (th.tick * 0.3) as i32),
+        format!("Amplitude of {} (µm)", axis.name()),
+        (bw as i32, bh as i32 / 2),
         (FONT, th.tick * 0.9)
             .into_font()
             .color(&INK)
-            .pos(Pos::new(HPos::Left, VPos::Top)),
+            .transform(FontTransform::Rotate90)
+            .pos(Pos::new(HPos::Center, VPos::Top)),
     ))
     .map_err(de)?;
     Ok(())
