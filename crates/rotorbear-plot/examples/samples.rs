@@ -134,7 +134,29 @@ fn main() -> Result<(), PlotError> {
         ..Default::default()
     };
     if want(Figure::Poincare) {
-        render_poincare(&[p3, chaos], &o, dir.join("poincare-period3-chaotic.png"))?;
+        render_poincare(
+            &[p3.clone(), chaos.clone()],
+            &o,
+            dir.join("poincare-period3-chaotic.png"),
+        )?;
+    }
+    if want(Figure::PanelCases) {
+        let sweep_title = FigureOptions {
+            title: Some(sweep.clone()),
+            ..Default::default()
+        };
+        let case = |label, poincare| PanelCase {
+            label,
+            timeseries: &ts,
+            poincare,
+            spectrum: &sp,
+        };
+        let cases = [
+            case("M = 1 kg", &pc[0]),
+            case("M = 1.46 kg", &chaos),
+            case("M = 1.63 kg", &p3),
+        ];
+        render_panel_cases(&cases, Axis::X, &sweep_title, dir.join("panel-cases.png"))?;
     }
     println!("wrote {}", dir.display());
     Ok(())

@@ -37,7 +37,8 @@ pub use data::*;
 pub use error::PlotError;
 pub use options::{case_title, Figure, FigureOptions, Format};
 pub use single::{
-    render_orbit, render_panel, render_phase, render_poincare, render_spectrum, render_timeseries,
+    render_orbit, render_panel, render_panel_cases, render_phase, render_poincare, render_spectrum,
+    render_timeseries, PanelCase,
 };
 pub use style::class_color;
 pub use sweep::{

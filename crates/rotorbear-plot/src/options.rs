@@ -126,6 +126,8 @@ pub enum Figure {
     Spectrum,
     /// Orbit, phase, Poincaré, spectrum in the paper's layout ([`crate::render_panel`]).
     Panel,
+    /// The same four panels for several cases, one row each ([`crate::render_panel_cases`]).
+    PanelCases,
     /// Peaks against the sweep parameter ([`crate::render_bifurcation`]).
     Bifurcation,
     /// Stacked spectra in 3-D ([`crate::render_waterfall`]).
@@ -142,13 +144,14 @@ pub enum Figure {
 
 impl Figure {
     /// All figures, single-run ones first.
-    pub const ALL: [Figure; 12] = [
+    pub const ALL: [Figure; 13] = [
         Figure::Timeseries,
         Figure::Orbit,
         Figure::Phase,
         Figure::Poincare,
         Figure::Spectrum,
         Figure::Panel,
+        Figure::PanelCases,
         Figure::Bifurcation,
         Figure::Waterfall,
         Figure::WaterfallHeatmap,
@@ -165,7 +168,7 @@ impl Figure {
         Figure::Spectrum,
         Figure::Panel,
     ];
-    /// Figures drawn from a 1-D sweep.
+    /// Figures drawn from a 1-D sweep ([`Figure::PanelCases`] needs chosen runs of it).
     pub const SWEEP_1D: [Figure; 5] = [
         Figure::Bifurcation,
         Figure::Waterfall,
@@ -183,6 +186,7 @@ impl Figure {
             Figure::Poincare => "poincare",
             Figure::Spectrum => "spectrum",
             Figure::Panel => "panel",
+            Figure::PanelCases => "panel-cases",
             Figure::Bifurcation => "bifurcation",
             Figure::Waterfall => "waterfall",
             Figure::WaterfallHeatmap => "waterfall-heatmap",
@@ -202,6 +206,7 @@ impl Figure {
         match self {
             Figure::Orbit | Figure::RegimeMap => (1600, 1400),
             Figure::Panel => (2400, 1250),
+            Figure::PanelCases => (2400, 1800),
             Figure::Waterfall => (2000, 1300),
             Figure::ElastoplasticBalls => (1800, 1000),
             _ => (1800, 1300),

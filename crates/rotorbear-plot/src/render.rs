@@ -143,9 +143,42 @@ pub(crate) fn titled<DB: DrawingBackend>(
         _ => name.to_string(),
     };
     let area = root.margin(th.margin / 2, th.margin / 2, th.margin, th.margin);
-    let font = (FONT, th.title, FontStyle::Bold).into_font().color(&INK);
-    let area = area.titled(&text, font).map_err(de)?;
-    Ok(area.margin(th.margin / 2, 0, 0, 0))
+    let (w, _) = area.dim_in_pixel();
+    let fits = |size: f64, t: &str| {
+        let font: TextStyle = (FONT, size, FontStyle::Bold).into_font().into();
+        area.estimate_text_size(t, &font)
+            .map(|(tw, _)| tw <= w)
+            .unwrap_or(true)
+    };
+    // One line if it fits (shrinking up to 20 %), else the case on a second line.
+    let mut size = th.title;
+    while !fits(size, &text) && size > th.title * 0.8 {
+        size *= 0.95;
+    }
+    let lines: Vec<String> = if fits(size, &text) {
+        vec![text]
+    } else {
+        size = th.title;
+        let mut v: Vec<String> = text.splitn(2, " — ").map(str::to_string).collect();
+        for l in v.iter_mut() {
+            while !fits(size, l) && size > th.title * 0.5 {
+                size *= 0.95;
+            }
+        }
+        v
+    };
+    let font = (FONT, size, FontStyle::Bold).into_font().color(&INK);
+    let line_h = (size * 1.25) as i32;
+    for (i, l) in lines.iter().enumerate() {
+        area.draw(&Text::new(
+            l.clone(),
+            (w as i32 / 2, i as i32 * line_h),
+            font.clone().pos(Pos::new(HPos::Center, VPos::Top)),
+        ))
+        .map_err(de)?;
+    }
+    let used = (line_h * lines.len() as i32) as u32 + th.margin / 2;
+    Ok(area.split_vertically(used).1)
 }
 
 /// Axis labels and ranges of one 2-D panel.

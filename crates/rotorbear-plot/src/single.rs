@@ -12,7 +12,7 @@ use crate::render::{
     chart, close_box, de, decimate_minmax, draw_dots, render, thin, titled, Ctx, Draw, Panel,
 };
 use crate::style::{min_max, padded, Theme, FONT, INK, MARK, SHADE, UM, X_COLOR, Y_COLOR};
-use crate::{Figure, FigureOptions, Line, PlotError, PoincareSet, Spectrum, TimeSeries};
+use crate::{Axis, Figure, FigureOptions, Line, PlotError, PoincareSet, Spectrum, TimeSeries};
 
 fn check_series(ts: &TimeSeries, figure: &str) -> Result<(), PlotError> {
     let n = ts.t.len();
@@ -787,6 +787,133 @@ pub fn render_panel(
         },
         Figure::Panel,
         opts,
+        path.as_ref(),
+    )
+}
+
+/// One row of a multi-case panel: a labelled run.
+#[derive(Debug, Clone, Copy)]
+pub struct PanelCase<'a> {
+    /// Row label naming what differs, e.g. `M = 1.46 kg`.
+    pub label: &'a str,
+    /// The run's response (orbit and phase portrait use its steady window).
+    pub timeseries: &'a TimeSeries,
+    /// One Poincaré section of the run.
+    pub poincare: &'a PoincareSet,
+    /// The run's spectrum.
+    pub spectrum: &'a Spectrum,
+}
+
+struct PanelCasesFig<'a> {
+    cases: &'a [PanelCase<'a>],
+    axis: Axis,
+}
+
+impl Draw for PanelCasesFig<'_> {
+    fn grid(&self) -> (u32, u32) {
+        (4, self.cases.len() as u32)
+    }
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
+        let th = &ctx.theme;
+        let a = self.axis.name();
+        let area = titled(
+            root,
+            ctx,
+            &format!("Orbit, phase portrait, Poincaré map and spectrum, {a}-direction"),
+        )?;
+        let cells = area.split_evenly((self.cases.len(), 4));
+        let (color, pos_desc, vel_desc) = match self.axis {
+            Axis::X => (X_COLOR, "x (µm)", "ẋ (µm/s)"),
+            Axis::Y => (Y_COLOR, "y (µm)", "ẏ (µm/s)"),
+        };
+        for (r, case) in self.cases.iter().enumerate() {
+            let (ts, k) = (case.timeseries, r + 1);
+            let i0 = steady_index(ts);
+            let (pos, vel) = match self.axis {
+                Axis::X => (&ts.x[i0..], &ts.vx[i0..]),
+                Axis::Y => (&ts.y[i0..], &ts.vy[i0..]),
+            };
+            let sec: Vec<(f64, f64)> = case
+                .poincare
+                .points
+                .iter()
+                .map(|p| match self.axis {
+                    Axis::X => (p.x, p.vx),
+                    Axis::Y => (p.y, p.vy),
+                })
+                .collect();
+            let s = case.spectrum;
+            let amp = match self.axis {
+                Axis::X => &s.amplitude_x,
+                Axis::Y => &s.amplitude_y,
+            };
+            let fr = freq_range(s, ctx.opts);
+            let l = case.label;
+            let c = &cells[4 * r..4 * r + 4];
+            orbit_panel(&c[0], th, &format!("(a{k}) {l}, orbit"), ts)?;
+            phase_panel(
+                &c[1],
+                th,
+                &format!("(b{k}) phase portrait"),
+                pos,
+                vel,
+                color,
+                (pos_desc, vel_desc),
+            )?;
+            poincare_panel(
+                &c[2],
+                th,
+                &format!("(c{k}) Poincaré map ({})", case.poincare.clock),
+                &sec,
+                color,
+                (pos_desc, vel_desc),
+            )?;
+            spectrum_panel(
+                &c[3],
+                th,
+                &format!("(d{k}) spectrum"),
+                &s.frequency_hz,
+                amp,
+                &s.lines,
+                &fr,
+                color,
+                "Amplitude (µm)",
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// The paper's multi-case panels (Figs. 8, 9, 13–15): one row per case with (a) orbit,
+/// (b) phase portrait, (c) Poincaré map and (d) spectrum of one direction.
+/// The default height grows by 560 px per row.
+pub fn render_panel_cases(
+    cases: &[PanelCase],
+    axis: Axis,
+    opts: &FigureOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), PlotError> {
+    let name = Figure::PanelCases.name();
+    if cases.is_empty() {
+        return Err(PlotError::missing(name, "at least one case"));
+    }
+    for c in cases {
+        check_series(c.timeseries, name)?;
+        check_poincare(c.poincare, name)?;
+        check_spectrum(c.spectrum, name)?;
+    }
+    let mut opts = opts.clone();
+    if opts.height.is_none() {
+        opts.height = Some(120 + 560 * cases.len() as u32);
+    }
+    render(
+        &PanelCasesFig { cases, axis },
+        Figure::PanelCases,
+        &opts,
         path.as_ref(),
     )
 }

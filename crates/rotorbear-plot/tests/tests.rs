@@ -46,6 +46,19 @@ fn draw(f: &Fixture, fig: Figure, opts: &FigureOptions, path: &Path) -> Result<(
         Figure::Poincare => render_poincare(&f.poincare, opts, path),
         Figure::Spectrum => render_spectrum(&f.spectrum, opts, path),
         Figure::Panel => render_panel(&f.ts, &f.poincare[0], &f.spectrum, opts, path),
+        Figure::PanelCases => {
+            let case = |label, poincare| PanelCase {
+                label,
+                timeseries: &f.ts,
+                poincare,
+                spectrum: &f.spectrum,
+            };
+            let cases = [
+                case("M = 1 kg", &f.poincare[0]),
+                case("M = 1.46 kg", &f.poincare[1]),
+            ];
+            render_panel_cases(&cases, Axis::Y, opts, path)
+        }
         Figure::Bifurcation => render_bifurcation(&f.bifurcation, opts, path),
         Figure::Waterfall => render_waterfall(&f.waterfall, opts, path),
         Figure::WaterfallHeatmap => render_waterfall_heatmap(&f.waterfall, opts, path),
@@ -240,6 +253,15 @@ fn every_svg_carries_its_axis_labels_and_units() {
         (
             Figure::RegimeMap,
             &["Rotor mass M (kg)", "Rotational speed N (rpm)", "period-1"],
+        ),
+        (
+            Figure::PanelCases,
+            &[
+                "(a1) M = 1 kg, orbit",
+                "(c2) Poincaré map (ball-pass)",
+                "ẏ (µm/s)",
+                "Frequency f (Hz)",
+            ],
         ),
     ];
     assert_eq!(expect.len(), Figure::ALL.len());
