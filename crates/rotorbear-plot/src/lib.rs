@@ -9,6 +9,27 @@
 //! Drawing uses `plotters` on its pure-Rust bitmap and SVG backends with a bundled
 //! DejaVu Sans (registered through `ab_glyph`), so no system font library is needed.
 //!
+//! | [`Figure`] name | function | input | paper |
+//! |---|---|---|---|
+//! | `timeseries` | [`render_timeseries`] | [`TimeSeries`] | Figs. 3, 4 |
+//! | `orbit` | [`render_orbit`] | [`TimeSeries`] | a-panels of Figs. 8, 9, 13–15 |
+//! | `phase` | [`render_phase`] | [`TimeSeries`] | b-panels |
+//! | `poincare` | [`render_poincare`] | [`PoincareSet`]s, one per clock | c-panels |
+//! | `spectrum` | [`render_spectrum`] | [`Spectrum`] | d-panels |
+//! | `panel` | [`render_panel`] | one run | Figs. 8, 9, 13–15, one case |
+//! | `panel-cases` | [`render_panel_cases`] | several runs ([`PanelCase`]) | Figs. 8, 9, 13–15 |
+//! | `bifurcation` | [`render_bifurcation`] | [`Bifurcation`] | Figs. 7, 12 |
+//! | `waterfall` | [`render_waterfall`] | [`Waterfall`] | Figs. 5, 10 |
+//! | `waterfall-heatmap` | [`render_waterfall_heatmap`] | [`Waterfall`] | Figs. 5, 10 as a map |
+//! | `peak-to-peak` | [`render_peak_to_peak`] | [`PeakToPeak`] | Figs. 6, 11 |
+//! | `elastoplastic-balls` | [`render_elastoplastic_balls`] | [`ElastoplasticBalls`] | Fig. 16 |
+//! | `regime-map` | [`render_regime_map`] | [`RegimeMap`] | (2-D sweeps) |
+//!
+//! Every `render_*` writes exactly the file it is given (through a `.partial` file renamed
+//! on success, so a failure leaves nothing behind) in [`FigureOptions::format`], and returns
+//! a [`PlotError`]. Callers that find an input missing report it with
+//! [`PlotError::missing`]. Output is deterministic: the same input gives the same bytes.
+//!
 //! ```no_run
 //! use rotorbear_plot::{render_spectrum, FigureOptions, Format, Line, Spectrum};
 //! let s = Spectrum {

@@ -443,3 +443,41 @@ fn classes_get_distinct_colours() {
         .collect();
     assert_eq!(colours.len(), classes.len());
 }
+
+#[test]
+fn output_is_deterministic() {
+    let f = fixture();
+    let dir = out_dir("determinism");
+    for format in [Format::Png, Format::Svg] {
+        let opts = FigureOptions {
+            format,
+            ..Default::default()
+        };
+        let a = dir.join(format!("a.{}", format.extension()));
+        let b = dir.join(format!("b.{}", format.extension()));
+        render_bifurcation(&f.bifurcation, &opts, &a).unwrap();
+        render_bifurcation(&f.bifurcation, &opts, &b).unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    }
+}
+
+#[test]
+fn xlim_and_fmax_narrow_the_axes() {
+    let f = fixture();
+    let path = out_dir("ranges").join("s.svg");
+    let opts = FigureOptions {
+        format: Format::Svg,
+        xlim: Some((150.0, 250.0)),
+        ..Default::default()
+    };
+    render_spectrum(&f.spectrum, &opts, &path).unwrap();
+    let texts = svg_texts(&std::fs::read_to_string(&path).unwrap());
+    // Only the ball-pass line lies in 150–250 Hz; 1X and the harmonics are not labelled.
+    assert!(texts.iter().any(|t| t == "BPF"), "{texts:?}");
+    assert!(
+        !texts.iter().any(|t| t == "1X" || t == "2 BPF"),
+        "{texts:?}"
+    );
+    assert!(texts.iter().any(|t| t == "200"), "{texts:?}");
+    assert!(!texts.iter().any(|t| t == "400"), "{texts:?}");
+}
