@@ -158,6 +158,20 @@ fn main() -> Result<(), PlotError> {
         ];
         render_panel_cases(&cases, Axis::X, &sweep_title, dir.join("panel-cases.png"))?;
     }
+    if want(Figure::Spectrum) {
+        let small = FigureOptions {
+            width: Some(800),
+            height: Some(600),
+            title: Some(run.clone()),
+            ..Default::default()
+        };
+        render_spectrum(&sp, &small, dir.join("spectrum-800x600.png"))?;
+        render_bifurcation(
+            &fixtures::bifurcation(400, 60),
+            &small,
+            dir.join("bifurcation-800x600.png"),
+        )?;
+    }
     println!("wrote {}", dir.display());
     Ok(())
 }

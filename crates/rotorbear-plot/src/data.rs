@@ -98,6 +98,16 @@ impl SweepParameter {
         }
     }
 
+    /// Rotor mass M, kg.
+    pub fn rotor_mass() -> Self {
+        Self::new("Rotor mass M", "kg")
+    }
+
+    /// Rotational speed N, rpm.
+    pub fn rotational_speed() -> Self {
+        Self::new("Rotational speed N", "rpm")
+    }
+
     /// Axis label, `name (unit)`.
     pub fn label(&self) -> String {
         if self.unit.is_empty() {

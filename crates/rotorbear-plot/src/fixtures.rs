@@ -170,7 +170,7 @@ pub fn class_for_mass(m: f64) -> MotionClass {
 
 /// Rotor mass parameter, kg.
 pub fn mass() -> SweepParameter {
-    SweepParameter::new("Rotor mass M", "kg")
+    SweepParameter::rotor_mass()
 }
 
 fn mass_at(i: usize, n: usize) -> f64 {
@@ -326,7 +326,7 @@ pub fn regime_map(na: usize, nb: usize) -> RegimeMap {
     }
     RegimeMap {
         parameter_a: mass(),
-        parameter_b: SweepParameter::new("Rotational speed N", "rpm"),
+        parameter_b: SweepParameter::rotational_speed(),
         cells,
     }
 }

@@ -124,16 +124,13 @@ pub(crate) fn step_decimals(step: f64) -> usize {
         .unwrap_or(12)
 }
 
-/// Formats a tick value with `decimals` places, no `-0`.
+/// Formats a tick value with `decimals` places, a typographic minus (U+2212) and no `−0`.
 pub(crate) fn fmt_tick(v: f64, decimals: usize) -> String {
     let s = format!("{:.*}", decimals, v);
-    if s.trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
-        s.trim_start_matches('-').to_string()
-    } else {
-        s
+    match s.strip_prefix('-') {
+        Some(abs) if abs.chars().all(|c| c == '0' || c == '.') => abs.to_string(),
+        Some(abs) => format!("\u{2212}{abs}"),
+        None => s,
     }
 }
 
@@ -174,6 +171,7 @@ mod tests {
         assert_eq!(decimals_for(0.0, 20000.0, 8), 0);
         assert_eq!(decimals_for(1.46, 1.48, 4), 3);
         assert_eq!(fmt_tick(-0.0001, 2), "0.00");
+        assert_eq!(fmt_tick(-2.5, 1), "\u{2212}2.5");
         assert_eq!(step_decimals(0.5), 1);
         assert_eq!(step_decimals(2.5), 1);
         assert_eq!(step_decimals(0.25), 2);

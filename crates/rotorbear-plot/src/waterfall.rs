@@ -152,6 +152,13 @@ fn waterfall_3d_panel<DB: DrawingBackend>(
         .filter(|s| s.parameter >= pr.start && s.parameter <= pr.end)
         .collect();
     slices.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
+    if slices.is_empty() {
+        return Err(PlotError::InvalidOption {
+            option: "xlim".into(),
+            value: format!("{},{}", pr.start, pr.end),
+            reason: "leaves no spectrum to draw".into(),
+        });
+    }
     let idx = pick(slices.len(), 60);
     let area = area
         .titled(caption, (FONT, th.caption).into_font().color(&INK))

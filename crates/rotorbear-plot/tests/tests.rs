@@ -291,7 +291,7 @@ fn displacements_are_drawn_in_micrometres() {
     };
     render_timeseries(&f.ts, &opts, &path).unwrap();
     let texts = svg_texts(&std::fs::read_to_string(&path).unwrap());
-    assert!(texts.iter().any(|t| t == "-6"), "{texts:?}");
+    assert!(texts.iter().any(|t| t == "\u{2212}6"), "{texts:?}");
     assert!(!texts.iter().any(|t| t.contains("e-")), "{texts:?}");
 }
 
