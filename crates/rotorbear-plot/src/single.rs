@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::render::{
-    chart, close_box, de, decimate_minmax, draw_dots, render, thin, titled, Ctx, Draw, Panel,
+    chart, close_box, de, decimate_minmax, draw_dots, render, thin, titled, Chart, Ctx, Draw, Panel,
 };
 use crate::style::{min_max, padded, Theme, FONT, INK, MARK, SHADE, UM, X_COLOR, Y_COLOR};
 use crate::{Axis, Figure, FigureOptions, Line, PlotError, PoincareSet, Spectrum, TimeSeries};
@@ -215,8 +215,7 @@ fn orbit_panel<DB: DrawingBackend>(
         &yr,
         px,
     );
-    ch.draw_series(LineSeries::new(pts, INK.stroke_width(th.line.div_ceil(2))))
-        .map_err(de)?;
+    path_or_dot(&mut ch, th, pts, INK)?;
     close_box(&ch, th)
 }
 
@@ -250,12 +249,31 @@ fn phase_panel<DB: DrawingBackend>(
         &(y0..y1),
         px,
     );
+    path_or_dot(&mut ch, th, pts, color)?;
+    close_box(&ch, th)
+}
+
+/// A trajectory; one that never moves a pixel (equilibrium) is drawn as a disc.
+fn path_or_dot<DB: DrawingBackend>(
+    ch: &mut Chart<DB>,
+    th: &Theme,
+    pts: Vec<(f64, f64)>,
+    color: RGBColor,
+) -> Result<(), PlotError> {
+    if pts.len() <= 2 {
+        if let Some(p) = pts.first() {
+            let r = (th.dot * 4).max(4) as u32;
+            ch.draw_series(std::iter::once(Circle::new(*p, r, color.filled())))
+                .map_err(de)?;
+        }
+        return Ok(());
+    }
     ch.draw_series(LineSeries::new(
         pts,
         color.stroke_width(th.line.div_ceil(2)),
     ))
     .map_err(de)?;
-    close_box(&ch, th)
+    Ok(())
 }
 
 fn padded_mm(v: &[f64]) -> (f64, f64) {

@@ -481,3 +481,88 @@ fn xlim_and_fmax_narrow_the_axes() {
     assert!(texts.iter().any(|t| t == "200"), "{texts:?}");
     assert!(!texts.iter().any(|t| t == "400"), "{texts:?}");
 }
+
+#[test]
+fn degenerate_inputs_draw_without_panicking() {
+    let dir = out_dir("degenerate");
+    let opts = FigureOptions::default();
+    let p = |n: &str| dir.join(n);
+    // Equilibrium: a constant response, a flat spectrum, one repeated section point.
+    let n = 1000;
+    let mut ts = TimeSeries {
+        t: (0..n).map(|i| i as f64 * 1e-4).collect(),
+        x: vec![-3e-6; n],
+        vx: vec![0.0; n],
+        y: vec![0.0; n],
+        vy: vec![0.0; n],
+        steady_start: Some(0.05),
+    };
+    ts.x[500] = f64::NAN;
+    let sp = Spectrum {
+        frequency_hz: (0..100).map(|i| i as f64).collect(),
+        amplitude_x: vec![0.0; 100],
+        amplitude_y: vec![0.0; 100],
+        lines: vec![Line::new(41.67, "1X"), Line::new(5000.0, "far")],
+    };
+    let pc = PoincareSet {
+        clock: "shaft".into(),
+        points: vec![StatePoint::default(); 50],
+    };
+    render_timeseries(&ts, &opts, p("t.png")).unwrap();
+    render_orbit(&ts, &opts, p("o.png")).unwrap();
+    render_phase(&ts, &opts, p("ph.png")).unwrap();
+    render_spectrum(&sp, &opts, p("s.png")).unwrap();
+    render_panel(&ts, &pc, &sp, &opts, p("panel.png")).unwrap();
+    let one = |v: f64| BifurcationPoint {
+        parameter: 1.0,
+        axis: if v > 0.0 { Axis::X } else { Axis::Y },
+        value: v,
+    };
+    let b = Bifurcation {
+        parameter: SweepParameter::rotor_mass(),
+        points: vec![one(1e-6), one(-1e-6)],
+        classes: vec![ClassAt {
+            parameter: 1.0,
+            class: MotionClass::Equilibrium,
+        }],
+    };
+    render_bifurcation(&b, &opts, p("b.png")).unwrap();
+    let pp = PeakToPeak {
+        parameter: SweepParameter::rotational_speed(),
+        points: vec![PeakToPeakPoint {
+            parameter: 2500.0,
+            x: 0.0,
+            y: 0.0,
+        }],
+    };
+    render_peak_to_peak(&pp, &opts, p("pp.png")).unwrap();
+    let e = ElastoplasticBalls {
+        parameter: SweepParameter::rotational_speed(),
+        points: vec![ElastoplasticPoint {
+            parameter: 2500.0,
+            balls: 0,
+        }],
+        ball_count: None,
+    };
+    render_elastoplastic_balls(&e, &opts, p("e.png")).unwrap();
+    let r = RegimeMap {
+        parameter_a: SweepParameter::rotor_mass(),
+        parameter_b: SweepParameter::rotational_speed(),
+        cells: vec![RegimeCell {
+            a: 1.0,
+            b: 2500.0,
+            class: MotionClass::Period(2),
+        }],
+    };
+    render_regime_map(&r, &opts, p("r.png")).unwrap();
+    let w = fixtures::waterfall(3);
+    let narrow = FigureOptions {
+        xlim: Some((5.0, 6.0)),
+        ..Default::default()
+    };
+    assert!(matches!(
+        render_waterfall_heatmap(&w, &narrow, p("wh.png")),
+        Err(PlotError::InvalidOption { .. })
+    ));
+    assert!(!p("wh.png").exists());
+}
