@@ -1,0 +1,68 @@
+//! Publication figures for rotorbear runs and sweeps.
+//!
+//! Every figure of the paper's Figs. 3–16 — time histories, orbits, phase portraits,
+//! Poincaré maps, spectra, the four-panel layout, bifurcation diagrams, waterfalls,
+//! peak-to-peak curves, counts of balls in elastoplastic contact — plus a regime map for
+//! 2-D sweeps. The crate knows nothing of the simulator's files: callers fill the plain
+//! types of [`data`] (SI units) and call a `render_*` function with [`FigureOptions`].
+//!
+//! Drawing uses `plotters` on its pure-Rust bitmap and SVG backends with a bundled
+//! DejaVu Sans (registered through `ab_glyph`), so no system font library is needed.
+//!
+//! | [`Figure`] name | function | input | paper |
+//! |---|---|---|---|
+//! | `timeseries` | [`render_timeseries`] | [`TimeSeries`] | Figs. 3, 4 |
+//! | `orbit` | [`render_orbit`] | [`TimeSeries`] | a-panels of Figs. 8, 9, 13–15 |
+//! | `phase` | [`render_phase`] | [`TimeSeries`] | b-panels |
+//! | `poincare` | [`render_poincare`] | [`PoincareSet`]s, one per clock | c-panels |
+//! | `spectrum` | [`render_spectrum`] | [`Spectrum`] | d-panels |
+//! | `panel` | [`render_panel`] | one run | Figs. 8, 9, 13–15, one case |
+//! | `panel-cases` | [`render_panel_cases`] | several runs ([`PanelCase`]) | Figs. 8, 9, 13–15 |
+//! | `bifurcation` | [`render_bifurcation`] | [`Bifurcation`] | Figs. 7, 12 |
+//! | `waterfall` | [`render_waterfall`] | [`Waterfall`] | Figs. 5, 10 |
+//! | `waterfall-heatmap` | [`render_waterfall_heatmap`] | [`Waterfall`] | Figs. 5, 10 as a map |
+//! | `peak-to-peak` | [`render_peak_to_peak`] | [`PeakToPeak`] | Figs. 6, 11 |
+//! | `elastoplastic-balls` | [`render_elastoplastic_balls`] | [`ElastoplasticBalls`] | Fig. 16 |
+//! | `regime-map` | [`render_regime_map`] | [`RegimeMap`] | (2-D sweeps) |
+//!
+//! Every `render_*` writes exactly the file it is given (through a `.partial` file renamed
+//! on success, so a failure leaves nothing behind) in [`FigureOptions::format`], and returns
+//! a [`PlotError`]. Callers that find an input missing report it with
+//! [`PlotError::missing`]. Output is deterministic: the same input gives the same bytes.
+//!
+//! ```no_run
+//! use rotorbear_plot::{render_spectrum, FigureOptions, Format, Line, Spectrum};
+//! let s = Spectrum {
+//!     frequency_hz: (0..1000).map(|i| i as f64).collect(),
+//!     amplitude_x: vec![1e-7; 1000],
+//!     amplitude_y: vec![1e-7; 1000],
+//!     lines: vec![Line::new(41.67, "1X"), Line::new(198.6, "BPF")],
+//! };
+//! let opts = FigureOptions { format: Format::Svg, ..Default::default() };
+//! render_spectrum(&s, &opts, "figures/spectrum.svg")?;
+//! # Ok::<(), rotorbear_plot::PlotError>(())
+//! ```
+#![deny(missing_docs)]
+
+pub mod data;
+mod error;
+pub mod fixtures;
+mod options;
+mod render;
+mod single;
+mod style;
+mod sweep;
+mod waterfall;
+
+pub use data::*;
+pub use error::PlotError;
+pub use options::{case_title, Figure, FigureOptions, Format};
+pub use single::{
+    render_orbit, render_panel, render_panel_cases, render_phase, render_poincare, render_spectrum,
+    render_timeseries, PanelCase,
+};
+pub use style::class_color;
+pub use sweep::{
+    render_bifurcation, render_elastoplastic_balls, render_peak_to_peak, render_regime_map,
+};
+pub use waterfall::{render_waterfall, render_waterfall_heatmap};
