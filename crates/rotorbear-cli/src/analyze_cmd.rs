@@ -12,7 +12,11 @@ use rotorbear::solver::OdeSystem;
 use std::io::BufRead;
 
 /// Analyses `samples` (the steady window) and writes the three analysis files into `out`.
-pub fn write_analysis(out: &mut OutputDir, case: &Case, samples: &[StoredSample]) -> Result<AnalysisReport, CliError> {
+pub fn write_analysis(
+    out: &mut OutputDir,
+    case: &Case,
+    samples: &[StoredSample],
+) -> Result<AnalysisReport, CliError> {
     let report = analysis::analyze(case, samples)?;
     let json = serde_json::to_string_pretty(&report).expect("analysis serialises") + "\n";
     out.write("analysis.json", json.as_bytes())?;
@@ -29,7 +33,10 @@ pub fn describe(report: &AnalysisReport) -> String {
         s.push_str(&format!(" (on the {clock} clock)"));
     }
     if let Some(l) = &report.lyapunov {
-        s.push_str(&format!("; largest Lyapunov exponent {:.4} 1/s", l.exponent));
+        s.push_str(&format!(
+            "; largest Lyapunov exponent {:.4} 1/s",
+            l.exponent
+        ));
     }
     if let Some(z) = &report.zero_one {
         s.push_str(&format!("; 0–1 test K = {:.3}", z.k));
@@ -38,7 +45,11 @@ pub fn describe(report: &AnalysisReport) -> String {
         s.push_str(&format!(
             "; dominant line {:.2} Hz{}",
             line.frequency_hz,
-            if line.label.is_empty() { String::new() } else { format!(" ({})", line.label) }
+            if line.label.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", line.label)
+            }
         ));
     }
     s
@@ -51,10 +62,14 @@ fn missing(dir: &std::path::Path, what: &str) -> CliError {
 /// Reads the steady window of a stored run back, recomputing the accelerations from the model.
 pub fn load_run(dir: &std::path::Path) -> Result<(Case, Vec<StoredSample>), CliError> {
     let summary_path = dir.join("summary.json");
-    let text = std::fs::read_to_string(&summary_path)
-        .map_err(|_| missing(dir, "no summary.json: not a `rotorbear simulate --out` directory"))?;
-    let summary: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| missing(dir, &format!("summary.json is not valid JSON: {e}")))?;
+    let text = std::fs::read_to_string(&summary_path).map_err(|_| {
+        missing(
+            dir,
+            "no summary.json: not a `rotorbear simulate --out` directory",
+        )
+    })?;
+    let summary: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| missing(dir, &format!("summary.json is not valid JSON: {e}")))?;
     let case: Case = serde_json::from_value(summary["case"].clone())
         .map_err(|e| missing(dir, &format!("summary.json holds no valid case: {e}")))?;
     case.validate()?;
@@ -76,7 +91,15 @@ pub fn load_run(dir: &std::path::Path) -> Result<(Case, Vec<StoredSample>), CliE
             continue;
         }
         let v: Vec<&str> = line.split(',').collect();
-        let bad = || missing(dir, &format!("timeseries.csv line {}: not `t,x,vx,y,vy,elastoplastic_balls`", n + 1));
+        let bad = || {
+            missing(
+                dir,
+                &format!(
+                    "timeseries.csv line {}: not `t,x,vx,y,vy,elastoplastic_balls`",
+                    n + 1
+                ),
+            )
+        };
         if v.len() != 6 {
             return Err(bad());
         }
@@ -97,7 +120,9 @@ pub fn load_run(dir: &std::path::Path) -> Result<(Case, Vec<StoredSample>), CliE
         }
         let state = [num(v[1])?, num(v[2])?, num(v[3])?, num(v[4])?];
         let mut f = [0.0; 4];
-        model.rhs(t, &state, &mut f).map_err(|fault| CliError::Library(model.fault_error(t, fault)))?;
+        model
+            .rhs(t, &state, &mut f)
+            .map_err(|fault| CliError::Library(model.fault_error(t, fault)))?;
         samples.push(StoredSample {
             t,
             state,
@@ -106,7 +131,10 @@ pub fn load_run(dir: &std::path::Path) -> Result<(Case, Vec<StoredSample>), CliE
         });
     }
     if samples.len() < 2 {
-        return Err(missing(dir, "timeseries.csv holds too few samples in the steady window"));
+        return Err(missing(
+            dir,
+            "timeseries.csv holds too few samples in the steady window",
+        ));
     }
     Ok((case, samples))
 }
@@ -118,7 +146,10 @@ pub fn analyze(a: AnalyzeArgs) -> Result<(), CliError> {
     out.commit()?;
     if !a.quiet {
         println!("{}", describe(&report));
-        println!("wrote {0}/analysis.json, {0}/poincare.csv, {0}/spectrum.csv", a.dir.display());
+        println!(
+            "wrote {0}/analysis.json, {0}/poincare.csv, {0}/spectrum.csv",
+            a.dir.display()
+        );
     }
     Ok(())
 }

@@ -48,7 +48,11 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
     };
     let analyse = out.is_some() && !a.summary_only && !a.no_analysis;
     let mut recorder = simulate::Recorder::new(
-        if analyse { rotorbear::analysis::window_start(&case) } else { f64::INFINITY },
+        if analyse {
+            rotorbear::analysis::window_start(&case)
+        } else {
+            f64::INFINITY
+        },
         1,
     );
     let mut observers: Vec<&mut dyn simulate::Observer> = vec![&mut recorder];
@@ -87,7 +91,11 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
     if let Some(mut o) = out {
         o.write("summary.json", json.as_bytes())?;
         let analysis = if analyse {
-            Some(crate::analyze_cmd::write_analysis(&mut o, &case, &recorder.samples)?)
+            Some(crate::analyze_cmd::write_analysis(
+                &mut o,
+                &case,
+                &recorder.samples,
+            )?)
         } else {
             None
         };
@@ -101,7 +109,9 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
             let files = match (a.summary_only, analyse) {
                 (true, _) => "summary.json",
                 (false, false) => "timeseries.csv, summary.json",
-                (false, true) => "timeseries.csv, summary.json, analysis.json, poincare.csv, spectrum.csv",
+                (false, true) => {
+                    "timeseries.csv, summary.json, analysis.json, poincare.csv, spectrum.csv"
+                }
             };
             println!("wrote {files} in {dir}");
         }

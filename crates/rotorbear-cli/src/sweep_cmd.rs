@@ -26,7 +26,10 @@ pub fn spec_of(a: &SweepArgs) -> Result<SweepSpec, CliError> {
         grid.case_at(&case, i)?;
     }
     if !(a.spectrum_fmax > 0.0) {
-        return Err(CliError::Usage(format!("--spectrum-fmax {}: must be > 0 Hz", a.spectrum_fmax)));
+        return Err(CliError::Usage(format!(
+            "--spectrum-fmax {}: must be > 0 Hz",
+            a.spectrum_fmax
+        )));
     }
     Ok(SweepSpec {
         case,
@@ -57,8 +60,10 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     if show {
         bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
         bar.set_style(
-            indicatif::ProgressStyle::with_template("{spinner} {pos}/{len} tasks [{elapsed_precise} < {eta_precise}] {wide_bar}")
-                .expect("valid template"),
+            indicatif::ProgressStyle::with_template(
+                "{spinner} {pos}/{len} tasks [{elapsed_precise} < {eta_precise}] {wide_bar}",
+            )
+            .expect("valid template"),
         );
     }
     let progress = |done: u64, total: u64| {
@@ -66,7 +71,15 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
         bar.set_position(done);
     };
     let started = std::time::Instant::now();
-    let result = sweep::run(&spec, out, &RunOptions { shard, resume: a.resume }, &progress);
+    let result = sweep::run(
+        &spec,
+        out,
+        &RunOptions {
+            shard,
+            resume: a.resume,
+        },
+        &progress,
+    );
     bar.finish_and_clear();
     match result {
         Ok(ran) => {
@@ -100,7 +113,9 @@ pub fn merge(a: MergeArgs) -> Result<(), CliError> {
 }
 
 fn shell_quote(s: &str) -> String {
-    if s.chars().all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c)) {
+    if s.chars()
+        .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c))
+    {
         s.to_string()
     } else {
         format!("'{}'", s.replace('\'', "'\\''"))
@@ -116,7 +131,8 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
     let out = std::path::absolute(&a.sweep.out).map_err(|e| other(e, &a.sweep.out))?;
     let dir = out.join("slurm");
     std::fs::create_dir_all(&dir).map_err(|e| other(e, &dir))?;
-    let exe = std::env::current_exe().map_err(|e| CliError::Other(format!("cannot locate the rotorbear binary: {e}")))?;
+    let exe = std::env::current_exe()
+        .map_err(|e| CliError::Other(format!("cannot locate the rotorbear binary: {e}")))?;
     let case_path = dir.join("case.toml");
     std::fs::write(&case_path, spec.case.to_toml()).map_err(|e| other(e, &case_path))?;
     let mut common = vec![
@@ -148,7 +164,11 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
         common.push("--force".into());
     }
     let n = a.tasks;
-    let partition = a.partition.as_ref().map(|p| format!("#SBATCH --partition={p}\n")).unwrap_or_default();
+    let partition = a
+        .partition
+        .as_ref()
+        .map(|p| format!("#SBATCH --partition={p}\n"))
+        .unwrap_or_default();
     let shards = out.join("shards");
     let sweep_script = format!(
         "#!/bin/bash\n\
@@ -192,13 +212,18 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
          echo \"sweep array job ${{array%%;*}}, merge job ${{merge%%;*}}\"\n",
         dir = shell_quote(&dir.display().to_string()),
     );
-    for (name, text) in [("sweep.sbatch", &sweep_script), ("merge.sbatch", &merge_script), ("submit.sh", &submit)] {
+    for (name, text) in [
+        ("sweep.sbatch", &sweep_script),
+        ("merge.sbatch", &merge_script),
+        ("submit.sh", &submit),
+    ] {
         let p = dir.join(name);
         std::fs::write(&p, text).map_err(|e| other(e, &p))?;
         #[cfg(unix)]
         {
             use std::os::unix::fs::PermissionsExt;
-            std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o755)).map_err(|e| other(e, &p))?;
+            std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o755))
+                .map_err(|e| other(e, &p))?;
         }
     }
     println!(
@@ -211,7 +236,9 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
                 .args(args)
                 .current_dir(&dir)
                 .output()
-                .map_err(|e| CliError::Other(format!("cannot run sbatch: {e} (is Slurm installed?)")))?;
+                .map_err(|e| {
+                    CliError::Other(format!("cannot run sbatch: {e} (is Slurm installed?)"))
+                })?;
             if !o.status.success() {
                 return Err(CliError::Other(format!(
                     "sbatch {}: {}",
@@ -223,7 +250,11 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
             Ok(id.split(';').next().unwrap_or("").to_string())
         };
         let array = run(&["--parsable", "sweep.sbatch"])?;
-        let merge = run(&["--parsable", &format!("--dependency=afterok:{array}"), "merge.sbatch"])?;
+        let merge = run(&[
+            "--parsable",
+            &format!("--dependency=afterok:{array}"),
+            "merge.sbatch",
+        ])?;
         println!("submitted: sweep array job {array}, merge job {merge}");
         println!("array_job_id={array}");
         println!("merge_job_id={merge}");

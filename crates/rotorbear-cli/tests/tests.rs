@@ -205,7 +205,12 @@ fn assert_same_tables(a: &Path, b: &Path) {
     for t in DETERMINISTIC_TABLES {
         let x = std::fs::read(a.join(t)).unwrap_or_else(|e| panic!("{}: {e}", a.join(t).display()));
         let y = std::fs::read(b.join(t)).unwrap_or_else(|e| panic!("{}: {e}", b.join(t).display()));
-        assert!(x == y, "{t} differs between {} and {}", a.display(), b.display());
+        assert!(
+            x == y,
+            "{t} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
     }
 }
 
@@ -221,7 +226,10 @@ fn sweeps_are_byte_identical_on_one_thread_and_many() {
     let points = std::fs::read_to_string(one.join("points.csv")).unwrap();
     let mut lines = points.lines();
     let header = lines.next().unwrap();
-    assert!(header.starts_with("point,branch,rotor.mass,x_mean,x_pp"), "{header}");
+    assert!(
+        header.starts_with("point,branch,rotor.mass,x_mean,x_pp"),
+        "{header}"
+    );
     assert_eq!(lines.clone().count(), 8);
     let first: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(first[2], "1e0");
@@ -233,7 +241,14 @@ fn sweeps_are_byte_identical_on_one_thread_and_many() {
 fn shards_merge_into_the_single_machine_tables() {
     let dir = tempfile::tempdir().unwrap();
     let whole = dir.path().join("whole");
-    assert!(rotorbear(&small_sweep_args(&whole).iter().map(|s| s.as_str()).collect::<Vec<_>>()).status.success());
+    assert!(rotorbear(
+        &small_sweep_args(&whole)
+            .iter()
+            .map(|s| s.as_str())
+            .collect::<Vec<_>>()
+    )
+    .status
+    .success());
     let mut shard_dirs = Vec::new();
     for k in 1..=3 {
         let d = dir.path().join(format!("shard-{k}"));
@@ -244,20 +259,51 @@ fn shards_merge_into_the_single_machine_tables() {
         shard_dirs.push(d);
     }
     let merged = dir.path().join("merged");
-    let mut args = vec!["merge".to_string(), "--out".into(), merged.to_str().unwrap().into()];
-    args.extend(shard_dirs.iter().rev().map(|d| d.to_str().unwrap().to_string()));
+    let mut args = vec![
+        "merge".to_string(),
+        "--out".into(),
+        merged.to_str().unwrap().into(),
+    ];
+    args.extend(
+        shard_dirs
+            .iter()
+            .rev()
+            .map(|d| d.to_str().unwrap().to_string()),
+    );
     let o = rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
     assert!(o.status.success(), "{}", stderr(&o));
     assert_same_tables(&whole, &merged);
     // Missing shard, and a shard of another sweep, are refused.
-    let o = rotorbear(&["merge", "--out", dir.path().join("m2").to_str().unwrap(), shard_dirs[0].to_str().unwrap(), shard_dirs[2].to_str().unwrap()]);
+    let o = rotorbear(&[
+        "merge",
+        "--out",
+        dir.path().join("m2").to_str().unwrap(),
+        shard_dirs[0].to_str().unwrap(),
+        shard_dirs[2].to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("missing"), "{}", stderr(&o));
     let other = dir.path().join("other");
     let mut args = small_sweep_args(&other);
-    args.extend(["--set".into(), "speed.rpm=3000".into(), "--shard".into(), "2/3".into()]);
-    assert!(rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>()).status.success());
-    let o = rotorbear(&["merge", "--out", dir.path().join("m3").to_str().unwrap(), shard_dirs[0].to_str().unwrap(), other.to_str().unwrap(), shard_dirs[2].to_str().unwrap()]);
+    args.extend([
+        "--set".into(),
+        "speed.rpm=3000".into(),
+        "--shard".into(),
+        "2/3".into(),
+    ]);
+    assert!(
+        rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>())
+            .status
+            .success()
+    );
+    let o = rotorbear(&[
+        "merge",
+        "--out",
+        dir.path().join("m3").to_str().unwrap(),
+        shard_dirs[0].to_str().unwrap(),
+        other.to_str().unwrap(),
+        shard_dirs[2].to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("different sweep"), "{}", stderr(&o));
 }
@@ -271,7 +317,12 @@ fn a_sweep_killed_midway_resumes_to_the_uninterrupted_tables() {
         a[3] = "rotor.mass=0.5:2.4:0.1".into(); // 20 points
         a
     };
-    let o = rotorbear(&mk(&reference).iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    let o = rotorbear(
+        &mk(&reference)
+            .iter()
+            .map(|s| s.as_str())
+            .collect::<Vec<_>>(),
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let killed = dir.path().join("killed");
     let mut child = Command::new(env!("CARGO_BIN_EXE_rotorbear"))
@@ -283,7 +334,9 @@ fn a_sweep_killed_midway_resumes_to_the_uninterrupted_tables() {
     let progress = killed.join(".progress");
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
     loop {
-        let done = std::fs::read_to_string(&progress).map(|t| t.lines().count()).unwrap_or(0);
+        let done = std::fs::read_to_string(&progress)
+            .map(|t| t.lines().count())
+            .unwrap_or(0);
         if done >= 3 || std::time::Instant::now() > deadline {
             break;
         }
@@ -291,7 +344,10 @@ fn a_sweep_killed_midway_resumes_to_the_uninterrupted_tables() {
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    assert!(!killed.join("points.csv").exists(), "the run was killed before it finished");
+    assert!(
+        !killed.join("points.csv").exists(),
+        "the run was killed before it finished"
+    );
     // Resuming with other arguments is refused; with the same ones it completes.
     let mut wrong = mk(&killed);
     wrong.extend(["--resume".into(), "--set".into(), "speed.rpm=3000".into()]);
@@ -317,7 +373,11 @@ fn continuation_both_ways_marks_every_point() {
     let rows: Vec<&str> = points.lines().skip(1).collect();
     assert_eq!(rows.len(), 16, "8 points, two branches");
     assert_eq!(rows.iter().filter(|r| r.contains(",up,")).count(), 8);
-    assert!(rows.iter().all(|r| r.contains(",true,") || r.contains(",false,")), "{points}");
+    assert!(
+        rows.iter()
+            .all(|r| r.contains(",true,") || r.contains(",false,")),
+        "{points}"
+    );
 }
 
 #[test]
@@ -339,7 +399,15 @@ fn bad_sweep_input_is_refused_with_exit_code_2_and_nothing_written() {
     }
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("big");
-    let o = rotorbear(&["sweep", "--param", "rotor.mass=0:1:1e-4", "--param", "speed.rpm=0:10000:1", "--out", out.to_str().unwrap()]);
+    let o = rotorbear(&[
+        "sweep",
+        "--param",
+        "rotor.mass=0:1:1e-4",
+        "--param",
+        "speed.rpm=0:10000:1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
     assert!(!out.exists());
@@ -348,7 +416,10 @@ fn bad_sweep_input_is_refused_with_exit_code_2_and_nothing_written() {
 /// Starts the one-node Slurm of scripts/slurm-local.sh. Returns why it cannot, outside CI.
 fn slurm_available() -> Result<(), String> {
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/slurm-local.sh");
-    let o = Command::new("bash").arg(&script).output().map_err(|e| format!("cannot run bash: {e}"))?;
+    let o = Command::new("bash")
+        .arg(&script)
+        .output()
+        .map_err(|e| format!("cannot run bash: {e}"))?;
     match o.status.code() {
         Some(0) => Ok(()),
         code => Err(format!(
@@ -362,15 +433,27 @@ fn slurm_available() -> Result<(), String> {
 fn wait_for_job(id: &str) -> String {
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(600);
     loop {
-        let o = Command::new("scontrol").args(["show", "job", "-o", id]).output().unwrap();
+        let o = Command::new("scontrol")
+            .args(["show", "job", "-o", id])
+            .output()
+            .unwrap();
         let text = String::from_utf8_lossy(&o.stdout).into_owned();
-        let active = ["PENDING", "RUNNING", "CONFIGURING", "COMPLETING", "REQUEUED"]
-            .iter()
-            .any(|s| text.contains(&format!("JobState={s}")));
+        let active = [
+            "PENDING",
+            "RUNNING",
+            "CONFIGURING",
+            "COMPLETING",
+            "REQUEUED",
+        ]
+        .iter()
+        .any(|s| text.contains(&format!("JobState={s}")));
         if !active {
             return text;
         }
-        assert!(std::time::Instant::now() < deadline, "job {id} did not finish: {text}");
+        assert!(
+            std::time::Instant::now() < deadline,
+            "job {id} did not finish: {text}"
+        );
         std::thread::sleep(std::time::Duration::from_millis(500));
     }
 }
@@ -386,7 +469,14 @@ fn a_sweep_runs_through_a_real_slurm_job_array_and_merges_like_a_local_run() {
     }
     let dir = tempfile::tempdir().unwrap();
     let local = dir.path().join("local");
-    assert!(rotorbear(&small_sweep_args(&local).iter().map(|s| s.as_str()).collect::<Vec<_>>()).status.success());
+    assert!(rotorbear(
+        &small_sweep_args(&local)
+            .iter()
+            .map(|s| s.as_str())
+            .collect::<Vec<_>>()
+    )
+    .status
+    .success());
     let cluster = dir.path().join("cluster");
     let mut args = small_sweep_args(&cluster);
     args[0] = "slurm".into();
@@ -405,16 +495,27 @@ fn a_sweep_runs_through_a_real_slurm_job_array_and_merges_like_a_local_run() {
     let a = wait_for_job(&array);
     assert_eq!(a.matches("JobState=COMPLETED").count(), 3, "{a}");
     let m = wait_for_job(&merge);
-    assert!(m.contains("JobState=COMPLETED") && m.contains("ExitCode=0:0"), "{m}");
+    assert!(
+        m.contains("JobState=COMPLETED") && m.contains("ExitCode=0:0"),
+        "{m}"
+    );
     // The merge ran only after every array task had ended (afterok).
     let field = |text: &str, key: &str| -> Vec<String> {
-        text.split_whitespace().filter_map(|w| w.strip_prefix(key)).map(str::to_string).collect()
+        text.split_whitespace()
+            .filter_map(|w| w.strip_prefix(key))
+            .map(str::to_string)
+            .collect()
     };
     let last_end = field(&a, "EndTime=").into_iter().max().unwrap();
     let merge_start = field(&m, "StartTime=").into_iter().next().unwrap();
-    assert!(merge_start >= last_end, "merge started {merge_start}, array ended {last_end}");
+    assert!(
+        merge_start >= last_end,
+        "merge started {merge_start}, array ended {last_end}"
+    );
     for k in 1..=3 {
-        assert!(cluster.join(format!("shards/shard-{k}/points.csv")).exists());
+        assert!(cluster
+            .join(format!("shards/shard-{k}/points.csv"))
+            .exists());
     }
     assert_same_tables(&local, &cluster);
 }

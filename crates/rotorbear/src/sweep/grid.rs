@@ -36,9 +36,9 @@ impl Axis {
     /// that KEY is a numeric key of `case`.
     pub fn parse(spec: &str, case: &Case) -> Result<Axis> {
         let field = "--param";
-        let (key, range) = spec
-            .split_once('=')
-            .ok_or_else(|| Error::invalid(field, spec, "expected KEY=START:STOP:STEP or KEY=V1,V2,…"))?;
+        let (key, range) = spec.split_once('=').ok_or_else(|| {
+            Error::invalid(field, spec, "expected KEY=START:STOP:STEP or KEY=V1,V2,…")
+        })?;
         let key = key.trim();
         let numeric = case.numeric_keys();
         if !numeric.iter().any(|k| k == key) {
@@ -48,7 +48,10 @@ impl Axis {
                 _ => Error::invalid(
                     field,
                     spec,
-                    format!("`{key}` is not a numeric case key; numeric keys: {}", numeric.join(", ")),
+                    format!(
+                        "`{key}` is not a numeric case key; numeric keys: {}",
+                        numeric.join(", ")
+                    ),
                 ),
             });
         }
@@ -73,13 +76,23 @@ impl Axis {
                 return Err(Error::invalid(field, spec, "STEP must be > 0"));
             }
             if stop < start {
-                return Err(Error::invalid(field, spec, "the range is inverted (STOP < START)"));
+                return Err(Error::invalid(
+                    field,
+                    spec,
+                    "the range is inverted (STOP < START)",
+                ));
             }
             let count = ((stop - start) / step * (1.0 + 1e-12) + 1e-9).floor() + 1.0;
             if count > MAX_POINTS_WITHOUT_FORCE as f64 * 100.0 {
-                return Err(Error::invalid(field, spec, format!("{count:e} values is too many")));
+                return Err(Error::invalid(
+                    field,
+                    spec,
+                    format!("{count:e} values is too many"),
+                ));
             }
-            (0..count as u64).map(|i| tidy(start + i as f64 * step)).collect()
+            (0..count as u64)
+                .map(|i| tidy(start + i as f64 * step))
+                .collect()
         } else {
             range.split(',').map(num).collect::<Result<Vec<f64>>>()?
         };
@@ -98,10 +111,18 @@ impl Grid {
     /// unless `force`.
     pub fn new(axes: Vec<Axis>, force: bool) -> Result<Grid> {
         if axes.is_empty() || axes.len() > 2 {
-            return Err(Error::invalid("--param", axes.len(), "give one or two swept parameters"));
+            return Err(Error::invalid(
+                "--param",
+                axes.len(),
+                "give one or two swept parameters",
+            ));
         }
         if axes.len() == 2 && axes[0].key == axes[1].key {
-            return Err(Error::invalid("--param", &axes[0].key, "the two swept parameters must differ"));
+            return Err(Error::invalid(
+                "--param",
+                &axes[0].key,
+                "the two swept parameters must differ",
+            ));
         }
         let g = Grid { axes };
         if g.len() > MAX_POINTS_WITHOUT_FORCE && !force {
@@ -207,7 +228,10 @@ mod tests {
             Axis::parse("rotor.mass=0:1:1e-4", &c).unwrap(),
             Axis::parse("speed.rpm=0:10000:1", &c).unwrap(),
         ];
-        assert!(Grid::new(big.clone(), false).unwrap_err().to_string().contains("--force"));
+        assert!(Grid::new(big.clone(), false)
+            .unwrap_err()
+            .to_string()
+            .contains("--force"));
         assert!(Grid::new(big, true).is_ok());
     }
 
@@ -226,7 +250,11 @@ mod tests {
         assert_eq!(g.point(4), vec![2000.0, 2.0]);
         let p = g.case_at(&c, 4).unwrap();
         assert_eq!((p.speed.rpm, p.rotor.mass), (2000.0, 2.0));
-        let balls = Grid::new(vec![Axis::parse("bearing.ball_count=9,10", &c).unwrap()], false).unwrap();
+        let balls = Grid::new(
+            vec![Axis::parse("bearing.ball_count=9,10", &c).unwrap()],
+            false,
+        )
+        .unwrap();
         assert_eq!(balls.case_at(&c, 1).unwrap().bearing.ball_count, 10);
     }
 }

@@ -72,7 +72,10 @@ impl Shard {
     pub fn parse(s: &str) -> Result<Shard> {
         let bad = || Error::invalid("--shard", s, "expected K/N with 1 ≤ K ≤ N, e.g. 2/8");
         let (k, n) = s.split_once('/').ok_or_else(bad)?;
-        let (index, count): (u64, u64) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+        let (index, count): (u64, u64) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
         if index == 0 || count == 0 || index > count {
             return Err(bad());
         }
@@ -116,7 +119,11 @@ impl SweepSpec {
     /// The table schemas of this sweep.
     pub fn schemas(&self) -> Vec<TableSchema> {
         use ColumnType::*;
-        let cols = |v: &[(&str, ColumnType)]| v.iter().map(|(n, t)| (n.to_string(), *t)).collect::<Vec<_>>();
+        let cols = |v: &[(&str, ColumnType)]| {
+            v.iter()
+                .map(|(n, t)| (n.to_string(), *t))
+                .collect::<Vec<_>>()
+        };
         let mut points = cols(&[("point", Int), ("branch", Text)]);
         for a in &self.grid.axes {
             points.push((a.key.clone(), Float));
@@ -129,7 +136,12 @@ impl SweepSpec {
             },
             TableSchema {
                 name: "peaks",
-                columns: cols(&[("point", Int), ("branch", Text), ("axis", Text), ("value", Float)]),
+                columns: cols(&[
+                    ("point", Int),
+                    ("branch", Text),
+                    ("axis", Text),
+                    ("value", Float),
+                ]),
             },
             TableSchema {
                 name: "poincare",
@@ -240,13 +252,25 @@ fn table_paths(dir: &Path, name: &str) -> (PathBuf, PathBuf, PathBuf) {
 
 /// Runs a sweep into `dir`; `progress(done, total)` is called after each task is written.
 /// Returns the number of tasks run now.
-pub fn run(spec: &SweepSpec, dir: &Path, options: &RunOptions, progress: &(dyn Fn(u64, u64) + Sync)) -> Result<u64> {
+pub fn run(
+    spec: &SweepSpec,
+    dir: &Path,
+    options: &RunOptions,
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> Result<u64> {
     let tasks = spec.tasks();
     let (first, end) = options.shard.map(|s| s.range(tasks)).unwrap_or((0, tasks));
-    if options.shard.is_some_and(|s| s.count > 1) && spec.follow != Follow::None && spec.grid.axes.len() == 1 {
+    if options.shard.is_some_and(|s| s.count > 1)
+        && spec.follow != Follow::None
+        && spec.grid.axes.len() == 1
+    {
         return Err(Error::invalid(
             "--shard",
-            format!("{}/{}", options.shard.unwrap().index, options.shard.unwrap().count),
+            format!(
+                "{}/{}",
+                options.shard.unwrap().index,
+                options.shard.unwrap().count
+            ),
             "a 1-D sweep with --follow is one continuation line and cannot be sharded",
         ));
     }
@@ -270,7 +294,13 @@ pub fn run(spec: &SweepSpec, dir: &Path, options: &RunOptions, progress: &(dyn F
     let mut lengths: Vec<u64> = Vec::new();
     if options.resume {
         let text = std::fs::read_to_string(&manifest_path).map_err(|e| io(&manifest_path, e))?;
-        let old: Manifest = serde_json::from_str(&text).map_err(|e| Error::invalid("--resume", dir.display(), format!("sweep.json is unreadable: {e}")))?;
+        let old: Manifest = serde_json::from_str(&text).map_err(|e| {
+            Error::invalid(
+                "--resume",
+                dir.display(),
+                format!("sweep.json is unreadable: {e}"),
+            )
+        })?;
         if old.spec != manifest.spec || old.first_task != first || old.end_task != end {
             return Err(Error::invalid(
                 "--resume",
@@ -300,7 +330,11 @@ pub fn run(spec: &SweepSpec, dir: &Path, options: &RunOptions, progress: &(dyn F
             ));
         }
         let tmp = dir.join(".sweep.json.partial");
-        std::fs::write(&tmp, serde_json::to_string_pretty(&manifest).expect("serialisable") + "\n").map_err(|e| io(&tmp, e))?;
+        std::fs::write(
+            &tmp,
+            serde_json::to_string_pretty(&manifest).expect("serialisable") + "\n",
+        )
+        .map_err(|e| io(&tmp, e))?;
         std::fs::rename(&tmp, &manifest_path).map_err(|e| io(&manifest_path, e))?;
     }
     // Open (and truncate to the recorded lengths) the partial tables.
@@ -318,7 +352,8 @@ pub fn run(spec: &SweepSpec, dir: &Path, options: &RunOptions, progress: &(dyn F
         f.set_len(keep).map_err(|e| io(&partial, e))?;
         let mut w = std::io::BufWriter::new(f);
         use std::io::Seek;
-        w.seek(std::io::SeekFrom::End(0)).map_err(|e| io(&partial, e))?;
+        w.seek(std::io::SeekFrom::End(0))
+            .map_err(|e| io(&partial, e))?;
         if keep == 0 {
             tables::append(&mut w, &(s.header() + "\n"), &partial)?;
         }
@@ -330,7 +365,9 @@ pub fn run(spec: &SweepSpec, dir: &Path, options: &RunOptions, progress: &(dyn F
         .open(&progress_path)
         .map_err(|e| io(&progress_path, e))?;
     if lengths.is_empty() {
-        progress_file.set_len(0).map_err(|e| io(&progress_path, e))?;
+        progress_file
+            .set_len(0)
+            .map_err(|e| io(&progress_path, e))?;
     }
     let total = end - first;
     let ran = end.saturating_sub(next);
@@ -342,31 +379,45 @@ pub fn run(spec: &SweepSpec, dir: &Path, options: &RunOptions, progress: &(dyn F
     let (tx, rx) = mpsc::sync_channel::<(u64, Vec<PointResult>)>(64);
     let threads = rayon::current_num_threads().max(1);
     let mut write_result: Result<()> = Ok(());
-    rayon::scope(|scope| {
-        for _ in 0..threads {
-            let tx = tx.clone();
-            let (counter, stop) = (&counter, &stop);
-            scope.spawn(move |_| loop {
-                if stop.load(Ordering::Relaxed) {
-                    break;
+    // Workers run in rayon's pool; the writer runs on this thread, outside the pool, so a
+    // one-thread pool cannot deadlock on it.
+    std::thread::scope(|outer| {
+        let stop = &stop;
+        let counter = &counter;
+        outer.spawn(move || {
+            rayon::scope(|scope| {
+                for _ in 0..threads {
+                    let tx = tx.clone();
+                    scope.spawn(move |_| loop {
+                        if stop.load(Ordering::Relaxed) {
+                            break;
+                        }
+                        let t = counter.fetch_add(1, Ordering::Relaxed);
+                        if t >= end {
+                            break;
+                        }
+                        let rows = spec.run_task(t);
+                        if tx.send((t, rows)).is_err() {
+                            break;
+                        }
+                    });
                 }
-                let t = counter.fetch_add(1, Ordering::Relaxed);
-                if t >= end {
-                    break;
-                }
-                let rows = spec.run_task(t);
-                if tx.send((t, rows)).is_err() {
-                    break;
-                }
+                drop(tx);
             });
-        }
-        drop(tx);
+        });
         let mut pending: BTreeMap<u64, Vec<PointResult>> = BTreeMap::new();
         let mut expected = next;
         for (t, rows) in rx {
             pending.insert(t, rows);
             while let Some(rows) = pending.remove(&expected) {
-                if let Err(e) = write_task(&schemas, &mut files, &mut progress_file, &progress_path, expected, &rows) {
+                if let Err(e) = write_task(
+                    &schemas,
+                    &mut files,
+                    &mut progress_file,
+                    &progress_path,
+                    expected,
+                    &rows,
+                ) {
                     write_result = Err(e);
                     stop.store(true, Ordering::Relaxed);
                     return;
@@ -415,10 +466,12 @@ fn write_task(
         line.push_str(&format!(" {}", len.len()));
     }
     line.push('\n');
-    progress_file.write_all(line.as_bytes()).map_err(|e| Error::Io {
-        path: progress_path.display().to_string(),
-        source: e,
-    })
+    progress_file
+        .write_all(line.as_bytes())
+        .map_err(|e| Error::Io {
+            path: progress_path.display().to_string(),
+            source: e,
+        })
 }
 
 /// Merges shard directories into `out`: tables identical to a single-machine run.
@@ -431,16 +484,25 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<()> {
         source,
     };
     if shards.is_empty() {
-        return Err(Error::invalid("merge", "", "give at least one shard directory"));
+        return Err(Error::invalid(
+            "merge",
+            "",
+            "give at least one shard directory",
+        ));
     }
     let mut manifests = Vec::new();
     for d in shards {
         let p = d.join("sweep.json");
         let text = std::fs::read_to_string(&p).map_err(|e| io(&p, e))?;
-        let m: Manifest = serde_json::from_str(&text)
-            .map_err(|e| Error::invalid("merge", p.display(), format!("not a sweep manifest: {e}")))?;
+        let m: Manifest = serde_json::from_str(&text).map_err(|e| {
+            Error::invalid("merge", p.display(), format!("not a sweep manifest: {e}"))
+        })?;
         if d.join(".progress").exists() || !d.join("points.csv").exists() {
-            return Err(Error::invalid("merge", d.display(), "this shard is incomplete (run it to the end or --resume it)"));
+            return Err(Error::invalid(
+                "merge",
+                d.display(),
+                "this shard is incomplete (run it to the end or --resume it)",
+            ));
         }
         manifests.push((d.clone(), m));
     }
@@ -471,13 +533,18 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<()> {
         expected = m.end_task;
     }
     if expected != first.tasks {
-        return Err(Error::invalid("merge", out.display(), format!("tasks {expected}..{} are missing", first.tasks)));
+        return Err(Error::invalid(
+            "merge",
+            out.display(),
+            format!("tasks {expected}..{} are missing", first.tasks),
+        ));
     }
     std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
     let schemas = first.spec.schemas();
     for s in &schemas {
         let (partial, csv, parquet) = table_paths(out, s.name);
-        let mut w = std::io::BufWriter::new(std::fs::File::create(&partial).map_err(|e| io(&partial, e))?);
+        let mut w =
+            std::io::BufWriter::new(std::fs::File::create(&partial).map_err(|e| io(&partial, e))?);
         tables::append(&mut w, &(s.header() + "\n"), &partial)?;
         for (d, _) in &manifests {
             let src = d.join(format!("{}.csv", s.name));
@@ -501,6 +568,10 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<()> {
         ..first.clone()
     };
     let p = out.join("sweep.json");
-    std::fs::write(&p, serde_json::to_string_pretty(&merged).expect("serialisable") + "\n").map_err(|e| io(&p, e))?;
+    std::fs::write(
+        &p,
+        serde_json::to_string_pretty(&merged).expect("serialisable") + "\n",
+    )
+    .map_err(|e| io(&p, e))?;
     Ok(())
 }

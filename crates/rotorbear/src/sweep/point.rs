@@ -140,9 +140,16 @@ impl PointResult {
         if self.motion != other.motion || self.period != other.period {
             return true;
         }
-        let scale = self.x_pp.max(other.x_pp).max(self.y_pp.max(other.y_pp)).max(1e-300);
+        let scale = self
+            .x_pp
+            .max(other.x_pp)
+            .max(self.y_pp.max(other.y_pp))
+            .max(1e-300);
         let d = |a: f64, b: f64| (a - b).abs() > 0.01 * scale;
-        d(self.x_mean, other.x_mean) || d(self.y_mean, other.y_mean) || d(self.x_pp, other.x_pp) || d(self.y_pp, other.y_pp)
+        d(self.x_mean, other.x_mean)
+            || d(self.y_mean, other.y_mean)
+            || d(self.x_pp, other.x_pp)
+            || d(self.y_pp, other.y_pp)
     }
 
     /// Table texts (points, peaks, poincare, spectra, timing) of a task's rows.
@@ -198,7 +205,12 @@ impl PointResult {
                 ));
             }
             for (f, ax, ay) in &r.spectrum {
-                t[3].push_str(&format!("{key},{},{},{}\n", float(*f), float(*ax), float(*ay)));
+                t[3].push_str(&format!(
+                    "{key},{},{},{}\n",
+                    float(*f),
+                    float(*ax),
+                    float(*ay)
+                ));
             }
             t[4].push_str(&format!("{key},{}\n", float(r.wall_seconds)));
         }
@@ -211,23 +223,47 @@ fn last<T: Clone>(v: &[T], n: usize) -> &[T] {
 }
 
 /// Simulates `case` (from `start`, or its initial state) and analyses its steady window.
-pub fn evaluate_point(case: &Case, start: Option<[f64; 4]>, options: &PointOptions) -> Result<PointResult> {
+pub fn evaluate_point(
+    case: &Case,
+    start: Option<[f64; 4]>,
+    options: &PointOptions,
+) -> Result<PointResult> {
     let mut model = crate::model::RotorBearing::from_case(case)?;
     let mut rec = Recorder::new(analysis::window_start(case), 1);
-    let report = simulate::run_model(case, &mut model, start.unwrap_or(case.simulation.initial_state), &mut rec)?;
+    let report = simulate::run_model(
+        case,
+        &mut model,
+        start.unwrap_or(case.simulation.initial_state),
+        &mut rec,
+    )?;
     let a = analysis::analyze(case, &rec.samples)?;
     let c = &a.classification;
     let dominant = a.spectrum.dominant_lines.first();
-    let mut peaks: Vec<(char, f64)> = last(&a.peaks.x, options.max_peaks).iter().map(|v| ('x', *v)).collect();
-    peaks.extend(last(&a.peaks.y, options.max_peaks).iter().map(|v| ('y', *v)));
+    let mut peaks: Vec<(char, f64)> = last(&a.peaks.x, options.max_peaks)
+        .iter()
+        .map(|v| ('x', *v))
+        .collect();
+    peaks.extend(
+        last(&a.peaks.y, options.max_peaks)
+            .iter()
+            .map(|v| ('y', *v)),
+    );
     let mut poincare = Vec::new();
-    for s in a.sections.iter().filter(|s| s.clock == "shaft" || s.clock == "ball-pass") {
+    for s in a
+        .sections
+        .iter()
+        .filter(|s| s.clock == "shaft" || s.clock == "ball-pass")
+    {
         for p in last(&s.points, options.max_poincare) {
             poincare.push((s.clock.clone(), p.t, p.state));
         }
     }
     let bins = &a.spectrum_bins;
-    let keep = bins.frequencies.iter().take_while(|f| **f <= options.spectrum_fmax).count();
+    let keep = bins
+        .frequencies
+        .iter()
+        .take_while(|f| **f <= options.spectrum_fmax)
+        .count();
     let group = keep.div_ceil(options.spectrum_bins.max(1)).max(1);
     let mut spectrum = Vec::new();
     let mut i = 0;
@@ -235,12 +271,18 @@ pub fn evaluate_point(case: &Case, start: Option<[f64; 4]>, options: &PointOptio
         let end = (i + group).min(keep);
         let mut best = i;
         for k in i..end {
-            if bins.amplitude_x[k].max(bins.amplitude_y[k]) > bins.amplitude_x[best].max(bins.amplitude_y[best]) {
+            if bins.amplitude_x[k].max(bins.amplitude_y[k])
+                > bins.amplitude_x[best].max(bins.amplitude_y[best])
+            {
                 best = k;
             }
         }
-        let ax = bins.amplitude_x[i..end].iter().fold(0.0_f64, |m, v| m.max(*v));
-        let ay = bins.amplitude_y[i..end].iter().fold(0.0_f64, |m, v| m.max(*v));
+        let ax = bins.amplitude_x[i..end]
+            .iter()
+            .fold(0.0_f64, |m, v| m.max(*v));
+        let ay = bins.amplitude_y[i..end]
+            .iter()
+            .fold(0.0_f64, |m, v| m.max(*v));
         spectrum.push((bins.frequencies[best], ax, ay));
         i = end;
     }

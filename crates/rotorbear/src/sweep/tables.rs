@@ -28,7 +28,11 @@ pub struct TableSchema {
 impl TableSchema {
     /// The CSV header line (without newline).
     pub fn header(&self) -> String {
-        self.columns.iter().map(|c| c.0.as_str()).collect::<Vec<_>>().join(",")
+        self.columns
+            .iter()
+            .map(|c| c.0.as_str())
+            .collect::<Vec<_>>()
+            .join(",")
     }
 }
 
@@ -60,10 +64,10 @@ pub fn csv_to_parquet(schema: &TableSchema, csv: &Path, out: &Path) -> Result<()
         .iter()
         .map(|(name, t)| {
             let b = match t {
-                ColumnType::Int => Type::primitive_type_builder(name, Physical::INT64).with_repetition(Repetition::REQUIRED),
-                ColumnType::Float => {
-                    Type::primitive_type_builder(name, Physical::DOUBLE).with_repetition(Repetition::OPTIONAL)
-                }
+                ColumnType::Int => Type::primitive_type_builder(name, Physical::INT64)
+                    .with_repetition(Repetition::REQUIRED),
+                ColumnType::Float => Type::primitive_type_builder(name, Physical::DOUBLE)
+                    .with_repetition(Repetition::OPTIONAL),
                 ColumnType::Text => Type::primitive_type_builder(name, Physical::BYTE_ARRAY)
                     .with_repetition(Repetition::REQUIRED)
                     .with_logical_type(Some(LogicalType::String)),
@@ -126,17 +130,26 @@ pub fn csv_to_parquet(schema: &TableSchema, csv: &Path, out: &Path) -> Result<()
             match schema.columns[index].1 {
                 ColumnType::Int => {
                     let v: Vec<i64> = values.iter().map(|s| s.parse().unwrap_or(0)).collect();
-                    col.typed::<Int64Type>().write_batch(&v, None, None).map_err(|e| pq(out, e))?;
+                    col.typed::<Int64Type>()
+                        .write_batch(&v, None, None)
+                        .map_err(|e| pq(out, e))?;
                 }
                 ColumnType::Float => {
                     let parsed: Vec<Option<f64>> = values.iter().map(|s| s.parse().ok()).collect();
                     let def: Vec<i16> = parsed.iter().map(|p| p.is_some() as i16).collect();
                     let v: Vec<f64> = parsed.into_iter().flatten().collect();
-                    col.typed::<DoubleType>().write_batch(&v, Some(&def), None).map_err(|e| pq(out, e))?;
+                    col.typed::<DoubleType>()
+                        .write_batch(&v, Some(&def), None)
+                        .map_err(|e| pq(out, e))?;
                 }
                 ColumnType::Text => {
-                    let v: Vec<ByteArray> = values.iter().map(|s| ByteArray::from(unquote(s).as_str())).collect();
-                    col.typed::<ByteArrayType>().write_batch(&v, None, None).map_err(|e| pq(out, e))?;
+                    let v: Vec<ByteArray> = values
+                        .iter()
+                        .map(|s| ByteArray::from(unquote(s).as_str()))
+                        .collect();
+                    col.typed::<ByteArrayType>()
+                        .write_batch(&v, None, None)
+                        .map_err(|e| pq(out, e))?;
                 }
             }
             col.close().map_err(|e| pq(out, e))?;
