@@ -25,7 +25,7 @@ pub fn spec_of(a: &SweepArgs) -> Result<SweepSpec, CliError> {
     for i in [0, last] {
         grid.case_at(&case, i)?;
     }
-    if !(a.spectrum_fmax > 0.0) {
+    if a.spectrum_fmax.is_nan() || a.spectrum_fmax <= 0.0 {
         return Err(CliError::Usage(format!(
             "--spectrum-fmax {}: must be > 0 Hz",
             a.spectrum_fmax
