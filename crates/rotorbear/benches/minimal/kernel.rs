@@ -32,7 +32,7 @@ impl Params {
         let e_eff = 1.0 / ((1.0 - 0.3 * 0.3) / 200e9 + (1.0 - 0.46 * 0.46) / 2.5e9);
         let (db, dm) = (3.465e-3, 26.0e-3);
         let w = 2500.0 * 2.0 * PI / 60.0;
-        let sy = 95.0e6;
+        let sy = 130.0e6; // contact.yield_stress of cases/paper-6804.toml
         Params {
             mass,
             damping: 0.0,
