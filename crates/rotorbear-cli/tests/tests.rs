@@ -136,6 +136,8 @@ fn bad_input_is_a_clear_error_with_exit_code_2_and_no_output() {
             "--set",
             "solver.dt=5e-3",
             "--set",
+            "analysis.lyapunov_interval=1e-2",
+            "--set",
             "simulation.duration=1",
         ],
         "exceeds the ball radius",
