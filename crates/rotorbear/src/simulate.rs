@@ -228,9 +228,16 @@ pub struct RunReport {
     pub ball_pass_frequency_hz: f64,
 }
 
-/// Start of the steady window of a case (s).
+/// Start (s) of the steady window of a case: the last `analysis.steady_revolutions` shaft
+/// revolutions when that is > 0 (and the shaft turns), else the last `analysis.steady_fraction`
+/// of the run. Summary statistics and the analyses use this one window.
 pub fn steady_start(case: &Case) -> f64 {
-    case.simulation.duration * (1.0 - case.analysis.steady_fraction)
+    let a = &case.analysis;
+    if a.steady_revolutions > 0.0 && case.speed.rpm > 0.0 {
+        (case.simulation.duration - a.steady_revolutions * 60.0 / case.speed.rpm).max(0.0)
+    } else {
+        case.simulation.duration * (1.0 - a.steady_fraction)
+    }
 }
 
 /// Runs `case`, handing every sample to `observer`. The case is validated first.

@@ -24,7 +24,6 @@ pub mod spectrum;
 pub mod zero_one;
 
 use crate::case::Case;
-use crate::model::RotorBearing;
 use crate::simulate::StoredSample;
 use crate::{Error, Result};
 use classify::{ClassifySettings, ClockEvidence, Evidence};
@@ -178,16 +177,7 @@ pub struct AnalysisReport {
     pub spectrum_bins: Spectrum,
 }
 
-/// Start (s) of the steady window of a case: the last `analysis.steady_revolutions` shaft
-/// revolutions when that is > 0 (and the shaft turns), else the last `analysis.steady_fraction`.
-pub fn window_start(case: &Case) -> f64 {
-    let a = &case.analysis;
-    if a.steady_revolutions > 0.0 && case.speed.rpm > 0.0 {
-        (case.simulation.duration - a.steady_revolutions * 60.0 / case.speed.rpm).max(0.0)
-    } else {
-        crate::simulate::steady_start(case)
-    }
-}
+pub use crate::simulate::steady_start as window_start;
 
 /// Analyses the steady window of a rotor run.
 ///
@@ -221,8 +211,6 @@ pub fn analyze(case: &Case, samples: &[StoredSample]) -> Result<AnalysisReport> 
     } else {
         None
     };
-    // keep the model's sanity check: the case builds
-    let _ = RotorBearing::from_case(case)?;
     analyze_series(samples, &settings, lyap)
 }
 

@@ -248,6 +248,8 @@ impl<const N: usize, S: OdeSystem<N>, C: SampleFn<N, S>> StepSink<N, S> for Samp
 
     fn step(&mut self, sys: &mut S, step: &StepView<N>) -> Result<(), SolveError<S::Fault>> {
         let tol = 1e-9 * self.interval;
+        // True once an interpolated sample has moved the system's diagnostics off (t1, y1).
+        let mut moved = false;
         loop {
             let k = self.next_index;
             let t = self.grid_time(k);
@@ -255,6 +257,14 @@ impl<const N: usize, S: OdeSystem<N>, C: SampleFn<N, S>> StepSink<N, S> for Samp
                 return Ok(());
             }
             if (t - step.t1).abs() <= tol {
+                if moved {
+                    let mut g = [0.0; N];
+                    sys.rhs(step.t1, &step.y1, &mut g)
+                        .map_err(|fault| SolveError::Rhs {
+                            time: step.t1,
+                            fault,
+                        })?;
+                }
                 self.callback
                     .sample(sys, k, step.t1, &step.y1, &step.f1)
                     .map_err(SolveError::Sink)?;
@@ -263,16 +273,10 @@ impl<const N: usize, S: OdeSystem<N>, C: SampleFn<N, S>> StepSink<N, S> for Samp
                 let mut f = [0.0; N];
                 sys.rhs(t, &y, &mut f)
                     .map_err(|fault| SolveError::Rhs { time: t, fault })?;
+                moved = true;
                 self.callback
                     .sample(sys, k, t, &y, &f)
                     .map_err(SolveError::Sink)?;
-                // leave the system's diagnostics where the integrator expects them
-                let mut g = [0.0; N];
-                sys.rhs(step.t1, &step.y1, &mut g)
-                    .map_err(|fault| SolveError::Rhs {
-                        time: step.t1,
-                        fault,
-                    })?;
             }
             self.next_index += 1;
         }

@@ -28,7 +28,7 @@ use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc;
-use tables::{ColumnType, TableSchema};
+use tables::{io, ColumnType, TableSchema};
 
 /// Continuation along the innermost axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -282,10 +282,6 @@ pub fn run(
         first_task: first,
         end_task: end,
     };
-    let io = |p: &Path, source| Error::Io {
-        path: p.display().to_string(),
-        source,
-    };
     let manifest_path = dir.join("sweep.json");
     let progress_path = dir.join(".progress");
     let schemas = spec.schemas();
@@ -455,23 +451,14 @@ fn write_task(
     let mut line = format!("{task}");
     for ((path, w), text) in files.iter_mut().zip(&texts) {
         tables::append(w, text, path)?;
-        w.flush().map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            source: e,
-        })?;
-        let len = w.get_ref().metadata().map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            source: e,
-        })?;
+        w.flush().map_err(|e| io(path, e))?;
+        let len = w.get_ref().metadata().map_err(|e| io(path, e))?;
         line.push_str(&format!(" {}", len.len()));
     }
     line.push('\n');
     progress_file
         .write_all(line.as_bytes())
-        .map_err(|e| Error::Io {
-            path: progress_path.display().to_string(),
-            source: e,
-        })
+        .map_err(|e| io(progress_path, e))
 }
 
 /// Merges shard directories into `out`: tables identical to a single-machine run.
@@ -479,10 +466,6 @@ fn write_task(
 /// Refuses shards of different sweeps, incomplete shards, and sets that do not cover every
 /// task exactly once.
 pub fn merge(shards: &[PathBuf], out: &Path) -> Result<()> {
-    let io = |p: &Path, source| Error::Io {
-        path: p.display().to_string(),
-        source,
-    };
     if shards.is_empty() {
         return Err(Error::invalid(
             "merge",

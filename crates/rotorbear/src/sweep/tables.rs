@@ -36,7 +36,8 @@ impl TableSchema {
     }
 }
 
-fn io(path: &Path, source: std::io::Error) -> Error {
+/// An I/O error on `path`.
+pub fn io(path: &Path, source: std::io::Error) -> Error {
     Error::Io {
         path: path.display().to_string(),
         source,
