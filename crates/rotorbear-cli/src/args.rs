@@ -23,6 +23,37 @@ pub enum Command {
     Merge(MergeArgs),
     /// Write (and optionally submit) Slurm batch scripts that run a sweep as a job array.
     Slurm(SlurmArgs),
+    /// Draw figures of a `simulate` or `sweep` output directory into DIR/figures/.
+    Plot(PlotArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// A directory written by `rotorbear simulate --out` or `rotorbear sweep --out`.
+    pub dir: PathBuf,
+    /// Figure to draw (repeatable): timeseries, orbit, phase, poincare, spectrum, panel for a run;
+    /// bifurcation, waterfall, waterfall-heatmap, peak-to-peak, elastoplastic-balls, regime-map for a sweep.
+    /// Default: every figure of the directory's kind.
+    #[arg(long, value_name = "NAME")]
+    pub figure: Vec<String>,
+    /// png, svg or both.
+    #[arg(long, default_value = "png")]
+    pub format: String,
+    /// Width in px (default per figure, at least 1600).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Height in px.
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Highest frequency of spectra and waterfalls (Hz).
+    #[arg(long)]
+    pub fmax: Option<f64>,
+    /// Horizontal range LOW:HIGH in the figure's unit (s, Hz, or the swept parameter's unit).
+    #[arg(long, value_name = "LOW:HIGH", allow_hyphen_values = true)]
+    pub xlim: Option<String>,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]
@@ -65,6 +96,9 @@ pub struct SweepArgs {
     /// No progress bar or summary line.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Draw the default figures into OUT/figures/ at the end (PNG).
+    #[arg(long)]
+    pub plot: bool,
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -133,6 +167,9 @@ pub struct SimulateArgs {
     /// Skip the analysis (analysis.json, poincare.csv, spectrum.csv).
     #[arg(long)]
     pub no_analysis: bool,
+    /// Draw the default figures into OUT/figures/ at the end (PNG).
+    #[arg(long)]
+    pub plot: bool,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,

@@ -6,6 +6,7 @@
 mod analyze_cmd;
 mod args;
 mod output;
+mod plot_cmd;
 mod simulate_cmd;
 mod sweep_cmd;
 
@@ -29,6 +30,7 @@ fn run() -> Result<(), CliError> {
         args::Command::Sweep(a) => sweep_cmd::sweep(a),
         args::Command::Merge(a) => sweep_cmd::merge(a),
         args::Command::Slurm(a) => sweep_cmd::slurm(a),
+        args::Command::Plot(a) => plot_cmd::plot(a),
     }
 }
 
@@ -39,6 +41,8 @@ pub enum CliError {
     Library(rotorbear::Error),
     /// Bad command-line usage that clap could not catch.
     Usage(String),
+    /// From the figure library.
+    Plot(rotorbear_plot::PlotError),
     /// Anything else (I/O).
     Other(String),
 }
@@ -48,6 +52,13 @@ impl CliError {
         match self {
             CliError::Library(e) if e.is_input_error() => 2,
             CliError::Usage(_) => 2,
+            CliError::Plot(
+                rotorbear_plot::PlotError::MissingData { .. }
+                | rotorbear_plot::PlotError::InvalidData { .. }
+                | rotorbear_plot::PlotError::InvalidOption { .. }
+                | rotorbear_plot::PlotError::UnknownFigure { .. }
+                | rotorbear_plot::PlotError::UnknownMotionClass { .. },
+            ) => 2,
             _ => 1,
         }
     }
@@ -57,6 +68,7 @@ impl std::fmt::Display for CliError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             CliError::Library(e) => write!(f, "{e}"),
+            CliError::Plot(e) => write!(f, "{e}"),
             CliError::Usage(s) | CliError::Other(s) => write!(f, "{s}"),
         }
     }

@@ -33,6 +33,11 @@ struct Summary<'a> {
 
 pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
     let case = resolve_case(&a.case)?;
+    if a.plot && (a.out.is_none() || a.summary_only || a.no_analysis) {
+        return Err(CliError::Usage(
+            "--plot needs --out DIR and the time series and analysis (drop --summary-only / --no-analysis)".into(),
+        ));
+    }
     let started = std::time::Instant::now();
     let mut out = match &a.out {
         Some(dir) => Some(OutputDir::create(dir)?),
@@ -114,6 +119,16 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
                 }
             };
             println!("wrote {files} in {dir}");
+        }
+        if a.plot {
+            let req = crate::plot_cmd::PlotRequest {
+                formats: vec![rotorbear_plot::Format::Png],
+                ..Default::default()
+            };
+            let figures = crate::plot_cmd::plot_dir(std::path::Path::new(&dir), &req)?;
+            if !a.quiet {
+                println!("drew {} figures in {dir}/figures", figures.len());
+            }
         }
     } else if !a.quiet {
         print_summary(&summary);

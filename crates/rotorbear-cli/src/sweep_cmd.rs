@@ -92,6 +92,20 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
                     out.display()
                 );
             }
+            if a.plot {
+                let req = crate::plot_cmd::PlotRequest {
+                    formats: vec![rotorbear_plot::Format::Png],
+                    ..Default::default()
+                };
+                let figures = crate::plot_cmd::plot_dir(out, &req)?;
+                if !a.quiet {
+                    println!(
+                        "drew {} figures in {}/figures",
+                        figures.len(),
+                        out.display()
+                    );
+                }
+            }
             Ok(())
         }
         Err(e) => {

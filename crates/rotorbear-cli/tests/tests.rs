@@ -521,3 +521,93 @@ fn a_sweep_runs_through_a_real_slurm_job_array_and_merges_like_a_local_run() {
     }
     assert_same_tables(&local, &cluster);
 }
+
+fn png_width(path: &Path) -> u32 {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(&bytes[1..4], b"PNG", "{} is not a PNG", path.display());
+    u32::from_be_bytes([bytes[16], bytes[17], bytes[18], bytes[19]])
+}
+
+#[test]
+fn plot_draws_every_figure_of_a_run_and_names_missing_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let o = rotorbear(&[
+        "simulate",
+        "--set",
+        "simulation.duration=0.4",
+        "--set",
+        "rotor.damping=100",
+        "--out",
+        run.to_str().unwrap(),
+        "--plot",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "timeseries",
+        "orbit",
+        "phase",
+        "poincare",
+        "spectrum",
+        "panel",
+    ] {
+        assert!(
+            png_width(&run.join(format!("figures/{f}.png"))) >= 1600,
+            "{f}"
+        );
+    }
+    let o = rotorbear(&[
+        "plot",
+        run.to_str().unwrap(),
+        "--figure",
+        "spectrum",
+        "--format",
+        "both",
+        "--fmax",
+        "500",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(run.join("figures/spectrum.svg")).unwrap();
+    assert!(
+        svg.contains("Frequency") && svg.contains("µm"),
+        "axis labels with units"
+    );
+    // A run without its analysis files: the error names the missing file, exit 2.
+    std::fs::remove_file(run.join("spectrum.csv")).unwrap();
+    let o = rotorbear(&["plot", run.to_str().unwrap(), "--figure", "spectrum"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("spectrum.csv"), "{}", stderr(&o));
+    let o = rotorbear(&["plot", run.to_str().unwrap(), "--figure", "bifurcation"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("sweep"), "{}", stderr(&o));
+    let o = rotorbear(&["plot", run.to_str().unwrap(), "--figure", "histogram"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = rotorbear(&["plot", dir.path().to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("summary.json"), "{}", stderr(&o));
+}
+
+#[test]
+fn plot_draws_the_sweep_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep");
+    let mut args = small_sweep_args(&out);
+    args.push("--plot".into());
+    let o = rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "bifurcation",
+        "waterfall",
+        "waterfall-heatmap",
+        "peak-to-peak",
+        "elastoplastic-balls",
+    ] {
+        assert!(
+            png_width(&out.join(format!("figures/{f}.png"))) >= 1600,
+            "{f}"
+        );
+    }
+    let o = rotorbear(&["plot", out.to_str().unwrap(), "--figure", "regime-map"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("2-D"), "{}", stderr(&o));
+}

@@ -1,0 +1,514 @@
+//! `rotorbear plot DIR`: figures from a `simulate` or `sweep` output directory.
+
+use crate::args::PlotArgs;
+use crate::CliError;
+use rotorbear::case::Case;
+use rotorbear::sweep::Manifest;
+use rotorbear_plot::{
+    self as plot, case_title, Axis, Bifurcation, BifurcationPoint, ClassAt, ElastoplasticBalls,
+    ElastoplasticPoint, Figure, FigureOptions, Format, Line, MotionClass, PeakToPeak,
+    PeakToPeakPoint, PlotError, PoincareSet, RegimeCell, RegimeMap, Spectrum, StatePoint,
+    SweepParameter, TimeSeries, Waterfall, WaterfallSlice,
+};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Options shared by `plot`, `simulate --plot` and `sweep --plot`.
+#[derive(Debug, Clone, Default)]
+pub struct PlotRequest {
+    /// Figures to draw; empty for the default set of the directory's kind.
+    pub figures: Vec<Figure>,
+    /// Formats to write.
+    pub formats: Vec<Format>,
+    /// Size and range overrides.
+    pub options: FigureOptions,
+}
+
+impl PlotRequest {
+    /// The request of `rotorbear plot`'s flags.
+    pub fn from_args(a: &PlotArgs) -> Result<Self, CliError> {
+        let figures = a
+            .figure
+            .iter()
+            .map(|f| f.parse::<Figure>())
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(CliError::Plot)?;
+        let formats = match a.format.as_str() {
+            "png" => vec![Format::Png],
+            "svg" => vec![Format::Svg],
+            "both" => vec![Format::Png, Format::Svg],
+            other => {
+                return Err(CliError::Usage(format!(
+                    "--format {other}: expected png, svg or both"
+                )))
+            }
+        };
+        let xlim = a
+            .xlim
+            .as_deref()
+            .map(|s| {
+                let bad =
+                    || CliError::Usage(format!("--xlim {s}: expected LOW:HIGH, e.g. --xlim 0:500"));
+                let (lo, hi) = s
+                    .split_once(':')
+                    .or_else(|| s.split_once(','))
+                    .ok_or_else(bad)?;
+                Ok::<_, CliError>((
+                    lo.trim().parse().map_err(|_| bad())?,
+                    hi.trim().parse().map_err(|_| bad())?,
+                ))
+            })
+            .transpose()?;
+        Ok(PlotRequest {
+            figures,
+            formats,
+            options: FigureOptions {
+                width: a.width,
+                height: a.height,
+                fmax: a.fmax,
+                xlim,
+                ..FigureOptions::default()
+            },
+        })
+    }
+}
+
+pub fn plot(a: PlotArgs) -> Result<(), CliError> {
+    let req = PlotRequest::from_args(&a)?;
+    let written = plot_dir(&a.dir, &req)?;
+    if !a.quiet {
+        for p in &written {
+            println!("wrote {}", p.display());
+        }
+    }
+    Ok(())
+}
+
+fn missing(figure: Figure, dir: &Path, what: &str) -> CliError {
+    CliError::Plot(PlotError::missing(
+        figure.name(),
+        format!("{} in {}", what, dir.display()),
+    ))
+}
+
+fn read_csv(path: &Path) -> Option<(Vec<String>, Vec<Vec<String>>)> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next()?.split(',').map(str::to_string).collect();
+    let rows = lines
+        .map(|l| {
+            rotorbear::sweep::tables::split_csv(l)
+                .into_iter()
+                .map(rotorbear::sweep::tables::unquote)
+                .collect()
+        })
+        .collect();
+    Some((header, rows))
+}
+
+/// Column `name` of a CSV table, or the missing-data error naming it.
+fn column(header: &[String], name: &str, figure: Figure, file: &Path) -> Result<usize, CliError> {
+    header.iter().position(|h| h == name).ok_or_else(|| {
+        CliError::Plot(PlotError::missing(
+            figure.name(),
+            format!("column `{name}` of {}", file.display()),
+        ))
+    })
+}
+
+fn num(s: &str) -> f64 {
+    s.parse().unwrap_or(f64::NAN)
+}
+
+/// Draws the requested figures of `dir` into `dir/figures/`; returns the files written.
+pub fn plot_dir(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
+    if dir.join("summary.json").exists() {
+        plot_run(dir, req)
+    } else if dir.join("sweep.json").exists() {
+        plot_sweep(dir, req)
+    } else {
+        Err(CliError::Usage(format!(
+            "{}: neither summary.json (a `rotorbear simulate --out` directory) nor sweep.json (a `rotorbear sweep --out` directory)",
+            dir.display()
+        )))
+    }
+}
+
+fn write(
+    figure: Figure,
+    dir: &Path,
+    req: &PlotRequest,
+    title: &str,
+    draw: &dyn Fn(&FigureOptions, &Path) -> Result<(), PlotError>,
+) -> Result<Vec<PathBuf>, CliError> {
+    let mut out = Vec::new();
+    for &format in &req.formats {
+        let path = dir.join("figures").join(figure.file_name(format));
+        let opts = FigureOptions {
+            format,
+            title: Some(title.to_string()),
+            ..req.options.clone()
+        };
+        draw(&opts, &path).map_err(CliError::Plot)?;
+        out.push(path);
+    }
+    Ok(out)
+}
+
+fn rpm(case: &Case) -> String {
+    format!("{} rpm", case.speed.rpm)
+}
+
+fn plot_run(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
+    let figures = if req.figures.is_empty() {
+        Figure::SINGLE_RUN.to_vec()
+    } else {
+        req.figures.clone()
+    };
+    let (case, steady_start) = {
+        let text = std::fs::read_to_string(dir.join("summary.json"))
+            .map_err(|e| CliError::Other(e.to_string()))?;
+        let v: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| CliError::Usage(format!("{}/summary.json: {e}", dir.display())))?;
+        let case: Case = serde_json::from_value(v["case"].clone()).map_err(|e| {
+            CliError::Usage(format!(
+                "{}/summary.json holds no valid case: {e}",
+                dir.display()
+            ))
+        })?;
+        (case, v["steady_window_start"].as_f64())
+    };
+    let title = case_title(
+        &case.name,
+        &[
+            ("M", &format!("{} kg", case.rotor.mass)),
+            ("N", &rpm(&case)),
+            ("c", &format!("{} N·s/m", case.rotor.damping)),
+        ],
+    );
+    let ts_path = dir.join("timeseries.csv");
+    let timeseries = |f: Figure| -> Result<TimeSeries, CliError> {
+        let (h, rows) = read_csv(&ts_path).ok_or_else(|| {
+            missing(
+                f,
+                dir,
+                "timeseries.csv (re-run simulate without --summary-only)",
+            )
+        })?;
+        let c: Vec<usize> = ["t", "x", "vx", "y", "vy"]
+            .iter()
+            .map(|n| column(&h, n, f, &ts_path))
+            .collect::<Result<_, _>>()?;
+        let col = |k: usize| rows.iter().map(|r| num(&r[c[k]])).collect::<Vec<f64>>();
+        Ok(TimeSeries {
+            t: col(0),
+            x: col(1),
+            vx: col(2),
+            y: col(3),
+            vy: col(4),
+            steady_start,
+        })
+    };
+    let poincare = |f: Figure| -> Result<Vec<PoincareSet>, CliError> {
+        let p = dir.join("poincare.csv");
+        let (h, rows) = read_csv(&p)
+            .ok_or_else(|| missing(f, dir, "poincare.csv (run `rotorbear analyze DIR`)"))?;
+        let c: Vec<usize> = ["clock", "x", "vx", "y", "vy"]
+            .iter()
+            .map(|n| column(&h, n, f, &p))
+            .collect::<Result<_, _>>()?;
+        let mut sets: Vec<PoincareSet> = Vec::new();
+        for r in &rows {
+            let point = StatePoint {
+                x: num(&r[c[1]]),
+                vx: num(&r[c[2]]),
+                y: num(&r[c[3]]),
+                vy: num(&r[c[4]]),
+            };
+            match sets.iter_mut().find(|s| s.clock == r[c[0]]) {
+                Some(s) => s.points.push(point),
+                None => sets.push(PoincareSet {
+                    clock: r[c[0]].clone(),
+                    points: vec![point],
+                }),
+            }
+        }
+        Ok(sets)
+    };
+    let spectrum = |f: Figure| -> Result<Spectrum, CliError> {
+        let p = dir.join("spectrum.csv");
+        let (h, rows) = read_csv(&p)
+            .ok_or_else(|| missing(f, dir, "spectrum.csv (run `rotorbear analyze DIR`)"))?;
+        let c: Vec<usize> = ["frequency_hz", "amplitude_x", "amplitude_y"]
+            .iter()
+            .map(|n| column(&h, n, f, &p))
+            .collect::<Result<_, _>>()?;
+        let col = |k: usize| rows.iter().map(|r| num(&r[c[k]])).collect::<Vec<f64>>();
+        let analysis: serde_json::Value = std::fs::read_to_string(dir.join("analysis.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .ok_or_else(|| missing(f, dir, "analysis.json (run `rotorbear analyze DIR`)"))?;
+        let lines = analysis["spectrum"]["dominant_lines"]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter(|l| l["label"].as_str().is_some_and(|s| !s.is_empty()))
+                    .take(8)
+                    .map(|l| {
+                        Line::new(
+                            l["frequency_hz"].as_f64().unwrap_or(f64::NAN),
+                            l["label"].as_str().unwrap_or(""),
+                        )
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        Ok(Spectrum {
+            frequency_hz: col(0),
+            amplitude_x: col(1),
+            amplitude_y: col(2),
+            lines,
+        })
+    };
+    let mut written = Vec::new();
+    for f in figures {
+        let files = match f {
+            Figure::Timeseries => {
+                let ts = timeseries(f)?;
+                write(f, dir, req, &title, &|o, p| plot::render_timeseries(&ts, o, p))?
+            }
+            Figure::Orbit => {
+                let ts = timeseries(f)?;
+                write(f, dir, req, &title, &|o, p| plot::render_orbit(&ts, o, p))?
+            }
+            Figure::Phase => {
+                let ts = timeseries(f)?;
+                write(f, dir, req, &title, &|o, p| plot::render_phase(&ts, o, p))?
+            }
+            Figure::Poincare => {
+                let sets = poincare(f)?;
+                write(f, dir, req, &title, &|o, p| plot::render_poincare(&sets, o, p))?
+            }
+            Figure::Spectrum => {
+                let s = spectrum(f)?;
+                write(f, dir, req, &title, &|o, p| plot::render_spectrum(&s, o, p))?
+            }
+            Figure::Panel => {
+                let (ts, sets, s) = (timeseries(f)?, poincare(f)?, spectrum(f)?);
+                let shaft = sets
+                    .iter()
+                    .find(|p| p.clock == "shaft")
+                    .or(sets.first())
+                    .ok_or_else(|| missing(f, dir, "points in poincare.csv"))?;
+                write(f, dir, req, &title, &|o, p| plot::render_panel(&ts, shaft, &s, o, p))?
+            }
+            other => {
+                return Err(CliError::Usage(format!(
+                    "figure `{}` is drawn from a sweep directory; {} is a single run (figures here: {})",
+                    other.name(),
+                    dir.display(),
+                    Figure::SINGLE_RUN.map(Figure::name).join(", ")
+                )))
+            }
+        };
+        written.extend(files);
+    }
+    Ok(written)
+}
+
+/// Display name and unit of a swept case key.
+fn parameter(key: &str) -> SweepParameter {
+    match key {
+        "rotor.mass" => SweepParameter::rotor_mass(),
+        "speed.rpm" => SweepParameter::rotational_speed(),
+        "rotor.damping" => SweepParameter::new("Damping c", "N·s/m"),
+        "bearing.clearance" => SweepParameter::new("Radial clearance", "m"),
+        "contact.yield_stress" => SweepParameter::new("Yield stress S_y", "Pa"),
+        "rotor.unbalance_eccentricity" => SweepParameter::new("Unbalance eccentricity", "m"),
+        other => SweepParameter::new(other, ""),
+    }
+}
+
+fn class_of(label: &str) -> MotionClass {
+    label.parse().unwrap_or(MotionClass::Unknown)
+}
+
+fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
+    let text = std::fs::read_to_string(dir.join("sweep.json"))
+        .map_err(|e| CliError::Other(e.to_string()))?;
+    let manifest: Manifest = serde_json::from_str(&text)
+        .map_err(|e| CliError::Usage(format!("{}/sweep.json: {e}", dir.display())))?;
+    let axes = &manifest.spec.grid.axes;
+    let two_d = axes.len() == 2;
+    let figures = if !req.figures.is_empty() {
+        req.figures.clone()
+    } else if two_d {
+        vec![Figure::RegimeMap]
+    } else {
+        Figure::SWEEP_1D.to_vec()
+    };
+    let case = &manifest.spec.case;
+    let swept: Vec<&str> = axes.iter().map(|a| a.key.as_str()).collect();
+    let mut fixed: Vec<(&str, String)> = Vec::new();
+    if !swept.contains(&"rotor.mass") {
+        fixed.push(("M", format!("{} kg", case.rotor.mass)));
+    }
+    if !swept.contains(&"speed.rpm") {
+        fixed.push(("N", rpm(case)));
+    }
+    let fixed_ref: Vec<(&str, &str)> = fixed.iter().map(|(a, b)| (*a, b.as_str())).collect();
+    let title = case_title(&case.name, &fixed_ref);
+    let points_path = dir.join("points.csv");
+    // Rows of one branch: "single" or the upward branch of a continuation.
+    let keep = |branch: &str| branch == "single" || branch == "up";
+    let mut written = Vec::new();
+    for f in figures {
+        let need_1d = || -> Result<(), CliError> {
+            if two_d {
+                Err(CliError::Usage(format!(
+                    "figure `{}` needs a 1-D sweep; {} sweeps {} and {} (draw `regime-map`)",
+                    f.name(),
+                    dir.display(),
+                    axes[0].key,
+                    axes[1].key
+                )))
+            } else {
+                Ok(())
+            }
+        };
+        let points = || -> Result<(Vec<String>, Vec<Vec<String>>), CliError> {
+            read_csv(&points_path).ok_or_else(|| {
+                missing(
+                    f,
+                    dir,
+                    "points.csv (the sweep has not finished: --resume it)",
+                )
+            })
+        };
+        let param = parameter(&axes[0].key);
+        let files = match f {
+            Figure::Bifurcation => {
+                need_1d()?;
+                let p = dir.join("peaks.csv");
+                let (h, rows) = read_csv(&p).ok_or_else(|| missing(f, dir, "peaks.csv"))?;
+                let (ci, cb, ca, cv) = (column(&h, "point", f, &p)?, column(&h, "branch", f, &p)?, column(&h, "axis", f, &p)?, column(&h, "value", f, &p)?);
+                let values = &axes[0].values;
+                let pts = rows
+                    .iter()
+                    .filter(|r| keep(&r[cb]))
+                    .filter_map(|r| {
+                        let i: usize = r[ci].parse().ok()?;
+                        Some(BifurcationPoint { parameter: *values.get(i)?, axis: r[ca].parse::<Axis>().ok()?, value: num(&r[cv]) })
+                    })
+                    .collect();
+                let (ph, prow) = points()?;
+                let (pb, pm, pk) = (column(&ph, "branch", f, &points_path)?, column(&ph, "motion", f, &points_path)?, column(&ph, &axes[0].key, f, &points_path)?);
+                let classes = prow
+                    .iter()
+                    .filter(|r| keep(&r[pb]))
+                    .map(|r| ClassAt { parameter: num(&r[pk]), class: class_of(&r[pm]) })
+                    .collect();
+                let b = Bifurcation { parameter: param, points: pts, classes };
+                write(f, dir, req, &title, &|o, p| plot::render_bifurcation(&b, o, p))?
+            }
+            Figure::Waterfall | Figure::WaterfallHeatmap => {
+                need_1d()?;
+                let p = dir.join("spectra.csv");
+                let (h, rows) = read_csv(&p).ok_or_else(|| missing(f, dir, "spectra.csv"))?;
+                let c: Vec<usize> = ["point", "branch", "frequency_hz", "amplitude_x", "amplitude_y"]
+                    .iter()
+                    .map(|n| column(&h, n, f, &p))
+                    .collect::<Result<_, _>>()?;
+                let mut by_point: BTreeMap<usize, Spectrum> = BTreeMap::new();
+                for r in rows.iter().filter(|r| keep(&r[c[1]])) {
+                    let Ok(i) = r[c[0]].parse::<usize>() else { continue };
+                    let s = by_point.entry(i).or_default();
+                    s.frequency_hz.push(num(&r[c[2]]));
+                    s.amplitude_x.push(num(&r[c[3]]));
+                    s.amplitude_y.push(num(&r[c[4]]));
+                }
+                let values = &axes[0].values;
+                let w = Waterfall {
+                    parameter: param,
+                    slices: by_point
+                        .into_iter()
+                        .filter_map(|(i, spectrum)| Some(WaterfallSlice { parameter: *values.get(i)?, spectrum }))
+                        .collect(),
+                };
+                if f == Figure::Waterfall {
+                    write(f, dir, req, &title, &|o, p| plot::render_waterfall(&w, o, p))?
+                } else {
+                    write(f, dir, req, &title, &|o, p| plot::render_waterfall_heatmap(&w, o, p))?
+                }
+            }
+            Figure::PeakToPeak => {
+                need_1d()?;
+                let (h, rows) = points()?;
+                let c: Vec<usize> = ["branch", axes[0].key.as_str(), "x_pp", "y_pp"]
+                    .iter()
+                    .map(|n| column(&h, n, f, &points_path))
+                    .collect::<Result<_, _>>()?;
+                let pp = PeakToPeak {
+                    parameter: param,
+                    points: rows
+                        .iter()
+                        .filter(|r| keep(&r[c[0]]))
+                        .map(|r| PeakToPeakPoint { parameter: num(&r[c[1]]), x: num(&r[c[2]]), y: num(&r[c[3]]) })
+                        .collect(),
+                };
+                write(f, dir, req, &title, &|o, p| plot::render_peak_to_peak(&pp, o, p))?
+            }
+            Figure::ElastoplasticBalls => {
+                need_1d()?;
+                let (h, rows) = points()?;
+                let c: Vec<usize> = ["branch", axes[0].key.as_str(), "max_elastoplastic_balls"]
+                    .iter()
+                    .map(|n| column(&h, n, f, &points_path))
+                    .collect::<Result<_, _>>()?;
+                let e = ElastoplasticBalls {
+                    parameter: param,
+                    points: rows
+                        .iter()
+                        .filter(|r| keep(&r[c[0]]))
+                        .map(|r| ElastoplasticPoint { parameter: num(&r[c[1]]), balls: r[c[2]].parse().unwrap_or(0) })
+                        .collect(),
+                    ball_count: Some(case.bearing.ball_count),
+                };
+                write(f, dir, req, &title, &|o, p| plot::render_elastoplastic_balls(&e, o, p))?
+            }
+            Figure::RegimeMap => {
+                if !two_d {
+                    return Err(CliError::Usage(format!(
+                        "figure `regime-map` needs a 2-D sweep; {} sweeps only {}",
+                        dir.display(),
+                        axes[0].key
+                    )));
+                }
+                let (h, rows) = points()?;
+                let c: Vec<usize> = ["branch", axes[0].key.as_str(), axes[1].key.as_str(), "motion"]
+                    .iter()
+                    .map(|n| column(&h, n, f, &points_path))
+                    .collect::<Result<_, _>>()?;
+                let m = RegimeMap {
+                    parameter_a: parameter(&axes[0].key),
+                    parameter_b: parameter(&axes[1].key),
+                    cells: rows
+                        .iter()
+                        .filter(|r| keep(&r[c[0]]))
+                        .map(|r| RegimeCell { a: num(&r[c[1]]), b: num(&r[c[2]]), class: class_of(&r[c[3]]) })
+                        .collect(),
+                };
+                write(f, dir, req, &title, &|o, p| plot::render_regime_map(&m, o, p))?
+            }
+            other => {
+                return Err(CliError::Usage(format!(
+                    "figure `{}` is drawn from a single run (`rotorbear simulate --out`); {} is a sweep",
+                    other.name(),
+                    dir.display()
+                )))
+            }
+        };
+        written.extend(files);
+    }
+    Ok(written)
+}
