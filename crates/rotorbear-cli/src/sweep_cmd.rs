@@ -210,11 +210,21 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
          #SBATCH --output={log}/merge.log\n\
          {partition}\
          set -euo pipefail\n\
-         exec {exe} merge --quiet --out {out} {shards}/shard-*\n",
+         {exe} merge --quiet --out {out} {shards}/shard-*\n\
+         {plot}",
         log = dir.display(),
         exe = shell_quote(&exe.display().to_string()),
         out = shell_quote(&out.display().to_string()),
         shards = shell_quote(&shards.display().to_string()),
+        plot = if a.sweep.plot {
+            format!(
+                "{} plot --quiet {}\n",
+                shell_quote(&exe.display().to_string()),
+                shell_quote(&out.display().to_string())
+            )
+        } else {
+            String::new()
+        },
     );
     let submit = format!(
         "#!/bin/bash\n\

@@ -7,7 +7,11 @@
 //!   `minimal/kernel.rs`, so the general/minimal ratio is measured in one run;
 //! - `simulate/paper-dopri5`: the same 2 s with DOPRI5 at rtol = 1e-8, atol = 1e-14 m,
 //!   max step 1e-4 s (the case file's values), samples still on the 1/30000 grid;
-//! - `sweep/mass-231`: the paper's mass sweep, M = 0.20..=2.50 kg step 0.01, 2 s each.
+//! - `sweep/mass-231`: the paper's mass sweep, M = 0.20..=2.50 kg step 0.01, 2 s each, end to
+//!   end through `sweep::run` (simulation, every analysis including the Lyapunov exponent,
+//!   tables and Parquet written to a temporary directory);
+//! - `sweep/mass-231-simulate-only`: the same points as bare `simulate::run` calls in parallel,
+//!   the floor the sweep machinery adds to.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use rayon::prelude::*;
@@ -105,8 +109,6 @@ fn simulation(c: &mut Criterion) {
 }
 
 fn sweep(c: &mut Criterion) {
-    // The sweep module does not exist yet; once it lands this switches to its API. Until then:
-    // one independent `simulate::run` per mass, in parallel over rayon's pool.
     let base = paper();
     let cases: Vec<Case> = (20..=250)
         .map(|k| {
@@ -119,7 +121,30 @@ fn sweep(c: &mut Criterion) {
     assert_eq!(cases.len(), 231);
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10).measurement_time(Duration::from_secs(30));
+    let spec = rotorbear::sweep::SweepSpec {
+        case: base.clone(),
+        grid: rotorbear::sweep::Grid::new(
+            vec![rotorbear::sweep::Axis::parse("rotor.mass=0.2:2.5:0.01", &base).unwrap()],
+            false,
+        )
+        .unwrap(),
+        follow: rotorbear::sweep::Follow::None,
+        point: rotorbear::sweep::PointOptions::default(),
+    };
+    assert_eq!(spec.grid.len(), 231);
+    let scratch =
+        std::env::temp_dir().join(format!("rotorbear-bench-sweep-{}", std::process::id()));
     g.bench_function("mass-231", |b| {
+        b.iter_batched(
+            || {
+                let _ = std::fs::remove_dir_all(&scratch);
+            },
+            |()| rotorbear::sweep::run(&spec, &scratch, &Default::default(), &|_, _| {}).unwrap(),
+            BatchSize::PerIteration,
+        )
+    });
+    let _ = std::fs::remove_dir_all(&scratch);
+    g.bench_function("mass-231-simulate-only", |b| {
         b.iter_batched(
             || (),
             |()| {
