@@ -25,6 +25,38 @@ pub enum Command {
     Slurm(SlurmArgs),
     /// Draw figures of a `simulate` or `sweep` output directory into DIR/figures/.
     Plot(PlotArgs),
+    /// Find the value of a case key at which elastoplastic contact first appears at a target mass.
+    Calibrate(CalibrateArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct CalibrateArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// The numeric case key to calibrate.
+    #[arg(long, default_value = "contact.yield_stress")]
+    pub param: String,
+    /// What to match: onset-mass=KG (the smallest rotor mass with an elastoplastic ball).
+    #[arg(long)]
+    pub target: String,
+    /// Operating point, e.g. --at speed.rpm=2500 (repeatable; like --set).
+    #[arg(long, value_name = "KEY=VALUE")]
+    pub at: Vec<String>,
+    /// Initial bracket LOW:HIGH of the parameter (widened until it brackets the target).
+    #[arg(long, default_value = "50e6:200e6")]
+    pub bracket: String,
+    /// Rotor masses scanned for the onset, LOW:HIGH (kg).
+    #[arg(long, default_value = "0.2:2.5")]
+    pub mass_range: String,
+    /// Resolution of the onset mass (kg).
+    #[arg(long, default_value_t = 0.01)]
+    pub mass_resolution: f64,
+    /// Relative resolution of the calibrated value.
+    #[arg(long, default_value_t = 1e-3)]
+    pub resolution: f64,
+    /// Print the result and every trial as JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]

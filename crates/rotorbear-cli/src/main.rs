@@ -5,6 +5,7 @@
 
 mod analyze_cmd;
 mod args;
+mod calibrate_cmd;
 mod output;
 mod plot_cmd;
 mod simulate_cmd;
@@ -31,6 +32,7 @@ fn run() -> Result<(), CliError> {
         args::Command::Merge(a) => sweep_cmd::merge(a),
         args::Command::Slurm(a) => sweep_cmd::slurm(a),
         args::Command::Plot(a) => plot_cmd::plot(a),
+        args::Command::Calibrate(a) => calibrate_cmd::calibrate(a),
     }
 }
 

@@ -611,3 +611,78 @@ fn plot_draws_the_sweep_figures() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("2-D"), "{}", stderr(&o));
 }
+
+#[test]
+fn calibrate_finds_the_yield_stress_of_a_target_onset_mass() {
+    let o = rotorbear(&[
+        "calibrate",
+        "--set",
+        "simulation.duration=0.4",
+        "--param",
+        "contact.yield_stress",
+        "--target",
+        "onset-mass=1.0",
+        "--at",
+        "speed.rpm=2500",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let onset = r["onset_mass"].as_f64().unwrap();
+    assert!((1.0..1.05).contains(&onset), "{r}");
+    // Re-check independently: at the calibrated value a 1.0 kg rotor is elastoplastic, and at the
+    // low end of the bracket a 0.99 kg rotor is not.
+    let check = |sy: f64, mass: &str| -> u64 {
+        let o = rotorbear(&[
+            "simulate",
+            "--set",
+            "simulation.duration=0.4",
+            "--set",
+            &format!("contact.yield_stress={sy:?}"),
+            "--set",
+            &format!("rotor.mass={mass}"),
+            "--summary-only",
+            "--out",
+            tempfile::tempdir()
+                .unwrap()
+                .path()
+                .join("c")
+                .to_str()
+                .unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = String::from_utf8_lossy(&o.stdout).into_owned();
+        text.split("max elastoplastic balls ")
+            .nth(1)
+            .unwrap()
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let value = r["value"].as_f64().unwrap();
+    assert!(check(value, &format!("{onset}")) > 0);
+    assert_eq!(
+        check(
+            r["bracket"][0].as_f64().unwrap(),
+            &format!("{}", onset - 0.01)
+        ),
+        0
+    );
+    let o = rotorbear(&["calibrate", "--target", "onset-weight=1"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = rotorbear(&[
+        "calibrate",
+        "--target",
+        "onset-mass=9",
+        "--set",
+        "simulation.duration=0.1",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("inside the scanned range"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -22,6 +22,7 @@
 
 pub mod analysis;
 pub mod bearing;
+pub mod calibrate;
 pub mod case;
 pub mod contact;
 mod error;

@@ -336,7 +336,11 @@ pub fn run(
     // Open (and truncate to the recorded lengths) the partial tables.
     let mut files = Vec::new();
     for (k, s) in schemas.iter().enumerate() {
-        let (partial, _, _) = table_paths(dir, s.name);
+        let (partial, csv, _) = table_paths(dir, s.name);
+        if options.resume && !partial.exists() && csv.exists() {
+            // killed between the final renames: take the finished table back
+            std::fs::rename(&csv, &partial).map_err(|e| io(&partial, e))?;
+        }
         let f = std::fs::OpenOptions::new()
             .create(true)
             .truncate(false)
@@ -424,14 +428,21 @@ pub fn run(
         }
     });
     write_result?;
-    // Finish: flush, rename, convert.
+    // Finish: convert every partial CSV to a partial Parquet first, then rename them all, so a
+    // kill during the (slow) conversion leaves the partial tables for --resume intact.
     for ((partial, mut w), s) in files.into_iter().zip(&schemas) {
         w.flush().map_err(|e| io(&partial, e))?;
         drop(w);
-        let (_, csv, parquet) = table_paths(dir, s.name);
+        tables::csv_to_parquet(
+            s,
+            &partial,
+            &dir.join(format!(".{}.parquet.partial", s.name)),
+        )?;
+    }
+    for s in &schemas {
+        let (partial, csv, parquet) = table_paths(dir, s.name);
         std::fs::rename(&partial, &csv).map_err(|e| io(&csv, e))?;
         let tmp = dir.join(format!(".{}.parquet.partial", s.name));
-        tables::csv_to_parquet(s, &csv, &tmp)?;
         std::fs::rename(&tmp, &parquet).map_err(|e| io(&parquet, e))?;
     }
     std::fs::remove_file(&progress_path).map_err(|e| io(&progress_path, e))?;
