@@ -27,6 +27,27 @@ pub enum Command {
     Plot(PlotArgs),
     /// Find the value of a case key at which elastoplastic contact first appears at a target mass.
     Calibrate(CalibrateArgs),
+    /// Reproduce the source paper's whole study (both sweeps, detail points, figures, report).
+    Reproduce(ReproduceArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Output directory (report.html, report.md, figures/, and every run and sweep).
+    #[arg(long, default_value = "out/reproduce")]
+    pub out: PathBuf,
+    /// Coarse grids and short runs (under a minute): a smoke test of the whole pipeline.
+    #[arg(long)]
+    pub quick: bool,
+    /// Viscous damping of the second, damped variant (N·s/m).
+    #[arg(long, default_value_t = 100.0)]
+    pub damping: f64,
+    /// Override a key of the paper case for both variants (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]

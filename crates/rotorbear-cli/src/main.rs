@@ -8,6 +8,7 @@ mod args;
 mod calibrate_cmd;
 mod output;
 mod plot_cmd;
+mod reproduce;
 mod simulate_cmd;
 mod sweep_cmd;
 
@@ -33,6 +34,7 @@ fn run() -> Result<(), CliError> {
         args::Command::Slurm(a) => sweep_cmd::slurm(a),
         args::Command::Plot(a) => plot_cmd::plot(a),
         args::Command::Calibrate(a) => calibrate_cmd::calibrate(a),
+        args::Command::Reproduce(a) => reproduce::reproduce(a),
     }
 }
 

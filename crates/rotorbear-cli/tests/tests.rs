@@ -686,3 +686,84 @@ fn calibrate_finds_the_yield_stress_of_a_target_onset_mass() {
         stderr(&o)
     );
 }
+
+#[test]
+fn reproduce_quick_writes_every_figure_and_a_complete_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("repro");
+    let o = rotorbear(&[
+        "reproduce",
+        "--quick",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let figures: Vec<String> = std::fs::read_dir(out.join("figures"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    for prefix in [
+        "fig03-timeseries",
+        "fig04-timeseries",
+        "fig05-waterfall-mass",
+        "fig06-peak-to-peak-mass",
+        "fig07-bifurcation-mass",
+        "fig08-panel-mass",
+        "fig09-panel-mass",
+        "fig10-waterfall-speed",
+        "fig11-peak-to-peak-speed",
+        "fig12-bifurcation-speed",
+        "fig13-panel-speed",
+        "fig14-panel-speed",
+        "fig15-panel-speed",
+        "fig16a-elastoplastic-balls-mass",
+        "fig16b-elastoplastic-balls-speed",
+    ] {
+        for variant in ["paper", "damped"] {
+            assert!(
+                figures
+                    .iter()
+                    .any(|f| f.starts_with(prefix) && f.ends_with(&format!("-{variant}.png"))),
+                "no {prefix}…-{variant}.png among {figures:?}"
+            );
+        }
+    }
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let rows: Vec<&str> = md
+        .lines()
+        .skip_while(|l| !l.starts_with("| claim |"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    assert!(rows.len() >= 30, "{} claim rows", rows.len());
+    for r in &rows {
+        let cells: Vec<&str> = r.trim_matches('|').split(" | ").map(str::trim).collect();
+        assert_eq!(cells.len(), 6, "{r}");
+        assert!(cells.iter().all(|c| !c.is_empty()), "empty cell in {r}");
+        assert!(
+            ["agrees", "differs"].contains(&cells[3]) && ["agrees", "differs"].contains(&cells[5]),
+            "{r}"
+        );
+    }
+    // The damped ball-pass line is n·ω_c/2π = 11 · (1 − 3.465/26)/2 · 2500/60 Hz = 198.63 Hz.
+    let bpf = rows
+        .iter()
+        .find(|r| r.contains("spectral line BPF"))
+        .unwrap();
+    assert!(bpf.contains("198.63 Hz | agrees |"), "{bpf}");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let images: Vec<&str> = html.split("<img ").skip(1).collect();
+    assert_eq!(images.len(), figures.len(), "every figure is inlined");
+    for img in images {
+        assert!(
+            img.contains("src=\"data:image/png;base64,iVBORw0KGgo"),
+            "broken image: {}",
+            &img[..80.min(img.len())]
+        );
+    }
+    assert!(
+        !html.contains("src=\"figures/"),
+        "no external image references"
+    );
+}

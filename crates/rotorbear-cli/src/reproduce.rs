@@ -1,0 +1,734 @@
+//! `rotorbear reproduce`: the source paper's whole study, figures and an honest report.
+
+use crate::args::{CaseArgs, FollowArg, ReproduceArgs, SimulateArgs, SweepArgs};
+use crate::plot_cmd::{plot_dir, PlotRequest};
+use crate::CliError;
+use rotorbear_plot::{Figure, Format};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Grids and run lengths of one reproduction.
+struct Plan {
+    mass_range: &'static str,
+    speed_range: &'static str,
+    duration: f64,
+    mass_details: &'static [f64],
+    speed_details: &'static [f64],
+    fig4_speeds: &'static [f64],
+    fig3_masses: &'static [f64],
+}
+
+const MASS_DETAILS: &[f64] = &[1.0, 1.46, 1.47, 1.48, 1.63, 1.64, 1.67, 1.69, 1.72, 2.5];
+const SPEED_DETAILS: &[f64] = &[
+    700.0, 1250.0, 2500.0, 3750.0, 4950.0, 5000.0, 5050.0, 7500.0, 9600.0, 10500.0, 12500.0,
+    15000.0, 17500.0,
+];
+
+const FULL: Plan = Plan {
+    mass_range: "rotor.mass=0.2:2.5:0.01",
+    speed_range: "speed.rpm=0:20000:50",
+    duration: 2.0,
+    mass_details: MASS_DETAILS,
+    speed_details: SPEED_DETAILS,
+    fig4_speeds: &[1000.0, 2500.0, 5000.0, 10000.0],
+    fig3_masses: &[0.5, 1.0, 1.5, 2.0],
+};
+
+const QUICK: Plan = Plan {
+    mass_range: "rotor.mass=0.2:2.5:0.1",
+    speed_range: "speed.rpm=0:20000:1000",
+    duration: 0.4,
+    mass_details: MASS_DETAILS,
+    speed_details: SPEED_DETAILS,
+    fig4_speeds: &[1000.0, 5000.0],
+    fig3_masses: &[1.0, 2.0],
+};
+
+/// Motion classes the paper reports at its detail points (Section 3; "quasiperiodic-n" is
+/// compared as quasi-periodic).
+const MASS_CLAIMS: &[(f64, &str)] = &[
+    (1.0, "quasi-periodic"),
+    (1.46, "chaotic"),
+    (1.47, "quasi-periodic"),
+    (1.48, "chaotic"),
+    (1.63, "period-3"),
+    (1.64, "chaotic"),
+    (1.67, "period-3"),
+    (1.69, "period-4"),
+    (1.72, "quasi-periodic"),
+    (2.5, "quasi-periodic"),
+];
+const SPEED_CLAIMS: &[(f64, &str)] = &[
+    (700.0, "period-4"),
+    (1250.0, "period-3"),
+    (2500.0, "period-2"),
+    (3750.0, "quasi-periodic"),
+    (4950.0, "quasi-periodic"),
+    (5000.0, "chaotic"),
+    (5050.0, "quasi-periodic"),
+    (7500.0, "period-1"),
+    (9600.0, "chaotic"),
+    (10500.0, "period-1"),
+    (12500.0, "quasi-periodic"),
+    (15000.0, "quasi-periodic"),
+    (17500.0, "quasi-periodic"),
+];
+
+/// One row of the points table.
+#[derive(Debug, Clone)]
+struct Row {
+    param: f64,
+    x_pp: f64,
+    y_pp: f64,
+    balls: u32,
+    motion: String,
+}
+
+fn read_points(dir: &Path, key: &str) -> Result<Vec<Row>, CliError> {
+    let path = dir.join("points.csv");
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| CliError::Other(format!("{}: {e}", path.display())))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = |n: &str| {
+        header
+            .iter()
+            .position(|h| *h == n)
+            .ok_or_else(|| CliError::Other(format!("{}: no column {n}", path.display())))
+    };
+    let (k, xp, yp, b, m) = (
+        col(key)?,
+        col("x_pp")?,
+        col("y_pp")?,
+        col("max_elastoplastic_balls")?,
+        col("motion")?,
+    );
+    Ok(lines
+        .map(|l| {
+            let c = rotorbear::sweep::tables::split_csv(l);
+            Row {
+                param: c[k].parse().unwrap_or(f64::NAN),
+                x_pp: c[xp].parse().unwrap_or(f64::NAN),
+                y_pp: c[yp].parse().unwrap_or(f64::NAN),
+                balls: c[b].parse().unwrap_or(0),
+                motion: rotorbear::sweep::tables::unquote(c[m]),
+            }
+        })
+        .collect())
+}
+
+/// A claim of the paper and what this run found.
+struct Claim {
+    claim: String,
+    paper: String,
+    values: Vec<(String, bool)>,
+}
+
+fn verdict(ok: bool) -> &'static str {
+    if ok {
+        "agrees"
+    } else {
+        "differs"
+    }
+}
+
+fn argmax(rows: &[Row], f: impl Fn(&Row) -> f64) -> f64 {
+    rows.iter()
+        .filter(|r| f(r).is_finite())
+        .max_by(|a, b| f(a).total_cmp(&f(b)))
+        .map(|r| r.param)
+        .unwrap_or(f64::NAN)
+}
+
+fn dominant_lines(dir: &Path) -> Vec<(f64, String)> {
+    std::fs::read_to_string(dir.join("analysis.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| {
+            v["spectrum"]["dominant_lines"].as_array().map(|a| {
+                a.iter()
+                    .map(|l| {
+                        (
+                            l["frequency_hz"].as_f64().unwrap_or(f64::NAN),
+                            l["label"].as_str().unwrap_or("").to_string(),
+                        )
+                    })
+                    .collect()
+            })
+        })
+        .unwrap_or_default()
+}
+
+fn motion_of(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("analysis.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["classification"]["label"].as_str().map(str::to_string))
+        .unwrap_or_else(|| "missing".into())
+}
+
+fn detail_dir(root: &Path, kind: &str, v: f64) -> PathBuf {
+    root.join("details").join(format!("{kind}-{v}"))
+}
+
+/// The claims, evaluated on one variant's outputs.
+fn claims(root: &Path) -> Result<Vec<(String, String, String, bool)>, CliError> {
+    let mass = read_points(&root.join("mass"), "rotor.mass")?;
+    let speed = read_points(&root.join("speed"), "speed.rpm")?;
+    let mut out = Vec::new();
+    let mut push = |c: &str, paper: &str, value: String, ok: bool| {
+        out.push((c.to_string(), paper.to_string(), value, ok))
+    };
+    let lines = dominant_lines(&detail_dir(root, "mass", 1.46));
+    for (label, paper) in [
+        ("BPF", 198.0),
+        ("2BPF", 396.0),
+        ("3BPF", 594.0),
+        ("1X", 41.6),
+    ] {
+        let f = lines.iter().find(|(_, l)| l == label).map(|(f, _)| *f);
+        push(
+            &format!("spectral line {label} at 2500 rpm (M = 1.46 kg)"),
+            &format!("{paper} Hz"),
+            f.map(|f| format!("{f:.2} Hz"))
+                .unwrap_or_else(|| "not among the dominant lines".into()),
+            f.is_some_and(|f| (f - paper).abs() <= 0.01 * paper),
+        );
+    }
+    let onset = mass.iter().find(|r| r.balls > 0).map(|r| r.param);
+    push(
+        "elastoplastic onset mass (2500 rpm)",
+        "1.46 kg",
+        onset
+            .map(|m| format!("{m:.2} kg"))
+            .unwrap_or_else(|| "none up to 2.5 kg".into()),
+        onset.is_some_and(|m| (m - 1.46).abs() <= 0.011),
+    );
+    let elastic_below = mass
+        .iter()
+        .filter(|r| r.param < 1.455)
+        .all(|r| r.balls == 0);
+    push(
+        "all balls elastic for 0.2–1.45 kg",
+        "yes",
+        if elastic_below {
+            "yes".into()
+        } else {
+            "no".into()
+        },
+        elastic_below,
+    );
+    let window: Vec<&Row> = mass
+        .iter()
+        .filter(|r| (1.475..=1.625).contains(&r.param))
+        .collect();
+    let chaotic = window.iter().filter(|r| r.motion == "chaotic").count();
+    push(
+        "chaotic window 1.48–1.62 kg",
+        "chaotic throughout",
+        format!("{chaotic} of {} grid masses chaotic", window.len()),
+        !window.is_empty() && chaotic * 10 >= window.len() * 8,
+    );
+    let ry = argmax(
+        &mass
+            .iter()
+            .filter(|r| r.param <= 1.3)
+            .cloned()
+            .collect::<Vec<_>>(),
+        |r| r.y_pp,
+    );
+    push(
+        "y resonance (peak of y peak-to-peak, masses ≤ 1.3 kg)",
+        "0.92 kg",
+        format!("{ry:.2} kg"),
+        (ry - 0.92).abs() <= 0.05,
+    );
+    let rx = argmax(&mass, |r| r.x_pp);
+    push(
+        "x resonance (peak of x peak-to-peak)",
+        "1.66 kg",
+        format!("{rx:.2} kg"),
+        (rx - 1.66).abs() <= 0.05,
+    );
+    let cx = argmax(&speed, |r| r.x_pp);
+    let cy = argmax(&speed, |r| r.y_pp);
+    push(
+        "critical speed, x (peak of x peak-to-peak, 1.42 kg)",
+        "12 000 rpm",
+        format!("{cx:.0} rpm"),
+        (cx - 12000.0).abs() <= 250.0,
+    );
+    push(
+        "critical speed, y (peak of y peak-to-peak, 1.42 kg)",
+        "10 050 rpm",
+        format!("{cy:.0} rpm"),
+        (cy - 10050.0).abs() <= 250.0,
+    );
+    let first = speed.iter().find(|r| r.balls > 0).map(|r| r.param);
+    push(
+        "first elastoplastic ball (1.42 kg)",
+        "4950 rpm",
+        first
+            .map(|s| format!("{s:.0} rpm"))
+            .unwrap_or_else(|| "none up to 20 000 rpm".into()),
+        first.is_some_and(|s| (s - 4950.0).abs() <= 50.0),
+    );
+    // the smallest speed from which every grid speed has an elastoplastic ball
+    let from = match speed.last() {
+        Some(last) if last.balls > 0 => {
+            let i = speed
+                .iter()
+                .rposition(|r| r.balls == 0)
+                .map(|i| i + 1)
+                .unwrap_or(0);
+            Some(speed[i].param)
+        }
+        _ => None,
+    };
+    push(
+        "elastoplastic contact at every speed from",
+        "9600 rpm",
+        from.map(|s| format!("{s:.0} rpm"))
+            .unwrap_or_else(|| "never".into()),
+        from.is_some_and(|s| (s - 9600.0).abs() <= 100.0),
+    );
+    for (m, class) in MASS_CLAIMS {
+        let got = motion_of(&detail_dir(root, "mass", *m));
+        push(
+            &format!("motion at {m} kg, 2500 rpm"),
+            class,
+            got.clone(),
+            got == *class,
+        );
+    }
+    for (n, class) in SPEED_CLAIMS {
+        let got = motion_of(&detail_dir(root, "speed", *n));
+        push(
+            &format!("motion at {n} rpm, 1.42 kg"),
+            class,
+            got.clone(),
+            got == *class,
+        );
+    }
+    Ok(out)
+}
+
+fn say(quiet: bool, s: &str) {
+    if !quiet {
+        eprintln!("{s}");
+    }
+}
+
+fn run_variant(
+    name: &str,
+    case_file: &Path,
+    root: &Path,
+    plan: &Plan,
+    quiet: bool,
+) -> Result<(), CliError> {
+    let duration = format!("simulation.duration={}", plan.duration);
+    let case_args = |extra: Vec<String>| CaseArgs {
+        case: case_file.display().to_string(),
+        set: [vec![duration.clone()], extra].concat(),
+    };
+    let sweep = |dir: &str, param: &str, at: &str| -> Result<(), CliError> {
+        let out = root.join(dir);
+        let resume = out.join("sweep.json").exists();
+        if resume && out.join("points.csv").exists() {
+            return Ok(());
+        }
+        crate::sweep_cmd::sweep(SweepArgs {
+            case: case_args(vec![at.to_string()]),
+            param: vec![param.to_string()],
+            out,
+            follow: FollowArg::None,
+            shard: None,
+            resume,
+            force: false,
+            spectrum_fmax: 1000.0,
+            spectrum_bins: 400,
+            quiet: true,
+            plot: false,
+        })
+    };
+    say(
+        quiet,
+        &format!("[{name}] mass study {} at 2500 rpm", plan.mass_range),
+    );
+    sweep("mass", plan.mass_range, "speed.rpm=2500")?;
+    say(
+        quiet,
+        &format!("[{name}] speed study {} at 1.42 kg", plan.speed_range),
+    );
+    sweep("speed", plan.speed_range, "rotor.mass=1.42")?;
+    let mut runs: Vec<(PathBuf, Vec<String>)> = Vec::new();
+    for m in plan.mass_details.iter().chain(plan.fig3_masses) {
+        runs.push((
+            detail_dir(root, "mass", *m),
+            vec![format!("rotor.mass={m}"), "speed.rpm=2500".into()],
+        ));
+    }
+    for n in plan.speed_details {
+        runs.push((
+            detail_dir(root, "speed", *n),
+            vec![format!("speed.rpm={n}"), "rotor.mass=1.42".into()],
+        ));
+    }
+    for n in plan.fig4_speeds {
+        runs.push((
+            root.join("details").join(format!("fig4-{n}")),
+            vec![format!("speed.rpm={n}"), "rotor.mass=1.5".into()],
+        ));
+    }
+    say(quiet, &format!("[{name}] {} detail runs", runs.len()));
+    for (dir, set) in runs {
+        if dir.join("analysis.json").exists() {
+            continue;
+        }
+        crate::simulate_cmd::simulate(SimulateArgs {
+            case: case_args(set),
+            out: Some(dir),
+            decimate: 1,
+            summary_only: false,
+            no_analysis: false,
+            quiet: true,
+            plot: false,
+        })?;
+    }
+    Ok(())
+}
+
+/// (figure file in the report, source directory, figure) for one variant.
+fn figure_plan(root: &Path, plan: &Plan) -> Vec<(String, PathBuf, Figure)> {
+    let mut v = Vec::new();
+    for m in plan.fig3_masses {
+        v.push((
+            format!("fig03-timeseries-mass-{m}kg"),
+            detail_dir(root, "mass", *m),
+            Figure::Timeseries,
+        ));
+    }
+    for n in plan.fig4_speeds {
+        v.push((
+            format!("fig04-timeseries-1.5kg-{n}rpm"),
+            root.join("details").join(format!("fig4-{n}")),
+            Figure::Timeseries,
+        ));
+    }
+    let mass = root.join("mass");
+    v.push((
+        "fig05-waterfall-mass".into(),
+        mass.clone(),
+        Figure::Waterfall,
+    ));
+    v.push((
+        "fig05-waterfall-heatmap-mass".into(),
+        mass.clone(),
+        Figure::WaterfallHeatmap,
+    ));
+    v.push((
+        "fig06-peak-to-peak-mass".into(),
+        mass.clone(),
+        Figure::PeakToPeak,
+    ));
+    v.push((
+        "fig07-bifurcation-mass".into(),
+        mass.clone(),
+        Figure::Bifurcation,
+    ));
+    for (i, m) in plan.mass_details.iter().enumerate() {
+        let fig = if i < 5 { "fig08" } else { "fig09" };
+        v.push((
+            format!("{fig}-panel-mass-{m}kg"),
+            detail_dir(root, "mass", *m),
+            Figure::Panel,
+        ));
+    }
+    let speed = root.join("speed");
+    v.push((
+        "fig10-waterfall-speed".into(),
+        speed.clone(),
+        Figure::Waterfall,
+    ));
+    v.push((
+        "fig10-waterfall-heatmap-speed".into(),
+        speed.clone(),
+        Figure::WaterfallHeatmap,
+    ));
+    v.push((
+        "fig11-peak-to-peak-speed".into(),
+        speed.clone(),
+        Figure::PeakToPeak,
+    ));
+    v.push((
+        "fig12-bifurcation-speed".into(),
+        speed.clone(),
+        Figure::Bifurcation,
+    ));
+    for (i, n) in plan.speed_details.iter().enumerate() {
+        let fig = match i {
+            0..=4 => "fig13",
+            5..=9 => "fig14",
+            _ => "fig15",
+        };
+        v.push((
+            format!("{fig}-panel-speed-{n}rpm"),
+            detail_dir(root, "speed", *n),
+            Figure::Panel,
+        ));
+    }
+    v.push((
+        "fig16a-elastoplastic-balls-mass".into(),
+        mass,
+        Figure::ElastoplasticBalls,
+    ));
+    v.push((
+        "fig16b-elastoplastic-balls-speed".into(),
+        speed,
+        Figure::ElastoplasticBalls,
+    ));
+    v
+}
+
+fn base64(bytes: &[u8]) -> String {
+    const T: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut s = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for c in bytes.chunks(3) {
+        let n = (c[0] as u32) << 16
+            | (*c.get(1).unwrap_or(&0) as u32) << 8
+            | *c.get(2).unwrap_or(&0) as u32;
+        for (i, shift) in [18, 12, 6, 0].into_iter().enumerate() {
+            if i <= c.len() {
+                s.push(T[(n >> shift & 63) as usize] as char);
+            } else {
+                s.push('=');
+            }
+        }
+    }
+    s
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+pub fn reproduce(a: ReproduceArgs) -> Result<(), CliError> {
+    let plan = if a.quick { &QUICK } else { &FULL };
+    let out = a.out.clone();
+    std::fs::create_dir_all(out.join("figures"))
+        .map_err(|e| CliError::Other(format!("{}: {e}", out.display())))?;
+    let started = std::time::Instant::now();
+    let mut base = rotorbear::case::Case::builtin("paper-6804")?;
+    for kv in &a.set {
+        let (k, v) = kv
+            .split_once('=')
+            .ok_or_else(|| CliError::Usage(format!("--set {kv}: expected KEY=VALUE")))?;
+        base.set(k.trim(), v.trim())?;
+    }
+    base.validate()?;
+    let mut damped = base.clone();
+    damped.set("rotor.damping", &format!("{:?}", a.damping))?;
+    damped.validate()?;
+    let variants = [("paper", base.clone()), ("damped", damped)];
+    for (name, case) in &variants {
+        let root = out.join(name);
+        std::fs::create_dir_all(&root)
+            .map_err(|e| CliError::Other(format!("{}: {e}", root.display())))?;
+        let file = root.join("case.toml");
+        std::fs::write(&file, case.to_toml())
+            .map_err(|e| CliError::Other(format!("{}: {e}", file.display())))?;
+        run_variant(name, &file, &root, plan, a.quiet)?;
+    }
+    say(a.quiet, "figures");
+    let req = PlotRequest {
+        formats: vec![Format::Png],
+        ..Default::default()
+    };
+    let mut figures: Vec<(String, String)> = Vec::new();
+    for (name, _) in &variants {
+        let root = out.join(name);
+        for (file, dir, fig) in figure_plan(&root, plan) {
+            let single = PlotRequest {
+                figures: vec![fig],
+                ..req.clone()
+            };
+            let drawn = plot_dir(&dir, &single)?;
+            let target = out.join("figures").join(format!("{file}-{name}.png"));
+            std::fs::copy(&drawn[0], &target)
+                .map_err(|e| CliError::Other(format!("{}: {e}", target.display())))?;
+            figures.push((format!("{file}-{name}.png"), name.to_string()));
+        }
+    }
+    say(a.quiet, "report");
+    let paper_claims = claims(&out.join("paper"))?;
+    let damped_claims = claims(&out.join("damped"))?;
+    let rows: Vec<Claim> = paper_claims
+        .into_iter()
+        .zip(damped_claims)
+        .map(|(p, d)| Claim {
+            claim: p.0,
+            paper: p.1,
+            values: vec![(p.2, p.3), (d.2, d.3)],
+        })
+        .collect();
+    let agree = |k: usize| rows.iter().filter(|r| r.values[k].1).count();
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# rotorbear reproduction of the hybrid polymer ball bearing study\n"
+    );
+    let _ = writeln!(
+        md,
+        "{} grids (mass {}, speed {}), {} s per run; generated by rotorbear {} in {:.0} s.\n",
+        if a.quick { "Quick (coarse)" } else { "Full" },
+        plan.mass_range,
+        plan.speed_range,
+        plan.duration,
+        env!("CARGO_PKG_VERSION"),
+        started.elapsed().as_secs_f64()
+    );
+    let _ = writeln!(
+        md,
+        "## The case and the assumptions the paper leaves open\n"
+    );
+    let _ = writeln!(md, "Built-in case `paper-6804` (Table 1: 11 steel balls of 3.465 mm, polymer races E = 2.5 GPa, ν = 0.46, pitch diameter 26 mm, e_u = 1e-7 m, RK4 at dt = 1/30000 s, x₀ = 1e-9 m).\n");
+    let _ = writeln!(
+        md,
+        "| open point | paper | this reproduction |\n| --- | --- | --- |"
+    );
+    let _ = writeln!(md, "| yield stress S_y | not given | {:.1} MPa, calibrated to the onset mass 1.46 kg (`rotorbear calibrate --target onset-mass=1.46 --at speed.rpm=2500`) |", base.contact.yield_stress / 1e6);
+    let _ = writeln!(md, "| damping | none | none in the `paper` variant; {} N·s/m (≈3 % of critical at the contact resonance) in the `damped` variant |", a.damping);
+    let _ = writeln!(md, "| cage speed γ | \"taken as zero\" | γ = d_b/d_m = 0.133, which gives the paper's own 198 Hz ball-pass line |");
+    let _ = writeln!(md, "| Q > 400 | A = A'/0.71, no force | mean pressure 2.9 S_y of Eq. 9 (not reached: Q ≤ E'/S_y ≈ 24) |");
+    let _ = writeln!(
+        md,
+        "| inner/outer split | δ = δ_i + δ_o | identical sphere-on-flat contacts: δ/2 each |"
+    );
+    let _ = writeln!(
+        md,
+        "| steady state | not stated | last {} % of each run |\n",
+        base.analysis.steady_fraction * 100.0
+    );
+    let _ = writeln!(md, "## Claims of Section 3\n");
+    let _ = writeln!(
+        md,
+        "The `paper` column is the model as the paper states it (undamped); the `damped` column is the same study once the free vibration of the initial drop can decay. {} of {} claims agree undamped, {} damped. Differences are reported as found, not tuned away.\n",
+        agree(0),
+        rows.len(),
+        agree(1)
+    );
+    let _ = writeln!(md, "| claim | paper | rotorbear (paper model) | | rotorbear (damped) | |\n| --- | --- | --- | --- | --- | --- |");
+    for r in &rows {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            r.claim,
+            r.paper,
+            r.values[0].0,
+            verdict(r.values[0].1),
+            r.values[1].0,
+            verdict(r.values[1].1)
+        );
+    }
+    let _ = writeln!(md, "\n## Which conclusions survive damping\n");
+    let survive: Vec<&Claim> = rows
+        .iter()
+        .filter(|r| r.values[0].1 && r.values[1].1)
+        .collect();
+    let lost: Vec<&Claim> = rows
+        .iter()
+        .filter(|r| r.values[0].1 && !r.values[1].1)
+        .collect();
+    let _ = writeln!(
+        md,
+        "Of the claims the undamped model reproduces, {} still hold with damping and {} do not.\n",
+        survive.len(),
+        lost.len()
+    );
+    for r in &lost {
+        let _ = writeln!(
+            md,
+            "- lost with damping: {} (paper {}, damped {})",
+            r.claim, r.paper, r.values[1].0
+        );
+    }
+    let _ = writeln!(md, "\n## Figures\n");
+    for (f, _) in &figures {
+        let _ = writeln!(md, "![{f}](figures/{f})\n");
+    }
+    let write = |name: &str, text: &str| -> Result<(), CliError> {
+        let p = out.join(name);
+        let tmp = out.join(format!(".{name}.partial"));
+        std::fs::write(&tmp, text)
+            .map_err(|e| CliError::Other(format!("{}: {e}", tmp.display())))?;
+        std::fs::rename(&tmp, &p).map_err(|e| CliError::Other(format!("{}: {e}", p.display())))
+    };
+    write("report.md", &md)?;
+    // HTML: the same content, figures inlined so the page opens offline.
+    let mut html = String::from("<!doctype html><html><head><meta charset=\"utf-8\"><title>rotorbear reproduction</title><style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;line-height:1.4}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 6px;font-size:90%}.agrees{background:#dff0d8}.differs{background:#f8d7da}img{max-width:100%;border:1px solid #ddd;margin:6px 0}</style></head><body>\n");
+    let mut in_table = false;
+    for line in md.lines() {
+        if let Some(src) = line
+            .strip_prefix("![")
+            .and_then(|l| l.split_once("]("))
+            .map(|(_, s)| s.trim_end_matches(')'))
+        {
+            let bytes =
+                std::fs::read(out.join(src)).map_err(|e| CliError::Other(format!("{src}: {e}")))?;
+            let _ = writeln!(html, "<figure><img alt=\"{src}\" src=\"data:image/png;base64,{}\"><figcaption>{}</figcaption></figure>", base64(&bytes), html_escape(src));
+            continue;
+        }
+        if line.starts_with('|') {
+            if line.contains("| --- ") {
+                continue;
+            }
+            if !in_table {
+                html.push_str("<table>\n");
+                in_table = true;
+            }
+            html.push_str("<tr>");
+            for cell in line.trim_matches('|').split(" | ") {
+                let c = cell.trim();
+                let class = if c == "agrees" || c == "differs" {
+                    format!(" class=\"{c}\"")
+                } else {
+                    String::new()
+                };
+                let _ = write!(html, "<td{class}>{}</td>", html_escape(c).replace('`', ""));
+            }
+            html.push_str("</tr>\n");
+            continue;
+        }
+        if in_table {
+            html.push_str("</table>\n");
+            in_table = false;
+        }
+        if let Some(h) = line.strip_prefix("## ") {
+            let _ = writeln!(html, "<h2>{}</h2>", html_escape(h));
+        } else if let Some(h) = line.strip_prefix("# ") {
+            let _ = writeln!(html, "<h1>{}</h1>", html_escape(h));
+        } else if let Some(item) = line.strip_prefix("- ") {
+            let _ = writeln!(html, "<p>• {}</p>", html_escape(item));
+        } else if !line.is_empty() {
+            let _ = writeln!(html, "<p>{}</p>", html_escape(line).replace('`', ""));
+        }
+    }
+    if in_table {
+        html.push_str("</table>\n");
+    }
+    html.push_str("</body></html>\n");
+    write("report.html", &html)?;
+    if !a.quiet {
+        println!(
+            "{} claims: {} agree (paper model), {} agree (damped); report in {}/report.html and report.md ({:.0} s)",
+            rows.len(),
+            agree(0),
+            agree(1),
+            out.display(),
+            started.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
+}
