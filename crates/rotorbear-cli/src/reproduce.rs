@@ -619,7 +619,7 @@ pub fn reproduce(a: ReproduceArgs) -> Result<(), CliError> {
         rows.len(),
         agree(1)
     );
-    let _ = writeln!(md, "| claim | paper | rotorbear (paper model) | | rotorbear (damped) | |\n| --- | --- | --- | --- | --- | --- |");
+    let _ = writeln!(md, "| claim | paper | rotorbear (paper model) | verdict | rotorbear (damped) | verdict |\n| --- | --- | --- | --- | --- | --- |");
     for r in &rows {
         let _ = writeln!(
             md,
@@ -684,6 +684,7 @@ pub fn reproduce(a: ReproduceArgs) -> Result<(), CliError> {
             if line.contains("| --- ") {
                 continue;
             }
+            let tag = if in_table { "td" } else { "th" };
             if !in_table {
                 html.push_str("<table>\n");
                 in_table = true;
@@ -696,7 +697,11 @@ pub fn reproduce(a: ReproduceArgs) -> Result<(), CliError> {
                 } else {
                     String::new()
                 };
-                let _ = write!(html, "<td{class}>{}</td>", html_escape(c).replace('`', ""));
+                let _ = write!(
+                    html,
+                    "<{tag}{class}>{}</{tag}>",
+                    html_escape(c).replace('`', "")
+                );
             }
             html.push_str("</tr>\n");
             continue;
