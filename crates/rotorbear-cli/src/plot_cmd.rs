@@ -116,6 +116,19 @@ fn column(header: &[String], name: &str, figure: Figure, file: &Path) -> Result<
     })
 }
 
+/// Columns `names` of a CSV table, in order.
+fn columns(
+    header: &[String],
+    names: &[&str],
+    figure: Figure,
+    file: &Path,
+) -> Result<Vec<usize>, CliError> {
+    names
+        .iter()
+        .map(|n| column(header, n, figure, file))
+        .collect()
+}
+
 fn num(s: &str) -> f64 {
     s.parse().unwrap_or(f64::NAN)
 }
@@ -195,10 +208,7 @@ fn plot_run(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
                 "timeseries.csv (re-run simulate without --summary-only)",
             )
         })?;
-        let c: Vec<usize> = ["t", "x", "vx", "y", "vy"]
-            .iter()
-            .map(|n| column(&h, n, f, &ts_path))
-            .collect::<Result<_, _>>()?;
+        let c = columns(&h, &["t", "x", "vx", "y", "vy"], f, &ts_path)?;
         let col = |k: usize| rows.iter().map(|r| num(&r[c[k]])).collect::<Vec<f64>>();
         Ok(TimeSeries {
             t: col(0),
@@ -213,10 +223,7 @@ fn plot_run(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
         let p = dir.join("poincare.csv");
         let (h, rows) = read_csv(&p)
             .ok_or_else(|| missing(f, dir, "poincare.csv (run `rotorbear analyze DIR`)"))?;
-        let c: Vec<usize> = ["clock", "x", "vx", "y", "vy"]
-            .iter()
-            .map(|n| column(&h, n, f, &p))
-            .collect::<Result<_, _>>()?;
+        let c = columns(&h, &["clock", "x", "vx", "y", "vy"], f, &p)?;
         let mut sets: Vec<PoincareSet> = Vec::new();
         for r in &rows {
             let point = StatePoint {
@@ -239,10 +246,7 @@ fn plot_run(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
         let p = dir.join("spectrum.csv");
         let (h, rows) = read_csv(&p)
             .ok_or_else(|| missing(f, dir, "spectrum.csv (run `rotorbear analyze DIR`)"))?;
-        let c: Vec<usize> = ["frequency_hz", "amplitude_x", "amplitude_y"]
-            .iter()
-            .map(|n| column(&h, n, f, &p))
-            .collect::<Result<_, _>>()?;
+        let c = columns(&h, &["frequency_hz", "amplitude_x", "amplitude_y"], f, &p)?;
         let col = |k: usize| rows.iter().map(|r| num(&r[c[k]])).collect::<Vec<f64>>();
         let analysis: serde_json::Value = std::fs::read_to_string(dir.join("analysis.json"))
             .ok()
@@ -415,10 +419,7 @@ fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
                 need_1d()?;
                 let p = dir.join("spectra.csv");
                 let (h, rows) = read_csv(&p).ok_or_else(|| missing(f, dir, "spectra.csv"))?;
-                let c: Vec<usize> = ["point", "branch", "frequency_hz", "amplitude_x", "amplitude_y"]
-                    .iter()
-                    .map(|n| column(&h, n, f, &p))
-                    .collect::<Result<_, _>>()?;
+                let c = columns(&h, &["point", "branch", "frequency_hz", "amplitude_x", "amplitude_y"], f, &p)?;
                 let mut by_point: BTreeMap<usize, Spectrum> = BTreeMap::new();
                 for r in rows.iter().filter(|r| keep(&r[c[1]])) {
                     let Ok(i) = r[c[0]].parse::<usize>() else { continue };
@@ -444,10 +445,7 @@ fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
             Figure::PeakToPeak => {
                 need_1d()?;
                 let (h, rows) = points()?;
-                let c: Vec<usize> = ["branch", axes[0].key.as_str(), "x_pp", "y_pp"]
-                    .iter()
-                    .map(|n| column(&h, n, f, &points_path))
-                    .collect::<Result<_, _>>()?;
+                let c = columns(&h, &["branch", axes[0].key.as_str(), "x_pp", "y_pp"], f, &points_path)?;
                 let pp = PeakToPeak {
                     parameter: param,
                     points: rows
@@ -461,10 +459,7 @@ fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
             Figure::ElastoplasticBalls => {
                 need_1d()?;
                 let (h, rows) = points()?;
-                let c: Vec<usize> = ["branch", axes[0].key.as_str(), "max_elastoplastic_balls"]
-                    .iter()
-                    .map(|n| column(&h, n, f, &points_path))
-                    .collect::<Result<_, _>>()?;
+                let c = columns(&h, &["branch", axes[0].key.as_str(), "max_elastoplastic_balls"], f, &points_path)?;
                 let e = ElastoplasticBalls {
                     parameter: param,
                     points: rows
@@ -485,10 +480,7 @@ fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
                     )));
                 }
                 let (h, rows) = points()?;
-                let c: Vec<usize> = ["branch", axes[0].key.as_str(), axes[1].key.as_str(), "motion"]
-                    .iter()
-                    .map(|n| column(&h, n, f, &points_path))
-                    .collect::<Result<_, _>>()?;
+                let c = columns(&h, &["branch", axes[0].key.as_str(), axes[1].key.as_str(), "motion"], f, &points_path)?;
                 let m = RegimeMap {
                     parameter_a: parameter(&axes[0].key),
                     parameter_b: parameter(&axes[1].key),
