@@ -146,6 +146,12 @@ pub struct SweepArgs {
     /// Spectrum bins kept per point in spectra.csv.
     #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u64).range(1..))]
     pub spectrum_bins: u64,
+    /// Peaks of x and of y kept per point in peaks.csv (the last ones of the window).
+    #[arg(long, default_value_t = 200)]
+    pub max_peaks: u64,
+    /// Stroboscopic points of each clock kept per point in poincare.csv (the last ones).
+    #[arg(long, default_value_t = 200)]
+    pub max_poincare: u64,
     /// No progress bar or summary line.
     #[arg(long, short)]
     pub quiet: bool,

@@ -347,6 +347,8 @@ fn run_variant(
             force: false,
             spectrum_fmax: 1000.0,
             spectrum_bins: 400,
+            max_peaks: 200,
+            max_poincare: 200,
             quiet: true,
             plot: false,
         })

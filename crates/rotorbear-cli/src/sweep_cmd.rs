@@ -38,7 +38,8 @@ pub fn spec_of(a: &SweepArgs) -> Result<SweepSpec, CliError> {
         point: PointOptions {
             spectrum_fmax: a.spectrum_fmax,
             spectrum_bins: a.spectrum_bins as usize,
-            ..PointOptions::default()
+            max_peaks: a.max_peaks as usize,
+            max_poincare: a.max_poincare as usize,
         },
     })
 }
@@ -173,6 +174,10 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
         format!("{:?}", a.sweep.spectrum_fmax),
         "--spectrum-bins".into(),
         a.sweep.spectrum_bins.to_string(),
+        "--max-peaks".into(),
+        a.sweep.max_peaks.to_string(),
+        "--max-poincare".into(),
+        a.sweep.max_poincare.to_string(),
     ]);
     if a.sweep.force {
         common.push("--force".into());

@@ -767,3 +767,36 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
         "no external image references"
     );
 }
+
+#[test]
+fn companion_tables_keep_at_most_the_requested_rows_per_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("caps");
+    let o = rotorbear(&[
+        "sweep",
+        "--quiet",
+        "--param",
+        "rotor.mass=1,2",
+        "--set",
+        "simulation.duration=0.3",
+        "--max-poincare",
+        "5",
+        "--max-peaks",
+        "3",
+        "--spectrum-bins",
+        "7",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows = |t: &str| {
+        std::fs::read_to_string(out.join(t))
+            .unwrap()
+            .lines()
+            .count()
+            - 1
+    };
+    assert_eq!(rows("poincare.csv"), 2 * 2 * 5, "2 points × 2 clocks × 5");
+    assert_eq!(rows("peaks.csv"), 2 * 2 * 3, "2 points × 2 axes × 3");
+    assert_eq!(rows("spectra.csv"), 2 * 7, "2 points × 7 bins");
+}
