@@ -148,14 +148,21 @@ pub fn period_test<const D: usize>(
             if r == 0 && n == 1 {
                 harmonics_n1 = h;
             }
-            for &c in &used {
-                let v: Vec<f64> = idx.iter().map(|&i| points[i][c] / scale[c]).collect();
-                let res = loop {
-                    match fit_residuals(&v, phases.as_deref(), h) {
+            let values: Vec<Vec<f64>> = used
+                .iter()
+                .map(|&c| idx.iter().map(|&i| points[i][c] / scale[c]).collect())
+                .collect();
+            let residuals_per_component = if values.is_empty() {
+                Vec::new()
+            } else {
+                loop {
+                    match fit_residuals(&values, phases.as_deref(), h) {
                         Some(res) => break res,
                         None => h -= 1, // h = 0 (the mean) always succeeds
                     }
-                };
+                }
+            };
+            for res in &residuals_per_component {
                 sum_sq += res.iter().map(|e| e * e).sum::<f64>();
             }
             count += idx.len() * used.len().max(1);
@@ -175,46 +182,59 @@ pub fn period_test<const D: usize>(
     }
 }
 
-/// Residuals of the least-squares fit of `v` by a Fourier series with `h` harmonics in
-/// `phase` (cycles); the mean for h = 0. None when the normal equations are singular (fewer
-/// distinct phases than unknowns).
-fn fit_residuals(v: &[f64], phase: Option<&[f64]>, h: usize) -> Option<Vec<f64>> {
+/// Residuals of the least-squares fits of each series in `values` by a Fourier series with `h`
+/// harmonics in `phase` (cycles); the mean for h = 0. All series share the points' phases, so
+/// the basis and the normal matrix are built and factored once. None when the normal
+/// equations are singular (fewer distinct phases than unknowns).
+fn fit_residuals(values: &[Vec<f64>], phase: Option<&[f64]>, h: usize) -> Option<Vec<Vec<f64>>> {
     let m = 2 * h + 1;
-    let basis = |i: usize| -> Vec<f64> {
-        let mut b = vec![1.0];
+    let n = values.first().map_or(0, |v| v.len());
+    let mut basis = Vec::with_capacity(n * m);
+    for i in 0..n {
+        basis.push(1.0);
         if let Some(p) = phase {
             let a = 2.0 * std::f64::consts::PI * p[i];
             for j in 1..=h {
                 let (s, c) = (j as f64 * a).sin_cos();
-                b.push(c);
-                b.push(s);
+                basis.push(c);
+                basis.push(s);
             }
         }
-        b
-    };
+    }
+    let row = |i: usize| &basis[i * m..(i + 1) * m];
     let mut ata = vec![vec![0.0; m]; m];
-    let mut atb = vec![0.0; m];
-    for (i, &vi) in v.iter().enumerate() {
-        let b = basis(i);
+    for i in 0..n {
+        let b = row(i);
         for r in 0..m {
-            atb[r] += b[r] * vi;
             for c in 0..m {
                 ata[r][c] += b[r] * b[c];
             }
         }
     }
-    let coef = solve_spd(ata, atb)?;
+    let factor = cholesky(ata)?;
     Some(
-        v.iter()
-            .enumerate()
-            .map(|(i, &vi)| vi - basis(i).iter().zip(&coef).map(|(b, c)| b * c).sum::<f64>())
+        values
+            .iter()
+            .map(|v| {
+                let mut atb = vec![0.0; m];
+                for (i, &vi) in v.iter().enumerate() {
+                    for (r, b) in row(i).iter().enumerate() {
+                        atb[r] += b * vi;
+                    }
+                }
+                let coef = cholesky_solve(&factor, atb);
+                v.iter()
+                    .enumerate()
+                    .map(|(i, &vi)| vi - row(i).iter().zip(&coef).map(|(b, c)| b * c).sum::<f64>())
+                    .collect()
+            })
             .collect(),
     )
 }
 
-/// Cholesky solve of a symmetric positive definite system; None if not safely positive.
-fn solve_spd(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
-    let m = b.len();
+/// Cholesky factor of a symmetric positive definite matrix; None if not safely positive.
+fn cholesky(mut a: Vec<Vec<f64>>) -> Option<Vec<Vec<f64>>> {
+    let m = a.len();
     let scale = (0..m).fold(0.0_f64, |s, i| s.max(a[i][i]));
     for j in 0..m {
         let mut d = a[j][j];
@@ -234,6 +254,12 @@ fn solve_spd(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
             a[i][j] = s / d;
         }
     }
+    Some(a)
+}
+
+/// Solves `L Lᵀ x = b` with the factor of [`cholesky`].
+fn cholesky_solve(a: &[Vec<f64>], mut b: Vec<f64>) -> Vec<f64> {
+    let m = b.len();
     for i in 0..m {
         for k in 0..i {
             b[i] -= a[i][k] * b[k];
@@ -246,7 +272,7 @@ fn solve_spd(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
         }
         b[i] /= a[i][i];
     }
-    Some(b)
+    b
 }
 
 /// Number of clusters of `points` (leader clustering: a point joins the first cluster whose
