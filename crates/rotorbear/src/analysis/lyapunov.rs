@@ -183,6 +183,60 @@ pub fn benettin_flow<const N: usize, S: OdeSystem<N> + Clone>(
     ))
 }
 
+/// [`benettin_flow`] with a reference trajectory that is already known: `reference[j]` is the
+/// state at `t0 + j·step` (e.g. the samples of the run being analysed), so only the perturbed
+/// trajectory is integrated — a third less work than integrating both. Needs
+/// `reference.len() > (transient + renormalisations)·steps_per_renormalisation`.
+pub fn benettin_along<const N: usize, S: OdeSystem<N> + Clone>(
+    system: &S,
+    t0: f64,
+    reference: &[[f64; N]],
+    scale: [f64; N],
+    settings: BenettinSettings,
+) -> std::result::Result<LyapunovEstimate, SolveError<S::Fault>> {
+    let mut sys_b = system.clone();
+    let h = settings.step;
+    let m = settings.steps_per_renormalisation.max(1);
+    let interval = m as f64 * h;
+    let d0 = settings.perturbation;
+    let active = (0..N).filter(|&i| scale[i] > 0.0).count().max(1) as f64;
+    let mut b = reference[0];
+    for i in 0..N {
+        if scale[i] > 0.0 {
+            b[i] += d0 * scale[i] / active.sqrt();
+        }
+    }
+    let mut rk = Rk4::new(h);
+    let mut sum = 0.0;
+    let mut history = Vec::new();
+    let total = settings.transient_renormalisations + settings.renormalisations;
+    for k in 0..total {
+        let ta = t0 + (k as u64 * m) as f64 * h;
+        let tb = t0 + ((k as u64 + 1) * m) as f64 * h;
+        b = rk.integrate(&mut sys_b, ta, b, tb, &mut NoSink)?.0;
+        let a = reference[(k + 1) * m as usize];
+        let d = scaled_distance(&a, &b, &scale);
+        if !(d > 0.0 && d.is_finite()) {
+            return Err(SolveError::NonFinite { time: tb });
+        }
+        if k >= settings.transient_renormalisations {
+            sum += (d / d0).ln();
+            let j = k + 1 - settings.transient_renormalisations;
+            history.push((j as f64 * interval, sum / (j as f64 * interval)));
+        }
+        for i in 0..N {
+            b[i] = a[i] + (b[i] - a[i]) * d0 / d;
+        }
+    }
+    Ok(finish(
+        "benettin",
+        sum,
+        settings.renormalisations as f64 * interval,
+        settings.renormalisations,
+        history,
+    ))
+}
+
 /// Benettin two-trajectory largest exponent (per iteration) of the map `f` from `x0`.
 /// `scale` as in [`benettin_flow`]; renormalised every iteration.
 pub fn benettin_map<const N: usize>(
@@ -402,6 +456,7 @@ pub fn rotor_largest_exponent(
     start_time: f64,
     scale: [f64; 4],
     settings: RotorLyapunovSettings,
+    reference: Option<&[[f64; 4]]>,
 ) -> Result<LyapunovEstimate> {
     let model = RotorBearing::from_case(case)?;
     let dt = case.solver.dt;
@@ -428,7 +483,14 @@ pub fn rotor_largest_exponent(
         transient_renormalisations: transient,
         renormalisations: intervals - transient,
     };
-    benettin_flow(&model, start_time, start_state, scale, s).map_err(|e| match e {
+    let needed = (s.transient_renormalisations + s.renormalisations) * steps as usize + 1;
+    let result = match reference {
+        Some(r) if r.len() >= needed && r[0] == start_state => {
+            benettin_along(&model, start_time, r, scale, s)
+        }
+        _ => benettin_flow(&model, start_time, start_state, scale, s),
+    };
+    result.map_err(|e| match e {
         SolveError::Rhs { time, fault } => model.fault_error(time, fault),
         SolveError::NonFinite { time } => Error::Diverged { time },
         SolveError::StepSizeUnderflow { time, step } => Error::StepSizeUnderflow { time, step },

@@ -207,11 +207,24 @@ pub fn analyze(case: &Case, samples: &[StoredSample]) -> Result<AnalysisReport> 
                 perturbation: case.analysis.lyapunov_perturbation,
                 transient_fraction: 0.1,
             },
+            // an RK4 run's own samples are the reference trajectory when they lie on the step grid
+            (case.solver.method == crate::case::SolverMethod::Rk4
+                && uniform_on_step_grid(samples, case.solver.dt))
+            .then(|| samples.iter().map(|s| s.state).collect::<Vec<_>>())
+            .as_deref(),
         )?)
     } else {
         None
     };
     analyze_series(samples, &settings, lyap)
+}
+
+/// True when consecutive samples are exactly one solver step apart (RK4 runs recorded with
+/// stride 1), so they can stand for the integrated trajectory.
+fn uniform_on_step_grid(samples: &[StoredSample], dt: f64) -> bool {
+    samples
+        .windows(2)
+        .all(|w| ((w[1].t - w[0].t) - dt).abs() <= 1e-9 * dt)
 }
 
 /// Range max − min of each state component over the samples.
