@@ -17,22 +17,45 @@ pub struct Sample<'a> {
     pub state: [f64; 4],
     /// Acceleration [ẍ, ÿ] (m/s²).
     pub acceleration: [f64; 2],
-    /// Per-ball contact state.
+    /// Per-ball contact state; empty when the observer said it does not read it
+    /// ([`Observer::reads_balls`]).
     pub balls: &'a [BallState],
+    /// The balls' summary, whether or not `balls` is filled.
+    pub summary: BallSummary,
+}
+
+/// What a sample's balls come to, computed once by whoever produces the sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BallSummary {
+    /// Number of balls past the elastic regime on either race.
+    pub elastoplastic_balls: u32,
+    /// Largest Q over the balls.
+    pub max_q: f64,
+}
+
+impl BallSummary {
+    /// The summary of `balls` in one pass.
+    #[inline]
+    pub fn of(balls: &[BallState]) -> Self {
+        let (elastoplastic_balls, max_q) = balls.iter().fold((0, 0.0), |(n, q): (u32, f64), b| {
+            (n + b.regime.is_elastoplastic() as u32, q.max(b.q))
+        });
+        BallSummary {
+            elastoplastic_balls,
+            max_q,
+        }
+    }
 }
 
 impl Sample<'_> {
     /// Number of balls past the elastic regime on either race.
     pub fn elastoplastic_balls(&self) -> u32 {
-        self.balls
-            .iter()
-            .filter(|b| b.regime.is_elastoplastic())
-            .count() as u32
+        self.summary.elastoplastic_balls
     }
 
     /// Largest Q over the balls.
     pub fn max_q(&self) -> f64 {
-        self.balls.iter().fold(0.0, |m, b| m.max(b.q))
+        self.summary.max_q
     }
 }
 
@@ -40,11 +63,23 @@ impl Sample<'_> {
 pub trait Observer {
     /// Handles one sample; an error stops the run.
     fn observe(&mut self, sample: &Sample<'_>) -> Result<()>;
+
+    /// Whether [`Sample::balls`] is read (true unless the observer says otherwise). A producer
+    /// that must assemble the per-ball states (the SIMD lanes of [`crate::ensemble`] keep them
+    /// by lane) hands an observer that does not read them an empty slice; the summary is
+    /// always there.
+    fn reads_balls(&self) -> bool {
+        true
+    }
 }
 
 impl<T: Observer + ?Sized> Observer for &mut T {
     fn observe(&mut self, sample: &Sample<'_>) -> Result<()> {
         (**self).observe(sample)
+    }
+
+    fn reads_balls(&self) -> bool {
+        (**self).reads_balls()
     }
 }
 
@@ -57,6 +92,10 @@ impl Observer for Observers<'_> {
             o.observe(sample)?;
         }
         Ok(())
+    }
+
+    fn reads_balls(&self) -> bool {
+        self.0.iter().any(|o| o.reads_balls())
     }
 }
 
@@ -144,15 +183,10 @@ impl Observer for SteadyStats {
         self.observe_with(s, s.elastoplastic_balls(), s.max_q());
         Ok(())
     }
-}
 
-/// (elastoplastic balls, largest Q) in one pass; the same values as
-/// [`Sample::elastoplastic_balls`] and [`Sample::max_q`].
-#[inline]
-fn ball_summary(balls: &[BallState]) -> (u32, f64) {
-    balls.iter().fold((0, 0.0), |(n, q), b| {
-        (n + b.regime.is_elastoplastic() as u32, q.max(b.q))
-    })
+    fn reads_balls(&self) -> bool {
+        false
+    }
 }
 
 /// Writes the time series as CSV (`t,x,vx,y,vy,elastoplastic_balls`), every `stride`-th sample.
@@ -295,17 +329,18 @@ pub fn run_model(
     let mut max_q_overall = 0.0_f64;
     let callback =
         |sys: &RotorBearing, index: u64, t: f64, y: &[f64; 4], f: &[f64; 4]| -> Result<()> {
+            // one pass over the balls per sample
+            let summary = BallSummary::of(sys.balls());
             let sample = Sample {
                 index,
                 time: t,
                 state: *y,
                 acceleration: [f[1], f[3]],
                 balls: sys.balls(),
+                summary,
             };
-            // one pass over the balls per sample (the observers' own calls are theirs)
-            let (elastoplastic_balls, max_q) = ball_summary(sample.balls);
-            max_q_overall = max_q_overall.max(max_q);
-            steady.observe_with(&sample, elastoplastic_balls, max_q);
+            max_q_overall = max_q_overall.max(summary.max_q);
+            steady.observe_with(&sample, summary.elastoplastic_balls, summary.max_q);
             if crate::interrupt::is_requested() {
                 return Err(Error::Interrupted);
             }
@@ -516,6 +551,10 @@ impl Observer for Recorder {
             });
         }
         Ok(())
+    }
+
+    fn reads_balls(&self) -> bool {
+        false
     }
 }
 

@@ -1,6 +1,8 @@
-//! Classical RK4 over all lanes at once, compiled for AVX-512, AVX2 and the baseline; at run
-//! time [`Isa::Auto`] takes AVX2 where the CPU has it (via [`multiversion`]), AVX-512 only when
-//! forced.
+//! Classical RK4 over all lanes at once. [`Isa::Auto`] takes, where the CPU has AVX2, the
+//! kernel whose right-hand side is written out in AVX intrinsics ([`Rotors::rhs_avx`], two
+//! 256-bit registers of four lanes per quantity); elsewhere, and when [`Isa::Baseline`] or
+//! [`Isa::Avx512`] is forced, the plain per-lane loops of [`Rotors::rhs`], which the compiler
+//! vectorises for the target the kernel is compiled for (via [`multiversion`]).
 //!
 //! The step is [`crate::solver::Rk4`]'s, operation for operation (the same stage times
 //! `t0 + k·h`, `t + h/2`, the same `y + (h/2)·k₁` and `y + (h/6)·(k₁ + 2(k₂ + k₃) + k₄)`), so a
@@ -12,13 +14,14 @@
 
 use super::lanes::{LaneContact, LaneLaw, Rotors, V};
 use super::LANES;
+use crate::simulate::BallSummary;
 use crate::solver::SolveError;
-use multiversion::multiversion;
 
 /// Receives the samples of the running lanes.
 pub(crate) trait LaneSink {
     /// Sample `index` of lane `lane` at `(t, y)` with `f(t, y)`; the rotors' ball records
-    /// belong to it. An error stops the lane.
+    /// belong to it, `summary` is theirs. An error stops the lane.
+    #[allow(clippy::too_many_arguments)]
     fn sample(
         &mut self,
         rotors: &Rotors,
@@ -27,22 +30,24 @@ pub(crate) trait LaneSink {
         t: f64,
         y: [f64; 4],
         f: [f64; 4],
+        summary: BallSummary,
     ) -> crate::Result<()>;
 }
 
 /// An instruction set the kernel can be forced onto (tests and benchmarks compare them).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Isa {
-    /// AVX2 when this CPU has it (detected at run time), else the baseline. AVX-512 is not
-    /// chosen: on this project's machine its 8-lane kernel ran slower than AVX2's
-    /// (`ensemble/paper-8-lanes-rk4-60000` 115.3 ms against 96.1 ms with `-avx2`, quiet
-    /// machine, docs/performance.md); force it with [`Isa::Avx512`].
+    /// [`Isa::Avx2`] when this CPU has it (detected at run time), else the baseline. AVX-512 is
+    /// not chosen: the kernel is bound by divisions and square roots, whose throughput per
+    /// lane is the same in 256- and 512-bit registers on this project's machine, and the
+    /// compiler-vectorised AVX-512 loops ran slower than AVX2's (docs/performance.md).
     Auto,
-    /// The baseline x86-64 build (SSE2, two lanes per register) or the target's default.
+    /// The plain lane loops in the baseline x86-64 build (SSE2, two lanes per register) or the
+    /// target's default.
     Baseline,
-    /// AVX2 (four lanes per register), x86-64 only.
+    /// The right-hand side in AVX intrinsics (four lanes per register), x86-64 only.
     Avx2,
-    /// AVX-512F (eight lanes per register), x86-64 only.
+    /// The plain lane loops compiled for AVX-512F (eight lanes per register), x86-64 only.
     Avx512,
 }
 
@@ -66,19 +71,80 @@ impl Isa {
 }
 
 fn emit(rotors: &mut Rotors, sink: &mut dyn LaneSink, index: u64, t: f64, y: &[V; 4], f: &[V; 4]) {
+    let (elastoplastic, max_q) = rotors.summaries();
     for l in Rotors::lanes_of(rotors.alive) {
         let yl = [y[0][l], y[1][l], y[2][l], y[3][l]];
         let fl = [f[0][l], f[1][l], f[2][l], f[3][l]];
-        if let Err(e) = sink.sample(rotors, l, index, t, yl, fl) {
+        let summary = BallSummary {
+            elastoplastic_balls: elastoplastic[l],
+            max_q: max_q[l],
+        };
+        if let Err(e) = sink.sample(rotors, l, index, t, yl, fl, summary) {
             rotors.fail(l, SolveError::Sink(e));
         }
     }
 }
 
+/// How a kernel evaluates the lanes' right-hand side.
+trait Eval {
+    /// [`Rotors::rhs`].
+    ///
+    /// # Safety
+    /// The CPU has what the evaluator is written for.
+    unsafe fn rhs<C: LaneContact>(
+        rotors: &mut Rotors,
+        law: &C,
+        t: f64,
+        y: &[V; 4],
+        dydt: &mut [V; 4],
+        record: bool,
+    );
+}
+
+/// Plain loops over the lanes, vectorised by the compiler for the target of the function they
+/// are compiled into.
+struct Portable;
+
+impl Eval for Portable {
+    #[inline(always)]
+    unsafe fn rhs<C: LaneContact>(
+        rotors: &mut Rotors,
+        law: &C,
+        t: f64,
+        y: &[V; 4],
+        dydt: &mut [V; 4],
+        record: bool,
+    ) {
+        rotors.rhs(law, t, y, dydt, record)
+    }
+}
+
+/// Written out in AVX intrinsics ([`Rotors::rhs_avx`]).
+#[cfg(target_arch = "x86_64")]
+struct Avx;
+
+#[cfg(target_arch = "x86_64")]
+impl Eval for Avx {
+    #[inline(always)]
+    unsafe fn rhs<C: LaneContact>(
+        rotors: &mut Rotors,
+        law: &C,
+        t: f64,
+        y: &[V; 4],
+        dydt: &mut [V; 4],
+        record: bool,
+    ) {
+        rotors.rhs_avx(law, t, y, dydt, record)
+    }
+}
+
 /// `steps` RK4 steps of `h` from `(t0, y0)`; returns the final state of every lane (stopped
 /// lanes hold garbage; their fault is in `rotors.faults`).
+///
+/// # Safety
+/// The CPU has what `E` is written for.
 #[inline(always)]
-fn rk4_body<C: LaneContact>(
+unsafe fn rk4_body<E: Eval, C: LaneContact>(
     rotors: &mut Rotors,
     law: &C,
     t0: f64,
@@ -90,7 +156,7 @@ fn rk4_body<C: LaneContact>(
     rotors.set_time_grid(t0, 0.5 * h);
     let mut y = y0;
     let mut k1 = [[0.0; LANES]; 4];
-    rotors.rhs(law, t0, &y, &mut k1, true);
+    E::rhs(rotors, law, t0, &y, &mut k1, true);
     emit(rotors, sink, 0, t0, &y, &k1);
     let (mut k2, mut k3, mut k4, mut tmp) = (k1, k1, k1, k1);
     for k in 0..steps {
@@ -105,19 +171,19 @@ fn rk4_body<C: LaneContact>(
                 tmp[i][l] = y[i][l] + 0.5 * h * k1[i][l];
             }
         }
-        rotors.rhs(law, t_mid, &tmp, &mut k2, false);
+        E::rhs(rotors, law, t_mid, &tmp, &mut k2, false);
         for i in 0..4 {
             for l in 0..LANES {
                 tmp[i][l] = y[i][l] + 0.5 * h * k2[i][l];
             }
         }
-        rotors.rhs(law, t_mid, &tmp, &mut k3, false);
+        E::rhs(rotors, law, t_mid, &tmp, &mut k3, false);
         for i in 0..4 {
             for l in 0..LANES {
                 tmp[i][l] = y[i][l] + h * k3[i][l];
             }
         }
-        rotors.rhs(law, t_next, &tmp, &mut k4, false);
+        E::rhs(rotors, law, t_next, &tmp, &mut k4, false);
         let mut y1 = [[0.0; LANES]; 4];
         for i in 0..4 {
             for l in 0..LANES {
@@ -134,7 +200,7 @@ fn rk4_body<C: LaneContact>(
             rotors.fail(l, SolveError::NonFinite { time: t_next });
         }
         let mut f1 = [[0.0; LANES]; 4];
-        rotors.rhs(law, t_next, &y1, &mut f1, true);
+        E::rhs(rotors, law, t_next, &y1, &mut f1, true);
         emit(rotors, sink, k + 1, t_next, &y1, &f1);
         y = y1;
         k1 = f1;
@@ -142,8 +208,10 @@ fn rk4_body<C: LaneContact>(
     y
 }
 
+/// # Safety
+/// The CPU has what `E` is written for.
 #[inline(always)]
-fn rk4_law(
+unsafe fn rk4_law<E: Eval>(
     rotors: &mut Rotors,
     law: &LaneLaw,
     t0: f64,
@@ -153,30 +221,17 @@ fn rk4_law(
     sink: &mut dyn LaneSink,
 ) -> [V; 4] {
     match law {
-        LaneLaw::Ky(c) => rk4_body(rotors, c, t0, y0, h, steps, sink),
-        LaneLaw::Hertz(c) => rk4_body(rotors, c, t0, y0, h, steps, sink),
-        LaneLaw::HertzSeries(c) => rk4_body(rotors, c, t0, y0, h, steps, sink),
+        LaneLaw::Ky(c) => rk4_body::<E, _>(rotors, c, t0, y0, h, steps, sink),
+        LaneLaw::Hertz(c) => rk4_body::<E, _>(rotors, c, t0, y0, h, steps, sink),
+        LaneLaw::HertzSeries(c) => rk4_body::<E, _>(rotors, c, t0, y0, h, steps, sink),
     }
 }
 
+/// The kernel compiled for one target with one evaluator, to force a path (tests, benchmarks).
 // No "+fma" in any target: Rust does not contract `a * b + c` on its own, and leaving the
 // feature off keeps that true of every intrinsic the compiler might pick.
-#[multiversion(targets("x86_64+avx2"))]
-fn rk4_auto(
-    rotors: &mut Rotors,
-    law: &LaneLaw,
-    t0: f64,
-    y0: [V; 4],
-    h: f64,
-    steps: u64,
-    sink: &mut dyn LaneSink,
-) -> [V; 4] {
-    rk4_law(rotors, law, t0, y0, h, steps, sink)
-}
-
-/// The kernel compiled for one target, to force a path (tests, benchmarks).
 macro_rules! forced {
-    ($name:ident, $target:literal) => {
+    ($name:ident, $target:literal, $eval:ty) => {
         #[cfg(target_arch = "x86_64")]
         #[multiversion::target($target)]
         unsafe fn $name(
@@ -188,12 +243,12 @@ macro_rules! forced {
             steps: u64,
             sink: &mut dyn LaneSink,
         ) -> [V; 4] {
-            rk4_law(rotors, law, t0, y0, h, steps, sink)
+            rk4_law::<$eval>(rotors, law, t0, y0, h, steps, sink)
         }
     };
 }
-forced!(rk4_avx2, "x86_64+avx2");
-forced!(rk4_avx512, "x86_64+avx512f+avx512vl+avx512dq");
+forced!(rk4_avx2, "x86_64+avx2", Avx);
+forced!(rk4_avx512, "x86_64+avx512f+avx512vl+avx512dq", Portable);
 
 /// Runs the RK4 lanes on `isa` (which must be available, see [`Isa::is_available`]).
 #[allow(clippy::too_many_arguments)]
@@ -209,8 +264,15 @@ pub(crate) fn rk4(
 ) -> [V; 4] {
     assert!(isa.is_available(), "{isa:?} is not available on this CPU");
     match isa {
-        Isa::Auto => rk4_auto(rotors, law, t0, y0, h, steps, sink),
-        Isa::Baseline => rk4_law(rotors, law, t0, y0, h, steps, sink),
+        // SAFETY: the CPU has AVX2 (checked).
+        #[cfg(target_arch = "x86_64")]
+        Isa::Auto if Isa::Avx2.is_available() => unsafe {
+            rk4_avx2(rotors, law, t0, y0, h, steps, sink)
+        },
+        // SAFETY: the portable loops need nothing.
+        Isa::Auto | Isa::Baseline => unsafe {
+            rk4_law::<Portable>(rotors, law, t0, y0, h, steps, sink)
+        },
         // SAFETY: the CPU has the features (checked above).
         #[cfg(target_arch = "x86_64")]
         Isa::Avx2 => unsafe { rk4_avx2(rotors, law, t0, y0, h, steps, sink) },

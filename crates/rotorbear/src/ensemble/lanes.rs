@@ -18,7 +18,12 @@ use crate::bearing::PhaseClock;
 use crate::contact::{BallContact, ContactFault, Hertz, KomvopoulosYe, Law, Regime};
 use crate::model::{BallState, RotorBearing, RotorFault};
 use crate::solver::SolveError;
+#[cfg(target_arch = "x86_64")]
+use std::arch::x86_64::*;
 use std::f64::consts::{PI, SQRT_2};
+
+/// Eq. 4's factor 4√2/(3π), the same constant expression as `KomvopoulosYe::area_force`'s.
+const KY_ELASTIC_FACTOR: f64 = 4.0 * SQRT_2 / (3.0 * PI);
 
 /// Upper bound of the elastic range of Q (Eq. 4; `contact::komvopoulos_ye::Q_ELASTIC_LIMIT`,
 /// private to the contact laws; a test pins the two together through the law's regimes).
@@ -33,6 +38,86 @@ pub(crate) trait LaneContact {
     /// unloaded lanes) and returns (lanes that need the scalar law, loaded elastic lanes) as
     /// bit masks. A lane in neither mask is unloaded.
     fn fast(&self, delta: &V, force: &mut V, q: &mut V) -> (u64, u64);
+
+    /// [`LaneContact::fast`] on the four lanes `4·half..4·half + 4` in AVX registers, the same
+    /// operations in the same order: (force, Q, needs-the-scalar-law mask, loaded-elastic mask),
+    /// the masks all ones or all zeros per lane.
+    ///
+    /// # Safety
+    /// Only where the CPU has AVX (the caller is compiled with it, see [`super::kernel`]).
+    #[cfg(target_arch = "x86_64")]
+    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 4];
+}
+
+/// Four lanes of `v` from lane `4·half`.
+///
+/// # Safety
+/// AVX; `half` is 0 or 1.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn load(v: &V, half: usize) -> __m256d {
+    _mm256_loadu_pd(v.as_ptr().add(4 * half))
+}
+
+/// Stores four lanes into `v` from lane `4·half`.
+///
+/// # Safety
+/// AVX; `half` is 0 or 1.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn store(v: &mut V, half: usize, x: __m256d) {
+    _mm256_storeu_pd(v.as_mut_ptr().add(4 * half), x)
+}
+
+/// `settle` on four lanes: (slow, loaded, force, Q) from the NaN test of δ, the contact test,
+/// the elastic-range test and the branch's force and Q.
+///
+/// # Safety
+/// AVX.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn settle_avx(
+    nan: __m256d,
+    contact: __m256d,
+    inside: __m256d,
+    f: __m256d,
+    q: __m256d,
+) -> [__m256d; 4] {
+    let fast = _mm256_and_pd(contact, inside);
+    [
+        // an all-ones lane keeps the value's bits, an all-zeros one gives +0.0
+        _mm256_and_pd(fast, f),
+        _mm256_and_pd(fast, q),
+        _mm256_or_pd(nan, _mm256_andnot_pd(inside, contact)),
+        fast,
+    ]
+}
+
+/// The byte mask (lane l in byte l) of a 8-bit lane mask (lane l in bit l).
+const BYTE_MASKS: [u64; 256] = {
+    let mut t = [0u64; 256];
+    let mut b = 0;
+    while b < 256 {
+        let mut l = 0;
+        while l < LANES {
+            if b & (1 << l) != 0 {
+                t[b] |= 1 << (8 * l);
+            }
+            l += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
+/// The byte mask of two four-lane compare masks (low lanes, high lanes).
+///
+/// # Safety
+/// AVX.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn byte_mask(lo: __m256d, hi: __m256d) -> u64 {
+    BYTE_MASKS[(_mm256_movemask_pd(lo) | (_mm256_movemask_pd(hi) << 4)) as usize]
 }
 
 /// (needs the scalar law, loaded on the fast branch, force, Q) of one lane: the scalar law
@@ -78,12 +163,46 @@ impl LaneContact for KyLanes {
             let truncated_area = PI * a_prime_sq; // Eq. 6
             let ql = self.modulus_over_yield[l] * (d / (2.0 * r - d)).sqrt(); // Eq. 1
             let area = truncated_area / 2.0; // Eq. 5
-            let f = area * (4.0 * SQRT_2 / (3.0 * PI)) * ql * sy; // Eq. 4
+            let f = area * KY_ELASTIC_FACTOR * ql * sy; // Eq. 4
             let elastic = (d <= r) & (ql <= Q_ELASTIC_LIMIT);
             (slow[l], loaded[l], force[l], q[l]) =
                 settle(delta[l].is_nan(), d > 0.0, elastic, f, ql);
         }
         (mask(slow), mask(loaded))
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 4] {
+        let d = _mm256_mul_pd(_mm256_set1_pd(self.scale), delta);
+        let r = load(&self.radius, half);
+        let sy = load(&self.yield_stress, half);
+        // 2·R is exact, so this is the scalar `2.0 * r - d`
+        let two_r_minus_d = _mm256_sub_pd(_mm256_add_pd(r, r), d);
+        let a_prime_sq = _mm256_mul_pd(d, two_r_minus_d); // Eq. 2
+        let truncated_area = _mm256_mul_pd(_mm256_set1_pd(PI), a_prime_sq); // Eq. 6
+        let ql = _mm256_mul_pd(
+            load(&self.modulus_over_yield, half),
+            _mm256_sqrt_pd(_mm256_div_pd(d, two_r_minus_d)),
+        ); // Eq. 1
+           // x/2 and x·½ are the same correctly rounded value
+        let area = _mm256_mul_pd(truncated_area, _mm256_set1_pd(0.5)); // Eq. 5
+        let f = _mm256_mul_pd(
+            _mm256_mul_pd(_mm256_mul_pd(area, _mm256_set1_pd(KY_ELASTIC_FACTOR)), ql),
+            sy,
+        ); // Eq. 4
+        let zero = _mm256_setzero_pd();
+        let elastic = _mm256_and_pd(
+            _mm256_cmp_pd::<_CMP_LE_OQ>(d, r),
+            _mm256_cmp_pd::<_CMP_LE_OQ>(ql, _mm256_set1_pd(Q_ELASTIC_LIMIT)),
+        );
+        settle_avx(
+            _mm256_cmp_pd::<_CMP_UNORD_Q>(delta, delta),
+            _mm256_cmp_pd::<_CMP_GT_OQ>(d, zero),
+            elastic,
+            f,
+            ql,
+        )
     }
 }
 
@@ -109,6 +228,41 @@ impl LaneContact for HertzLanes {
                 settle(delta[l].is_nan(), d > 0.0, d <= r, f, ql);
         }
         (mask(slow), mask(loaded))
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 4] {
+        let d = _mm256_mul_pd(_mm256_set1_pd(self.scale), delta);
+        let (f, ql) = self.force_q_avx(half, d);
+        settle_avx(
+            _mm256_cmp_pd::<_CMP_UNORD_Q>(delta, delta),
+            _mm256_cmp_pd::<_CMP_GT_OQ>(d, _mm256_setzero_pd()),
+            _mm256_cmp_pd::<_CMP_LE_OQ>(d, load(&self.equivalent_radius, half)),
+            f,
+            ql,
+        )
+    }
+}
+
+impl HertzLanes {
+    /// (K·d·√d, Q) of four lanes (`Hertz::evaluate`).
+    ///
+    /// # Safety
+    /// AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn force_q_avx(&self, half: usize, d: __m256d) -> (__m256d, __m256d) {
+        let r = load(&self.equivalent_radius, half);
+        let f = _mm256_mul_pd(
+            _mm256_mul_pd(load(&self.stiffness, half), d),
+            _mm256_sqrt_pd(d),
+        );
+        let ql = _mm256_mul_pd(
+            load(&self.modulus_over_yield, half),
+            _mm256_sqrt_pd(_mm256_div_pd(d, _mm256_sub_pd(_mm256_add_pd(r, r), d))),
+        );
+        (f, ql)
     }
 }
 
@@ -147,6 +301,40 @@ impl LaneContact for HertzSeriesLanes {
             (slow[l], loaded[l], force[l], q[l]) = settle(d.is_nan(), d > 0.0, inside, f, ql);
         }
         (mask(slow), mask(loaded))
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn fast_avx(&self, half: usize, d: __m256d) -> [__m256d; 4] {
+        let di = _mm256_div_pd(
+            _mm256_mul_pd(d, load(&self.ci, half)),
+            load(&self.c_sum, half),
+        );
+        let d_o = _mm256_sub_pd(d, di);
+        let (fi, qi) = self.inner.force_q_avx(half, di);
+        let (fo, qo) = self.outer.force_q_avx(half, d_o);
+        let zero = _mm256_setzero_pd();
+        let le = |a, b| _mm256_cmp_pd::<_CMP_LE_OQ>(a, b);
+        let gt = |a, b| _mm256_cmp_pd::<_CMP_GT_OQ>(a, b);
+        let inside = _mm256_and_pd(
+            _mm256_and_pd(
+                _mm256_and_pd(le(d, load(&self.limit, half)), gt(di, zero)),
+                _mm256_and_pd(
+                    le(di, load(&self.inner.equivalent_radius, half)),
+                    gt(d_o, zero),
+                ),
+            ),
+            le(d_o, load(&self.outer.equivalent_radius, half)),
+        );
+        // Q of a loaded elastic lane: both Q finite and positive, so `max` is `f64::max`
+        let f = _mm256_mul_pd(_mm256_set1_pd(0.5), _mm256_add_pd(fi, fo));
+        settle_avx(
+            _mm256_cmp_pd::<_CMP_UNORD_Q>(d, d),
+            gt(d, zero),
+            inside,
+            f,
+            _mm256_max_pd(qi, qo),
+        )
     }
 }
 
@@ -350,15 +538,21 @@ impl Rotors {
         })
     }
 
-    /// (balls past the elastic range, largest Q) of lane `l` at the last recorded evaluation:
-    /// `simulate`'s one-pass ball summary.
-    pub fn summary_of(&self, l: usize) -> (u32, f64) {
-        (0..self.offsets.len()).fold((0, 0.0), |(n, q): (u32, f64), j| {
-            (
-                n + (self.regime[j][l] >= Regime::ElastoplasticSmall as u8) as u32,
-                q.max(self.q[j][l]),
-            )
-        })
+    /// (balls past the elastic range, largest Q) of every lane at the last recorded
+    /// evaluation: `simulate`'s one-pass ball summary ([`crate::simulate::BallSummary::of`]),
+    /// the balls in the same order.
+    #[inline(always)]
+    pub fn summaries(&self) -> ([u32; LANES], V) {
+        let mut n = [0u32; LANES];
+        let mut q = [0.0f64; LANES];
+        for j in 0..self.offsets.len() {
+            let (regime, qj) = (&self.regime[j], &self.q[j]);
+            for l in 0..LANES {
+                n[l] += (regime[l] >= Regime::ElastoplasticSmall as u8) as u32;
+                q[l] = q[l].max(qj[l]);
+            }
+        }
+        (n, q)
     }
 
     /// The ball states of lane `l` at the last recorded evaluation, into `out`.
@@ -390,6 +584,146 @@ impl Rotors {
             }
         }
         out
+    }
+
+    /// [`Rotors::rhs`] in AVX registers (two of four lanes each), the same operations in the
+    /// same order.
+    ///
+    /// # Safety
+    /// Only where the CPU has AVX (the caller is compiled with it, see [`super::kernel`]).
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    pub unsafe fn rhs_avx<C: LaneContact>(
+        &mut self,
+        law: &C,
+        t: f64,
+        y: &[V; 4],
+        dydt: &mut [V; 4],
+        record: bool,
+    ) {
+        let [cw, sw, cc, sc] = self.phases(t);
+        let (cc, sc) = ([load(&cc, 0), load(&cc, 1)], [load(&sc, 0), load(&sc, 1)]);
+        let x = [load(&y[0], 0), load(&y[0], 1)];
+        let yy = [load(&y[2], 0), load(&y[2], 1)];
+        let clearance = [load(&self.clearance, 0), load(&self.clearance, 1)];
+        let zero = _mm256_setzero_pd();
+        let mut fx = [zero; 2];
+        let mut fy = [zero; 2];
+        for j in 0..self.offsets.len() {
+            let (co, so) = self.offsets[j];
+            let (co, so) = (_mm256_set1_pd(co), _mm256_set1_pd(so));
+            let mut ct = [zero; 2];
+            let mut st = [zero; 2];
+            let mut delta = [zero; 2];
+            let mut touching = [zero; 2];
+            for h in 0..2 {
+                ct[h] = _mm256_sub_pd(_mm256_mul_pd(cc[h], co), _mm256_mul_pd(sc[h], so));
+                st[h] = _mm256_add_pd(_mm256_mul_pd(sc[h], co), _mm256_mul_pd(cc[h], so));
+                delta[h] = _mm256_sub_pd(
+                    _mm256_add_pd(_mm256_mul_pd(x[h], ct[h]), _mm256_mul_pd(yy[h], st[h])),
+                    clearance[h],
+                );
+                // not (δ ≤ 0), unordered: δ > 0 or NaN
+                touching[h] = _mm256_cmp_pd::<_CMP_NLE_UQ>(delta[h], zero);
+            }
+            let any = _mm256_movemask_pd(_mm256_or_pd(touching[0], touching[1])) != 0;
+            let mut force = [zero; 2];
+            let mut q = [zero; 2];
+            let (mut slow, mut loaded) = (0, 0);
+            if any {
+                let lo = law.fast_avx(0, delta[0]);
+                let hi = law.fast_avx(1, delta[1]);
+                force = [lo[0], hi[0]];
+                q = [lo[1], hi[1]];
+                slow = byte_mask(lo[2], hi[2]);
+                loaded = byte_mask(lo[3], hi[3]);
+            }
+            if record {
+                // Regime::Elastic is 1, Regime::NoContact 0: the loaded flags are the codes
+                self.regime[j] = loaded.to_ne_bytes();
+            }
+            let slow = slow & self.alive;
+            if slow != 0 {
+                let (mut fa, mut qa, mut da) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+                for h in 0..2 {
+                    store(&mut fa, h, force[h]);
+                    store(&mut qa, h, q[h]);
+                    store(&mut da, h, delta[h]);
+                }
+                for l in Self::lanes_of(slow) {
+                    self.scalar_lane(j, l, t, da[l], &mut fa[l], &mut qa[l]);
+                }
+                force = [load(&fa, 0), load(&fa, 1)];
+                q = [load(&qa, 0), load(&qa, 1)];
+            }
+            for h in 0..2 {
+                fx[h] = _mm256_add_pd(fx[h], _mm256_mul_pd(force[h], ct[h]));
+                fy[h] = _mm256_add_pd(fy[h], _mm256_mul_pd(force[h], st[h]));
+            }
+            if record {
+                for h in 0..2 {
+                    store(&mut self.interference[j], h, delta[h]);
+                    store(&mut self.q[j], h, q[h]);
+                    store(&mut self.force[j], h, force[h]);
+                }
+            }
+        }
+        for h in 0..2 {
+            let inv_m = load(&self.inv_mass, h);
+            let a_u = load(&self.unbalance_acceleration, h);
+            let c = load(&self.damping, h);
+            let (vx, vy) = (load(&y[1], h), load(&y[3], h));
+            store(&mut dydt[0], h, vx);
+            store(
+                &mut dydt[1],
+                h,
+                _mm256_sub_pd(
+                    _mm256_add_pd(load(&self.gravity, h), _mm256_mul_pd(a_u, load(&cw, h))),
+                    _mm256_mul_pd(_mm256_add_pd(fx[h], _mm256_mul_pd(c, vx)), inv_m),
+                ),
+            );
+            store(&mut dydt[2], h, vy);
+            store(
+                &mut dydt[3],
+                h,
+                _mm256_sub_pd(
+                    _mm256_mul_pd(a_u, load(&sw, h)),
+                    _mm256_mul_pd(_mm256_add_pd(fy[h], _mm256_mul_pd(c, vy)), inv_m),
+                ),
+            );
+        }
+    }
+
+    /// Ball `j` of lane `l` off the fast branch: the scalar law's force and Q into `force` and
+    /// `q`, its regime recorded; a fault stops the lane (zero force).
+    #[inline(never)]
+    fn scalar_lane(
+        &mut self,
+        j: usize,
+        l: usize,
+        t: f64,
+        delta: f64,
+        force: &mut f64,
+        q: &mut f64,
+    ) {
+        match scalar_ball(&self.contacts[l], delta) {
+            Ok((f, regime, ql)) => {
+                *force = f;
+                *q = ql;
+                self.regime[j][l] = regime as u8;
+            }
+            Err(fault) => {
+                *force = 0.0;
+                *q = 0.0;
+                self.fail(
+                    l,
+                    SolveError::Rhs {
+                        time: t,
+                        fault: RotorFault { ball: j + 1, fault },
+                    },
+                );
+            }
+        }
     }
 
     /// The right-hand side of every lane at time `t` (`RotorBearing::rhs`); with `record`, the
@@ -430,24 +764,7 @@ impl Rotors {
                 self.regime[j] = loaded.to_ne_bytes();
             }
             for l in Self::lanes_of(slow & self.alive) {
-                match scalar_ball(&self.contacts[l], delta[l]) {
-                    Ok((f, regime, ql)) => {
-                        force[l] = f;
-                        q[l] = ql;
-                        self.regime[j][l] = regime as u8;
-                    }
-                    Err(fault) => {
-                        force[l] = 0.0;
-                        q[l] = 0.0;
-                        self.fail(
-                            l,
-                            SolveError::Rhs {
-                                time: t,
-                                fault: RotorFault { ball: j + 1, fault },
-                            },
-                        );
-                    }
-                }
+                self.scalar_lane(j, l, t, delta[l], &mut force[l], &mut q[l]);
             }
             for l in 0..LANES {
                 fx[l] += force[l] * ct[l];

@@ -3,10 +3,10 @@
 //! A sweep is hundreds of independent runs of the same equations. [`run`] advances up to
 //! [`LANES`] of them at once: the state, the per-lane parameters (mass, damping, gravity,
 //! unbalance, clearance, contact constants, speeds) and the per-ball contact state are stored
-//! as structure of arrays, the ball loop evaluates the elastic contact branch for all lanes in
-//! vector registers, and the RK4 loop is compiled for AVX-512, AVX2 and the baseline (the
-//! `multiversion` crate); at run time AVX2 is taken where the CPU has it, AVX-512 only when
-//! forced (it ran slower here).
+//! as structure of arrays, and the ball loop evaluates the elastic contact branch for all lanes
+//! in vector registers: written out in AVX intrinsics where the CPU has AVX2 (detected at run
+//! time), else plain per-lane loops the compiler vectorises (the `multiversion` crate compiles
+//! them for AVX-512 and the baseline; AVX-512 is used only when forced, it ran slower here).
 //!
 //! **Each lane computes exactly what the scalar path computes.** The lane arithmetic repeats
 //! [`crate::model::RotorBearing`]'s right-hand side and the contact laws in the same order
@@ -58,7 +58,7 @@ pub use kernel::Isa;
 
 use crate::case::{Case, SolverMethod};
 use crate::model::{BallState, RotorBearing};
-use crate::simulate::{self, Observer, RunReport, Sample, SteadyStats};
+use crate::simulate::{self, BallSummary, Observer, RunReport, Sample, SteadyStats};
 use crate::solver::SolverStats;
 use crate::{Error, Result};
 use lanes::Rotors;
@@ -177,6 +177,8 @@ struct LaneState<'r, 'a> {
     run: &'r mut Run<'a>,
     steady: SteadyStats,
     max_q_overall: f64,
+    /// Whether the observer reads the ball states (else `balls` stays empty).
+    reads_balls: bool,
     balls: Vec<BallState>,
 }
 
@@ -191,22 +193,26 @@ impl kernel::LaneSink for Sinks<'_, '_, '_> {
         t: f64,
         y: [f64; 4],
         f: [f64; 4],
+        summary: BallSummary,
     ) -> Result<()> {
         // lanes past the group are padding
         let Some(s) = self.0.get_mut(lane) else {
             return Ok(());
         };
-        rotors.balls_of(lane, &mut s.balls);
-        let (elastoplastic_balls, max_q) = rotors.summary_of(lane);
+        if s.reads_balls {
+            rotors.balls_of(lane, &mut s.balls);
+        }
         let sample = Sample {
             index,
             time: t,
             state: y,
             acceleration: [f[1], f[3]],
             balls: &s.balls,
+            summary,
         };
-        s.max_q_overall = s.max_q_overall.max(max_q);
-        s.steady.observe_with(&sample, elastoplastic_balls, max_q);
+        s.max_q_overall = s.max_q_overall.max(summary.max_q);
+        s.steady
+            .observe_with(&sample, summary.elastoplastic_balls, summary.max_q);
         if crate::interrupt::is_requested() {
             return Err(Error::Interrupted);
         }
@@ -239,6 +245,7 @@ fn run_group(isa: Isa, runs: &mut [Run<'_>], models: Vec<RotorBearing>) -> Vec<R
         .map(|run| LaneState {
             steady: SteadyStats::new(simulate::steady_start(run.case)),
             max_q_overall: 0.0,
+            reads_balls: run.observer.reads_balls(),
             balls: Vec::with_capacity(rotors.offsets.len()),
             run,
         })

@@ -323,3 +323,79 @@ fn an_observer_error_stops_only_its_own_lane() {
     let scalar = simulate::run(&cases[1], &mut FailAt(u64::MAX)).unwrap();
     assert_eq!(report_bits(got[1].as_ref().unwrap()), report_bits(&scalar));
 }
+
+/// The summary of each sample and the number of balls it was handed.
+#[derive(Default)]
+struct SummaryOnly(Vec<(u64, u32, u64, usize)>);
+
+impl Observer for SummaryOnly {
+    fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
+        self.0.push((
+            s.index,
+            s.elastoplastic_balls(),
+            s.max_q().to_bits(),
+            s.balls.len(),
+        ));
+        Ok(())
+    }
+
+    fn reads_balls(&self) -> bool {
+        false
+    }
+}
+
+#[test]
+fn an_observer_that_reads_no_balls_gets_the_summary_of_the_balls_it_was_spared() {
+    let cases: Vec<Case> = [1.2, 1.6, 2.0, 2.6]
+        .iter()
+        .map(|m| case(0.1, &[("rotor.mass", &m.to_string())]))
+        .collect();
+    assert!(grouped_in_lanes(&cases));
+    // the summary computed from the balls themselves, on the scalar path (which hands them over)
+    let expected: Vec<Vec<(u64, u32, u64)>> = cases
+        .iter()
+        .map(|c| {
+            let mut bits = Bits::default();
+            simulate::run(c, &mut bits).unwrap();
+            let per = 8 + 4 * 11;
+            bits.0
+                .chunks(per)
+                .map(|s| {
+                    let balls: Vec<&[u64]> = s[8..].chunks(4).collect();
+                    let n = balls
+                        .iter()
+                        .filter(|b| b[3] >= Regime::ElastoplasticSmall as u64)
+                        .count() as u32;
+                    let q = balls
+                        .iter()
+                        .map(|b| f64::from_bits(b[1]))
+                        .fold(0.0, f64::max);
+                    (s[0], n, q.to_bits())
+                })
+                .collect()
+        })
+        .collect();
+    assert!(
+        expected.iter().flatten().any(|s| s.1 > 0),
+        "no elastoplastic sample"
+    );
+    for isa in [Isa::Auto, Isa::Baseline, Isa::Avx2, Isa::Avx512] {
+        if !isa.is_available() {
+            continue;
+        }
+        let mut seen: Vec<SummaryOnly> = cases.iter().map(|_| SummaryOnly::default()).collect();
+        let mut runs: Vec<Run> = cases
+            .iter()
+            .zip(seen.iter_mut())
+            .map(|(c, o)| Run::new(c, o))
+            .collect();
+        for r in run_on(isa, &mut runs) {
+            r.unwrap();
+        }
+        for (got, want) in seen.iter().zip(&expected) {
+            assert!(got.0.iter().all(|s| s.3 == 0), "{isa:?}: balls handed over");
+            let got: Vec<(u64, u32, u64)> = got.0.iter().map(|s| (s.0, s.1, s.2)).collect();
+            assert_eq!(&got, want, "{isa:?}");
+        }
+    }
+}
