@@ -133,10 +133,18 @@ impl KomvopoulosYe {
     #[inline]
     fn area_force(&self, delta: f64) -> (f64, f64, Regime, f64) {
         let r = self.radius;
-        let sy = self.yield_stress;
         let a_prime_sq = delta * (2.0 * r - delta); // Eq. 2, a'² = R² − (R − δ)²
         let truncated_area = PI * a_prime_sq; // Eq. 6
-        let q = plasticity_index(delta, r, self.modulus / sy); // Eq. 1
+        let q = plasticity_index(delta, r, self.modulus / self.yield_stress); // Eq. 1
+        self.area_force_at(truncated_area, q)
+    }
+
+    /// [`KomvopoulosYe::area_force`] from its truncated area A' (Eq. 6) and Q (Eq. 1): the
+    /// branches of Eqs. 4–10 (the SIMD lanes, which have both already, call it for the
+    /// contacts past the elastic range, `ensemble::lanes`).
+    #[inline]
+    pub(crate) fn area_force_at(&self, truncated_area: f64, q: f64) -> (f64, f64, Regime, f64) {
+        let sy = self.yield_stress;
         if q <= Q_ELASTIC_LIMIT {
             let area = truncated_area / 2.0; // Eq. 5
             (

@@ -138,6 +138,18 @@ impl Eval for Avx {
     }
 }
 
+/// `out = y + a·k`, every quantity of every lane (one flat loop, so it vectorises whole).
+#[inline(always)]
+fn stage(out: &mut [V; 4], y: &[V; 4], a: f64, k: &[V; 4]) {
+    for (o, (y, k)) in out
+        .as_flattened_mut()
+        .iter_mut()
+        .zip(y.as_flattened().iter().zip(k.as_flattened()))
+    {
+        *o = y + a * k;
+    }
+}
+
 /// `steps` RK4 steps of `h` from `(t0, y0)`; returns the final state of every lane (stopped
 /// lanes hold garbage; their fault is in `rotors.faults`).
 ///
@@ -166,29 +178,24 @@ unsafe fn rk4_body<E: Eval, C: LaneContact>(
         let t = t0 + k as f64 * h;
         let t_mid = t + 0.5 * h;
         let t_next = t0 + (k + 1) as f64 * h;
-        for i in 0..4 {
-            for l in 0..LANES {
-                tmp[i][l] = y[i][l] + 0.5 * h * k1[i][l];
-            }
-        }
+        stage(&mut tmp, &y, 0.5 * h, &k1);
         E::rhs(rotors, law, t_mid, &tmp, &mut k2, false);
-        for i in 0..4 {
-            for l in 0..LANES {
-                tmp[i][l] = y[i][l] + 0.5 * h * k2[i][l];
-            }
-        }
+        stage(&mut tmp, &y, 0.5 * h, &k2);
         E::rhs(rotors, law, t_mid, &tmp, &mut k3, false);
-        for i in 0..4 {
-            for l in 0..LANES {
-                tmp[i][l] = y[i][l] + h * k3[i][l];
-            }
-        }
+        stage(&mut tmp, &y, h, &k3);
         E::rhs(rotors, law, t_next, &tmp, &mut k4, false);
         let mut y1 = [[0.0; LANES]; 4];
-        for i in 0..4 {
-            for l in 0..LANES {
-                y1[i][l] = y[i][l] + h / 6.0 * (k1[i][l] + 2.0 * (k2[i][l] + k3[i][l]) + k4[i][l]);
-            }
+        let sixth = h / 6.0;
+        for ((o, y), (((k1, k2), k3), k4)) in
+            y1.as_flattened_mut().iter_mut().zip(y.as_flattened()).zip(
+                k1.as_flattened()
+                    .iter()
+                    .zip(k2.as_flattened())
+                    .zip(k3.as_flattened())
+                    .zip(k4.as_flattened()),
+            )
+        {
+            *o = y + sixth * (k1 + 2.0 * (k2 + k3) + k4);
         }
         let mut infinite = [0u8; LANES];
         for row in &y1 {

@@ -40,13 +40,23 @@ pub(crate) trait LaneContact {
     fn fast(&self, delta: &V, force: &mut V, q: &mut V) -> (u64, u64);
 
     /// [`LaneContact::fast`] on the four lanes `4·half..4·half + 4` in AVX registers, the same
-    /// operations in the same order: (force, Q, needs-the-scalar-law mask, loaded-elastic mask),
-    /// the masks all ones or all zeros per lane.
+    /// operations in the same order: (force, Q, needs-the-scalar-law mask, loaded-elastic mask,
+    /// unmasked Q, the form's intermediate for [`LaneContact::off_branch`]), the masks all ones
+    /// or all zeros per lane.
     ///
     /// # Safety
     /// Only where the CPU has AVX (the caller is compiled with it, see [`super::kernel`]).
     #[cfg(target_arch = "x86_64")]
-    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 4];
+    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 6];
+
+    /// (force, regime, Q) of lane `l`'s contact at δ off the fast branch, where this form can
+    /// evaluate it straight with the scalar law's own arithmetic, given the lane's unmasked Q
+    /// and intermediate from the fast branch; None sends it through the scalar law's full
+    /// evaluation (faults, NaN, other laws).
+    #[inline(always)]
+    fn off_branch(&self, _l: usize, _delta: f64, _q: f64, _aux: f64) -> Option<(f64, Regime, f64)> {
+        None
+    }
 }
 
 /// Four lanes of `v` from lane `4·half`.
@@ -69,8 +79,8 @@ unsafe fn store(v: &mut V, half: usize, x: __m256d) {
     _mm256_storeu_pd(v.as_mut_ptr().add(4 * half), x)
 }
 
-/// `settle` on four lanes: (slow, loaded, force, Q) from the NaN test of δ, the contact test,
-/// the elastic-range test and the branch's force and Q.
+/// `settle` on four lanes: (force, Q, slow, loaded, unmasked Q, `aux`) from the NaN test of δ,
+/// the contact test, the elastic-range test and the branch's force and Q.
 ///
 /// # Safety
 /// AVX.
@@ -82,7 +92,8 @@ unsafe fn settle_avx(
     inside: __m256d,
     f: __m256d,
     q: __m256d,
-) -> [__m256d; 4] {
+    aux: __m256d,
+) -> [__m256d; 6] {
     let fast = _mm256_and_pd(contact, inside);
     [
         // an all-ones lane keeps the value's bits, an all-zeros one gives +0.0
@@ -90,7 +101,19 @@ unsafe fn settle_avx(
         _mm256_and_pd(fast, q),
         _mm256_or_pd(nan, _mm256_andnot_pd(inside, contact)),
         fast,
+        q,
+        aux,
     ]
+}
+
+/// No intermediate for [`LaneContact::off_branch`].
+///
+/// # Safety
+/// AVX.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn zero_aux() -> __m256d {
+    _mm256_setzero_pd()
 }
 
 /// The byte mask (lane l in byte l) of a 8-bit lane mask (lane l in bit l).
@@ -109,16 +132,6 @@ const BYTE_MASKS: [u64; 256] = {
     }
     t
 };
-
-/// The byte mask of two four-lane compare masks (low lanes, high lanes).
-///
-/// # Safety
-/// AVX.
-#[cfg(target_arch = "x86_64")]
-#[inline(always)]
-unsafe fn byte_mask(lo: __m256d, hi: __m256d) -> u64 {
-    BYTE_MASKS[(_mm256_movemask_pd(lo) | (_mm256_movemask_pd(hi) << 4)) as usize]
-}
 
 /// (needs the scalar law, loaded on the fast branch, force, Q) of one lane: the scalar law
 /// takes NaN and every contact off the fast branch (`inside`), unloaded lanes give zeros.
@@ -144,6 +157,8 @@ fn mask(bytes: [u8; LANES]) -> u64 {
 /// Komvopoulos–Ye on one sphere-on-flat contact at `scale · δ` (½ for the symmetric ball, 1 for
 /// the whole δ): Eqs. 1, 2, 4, 5, 6 of `KomvopoulosYe::area_force`, elastic branch only.
 pub(crate) struct KyLanes {
+    /// Each lane's law (for the contacts past the elastic range).
+    pub laws: [KomvopoulosYe; LANES],
     pub scale: f64,
     pub radius: V,
     pub modulus_over_yield: V,
@@ -171,9 +186,21 @@ impl LaneContact for KyLanes {
         (mask(slow), mask(loaded))
     }
 
+    /// `BallContact::evaluate_summary` → `KomvopoulosYe::evaluate` at `scale · δ` for
+    /// 0 < scale·δ ≤ R: the law's own branches (the elastoplastic ones, Eqs. 7–10).
+    /// Its Q (Eq. 1) and truncated area A' (Eq. 6) are the fast branch's.
+    #[inline(always)]
+    fn off_branch(&self, l: usize, delta: f64, q: f64, aux: f64) -> Option<(f64, Regime, f64)> {
+        let d = self.scale * delta;
+        (d > 0.0 && d <= self.laws[l].radius).then(|| {
+            let (_, force, regime, q) = self.laws[l].area_force_at(aux, q);
+            (force, regime, q)
+        })
+    }
+
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 4] {
+    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 6] {
         let d = _mm256_mul_pd(_mm256_set1_pd(self.scale), delta);
         let r = load(&self.radius, half);
         let sy = load(&self.yield_stress, half);
@@ -202,6 +229,7 @@ impl LaneContact for KyLanes {
             elastic,
             f,
             ql,
+            truncated_area,
         )
     }
 }
@@ -232,7 +260,7 @@ impl LaneContact for HertzLanes {
 
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 4] {
+    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 6] {
         let d = _mm256_mul_pd(_mm256_set1_pd(self.scale), delta);
         let (f, ql) = self.force_q_avx(half, d);
         settle_avx(
@@ -241,6 +269,7 @@ impl LaneContact for HertzLanes {
             _mm256_cmp_pd::<_CMP_LE_OQ>(d, load(&self.equivalent_radius, half)),
             f,
             ql,
+            zero_aux(),
         )
     }
 }
@@ -305,7 +334,7 @@ impl LaneContact for HertzSeriesLanes {
 
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    unsafe fn fast_avx(&self, half: usize, d: __m256d) -> [__m256d; 4] {
+    unsafe fn fast_avx(&self, half: usize, d: __m256d) -> [__m256d; 6] {
         let di = _mm256_div_pd(
             _mm256_mul_pd(d, load(&self.ci, half)),
             load(&self.c_sum, half),
@@ -334,6 +363,7 @@ impl LaneContact for HertzSeriesLanes {
             inside,
             f,
             _mm256_max_pd(qi, qo),
+            zero_aux(),
         )
     }
 }
@@ -411,6 +441,11 @@ pub(crate) fn lane_law(contacts: &[BallContact; LANES]) -> LaneLaw {
             })
         };
         KyLanes {
+            laws: std::array::from_fn(|l| match &contacts[l] {
+                BallContact::Symmetric(Law::KomvopoulosYe(k))
+                | BallContact::Whole(Law::KomvopoulosYe(k)) => k.clone(),
+                _ => unreachable!("lanes of one contact kind"),
+            }),
             scale,
             radius: p(&|k| k.radius),
             // the same quotient `plasticity_index` receives
@@ -540,18 +575,35 @@ impl Rotors {
 
     /// (balls past the elastic range, largest Q) of every lane at the last recorded
     /// evaluation: `simulate`'s one-pass ball summary ([`crate::simulate::BallSummary::of`]),
-    /// the balls in the same order.
+    /// the balls in the same order. The regime codes are counted eight lanes at a time in one
+    /// word (codes 2–4 are the elastoplastic ones: bit 1 or 2 set); the largest Q is
+    /// `f64::max`'s, written as a compare so that it vectorises (the Q of a running lane is
+    /// never NaN or −0).
     #[inline(always)]
     pub fn summaries(&self) -> ([u32; LANES], V) {
-        let mut n = [0u32; LANES];
+        const ONES: u64 = u64::from_ne_bytes([1; LANES]);
+        debug_assert!(Regime::ALL[2..].iter().all(|r| *r as u8 & 6 != 0));
+        debug_assert!(Regime::ALL[..2].iter().all(|r| *r as u8 & 6 == 0));
+        // at most 255 balls fit a byte's count; more fall back to one count per lane
+        let mut counts = 0u64;
         let mut q = [0.0f64; LANES];
         for j in 0..self.offsets.len() {
-            let (regime, qj) = (&self.regime[j], &self.q[j]);
+            let r = u64::from_ne_bytes(self.regime[j]);
+            counts += ((r >> 1) | (r >> 2)) & ONES;
+            let qj = &self.q[j];
             for l in 0..LANES {
-                n[l] += (regime[l] >= Regime::ElastoplasticSmall as u8) as u32;
-                q[l] = q[l].max(qj[l]);
+                q[l] = if qj[l] > q[l] { qj[l] } else { q[l] };
             }
         }
+        let n = if self.offsets.len() <= u8::MAX as usize {
+            counts.to_ne_bytes().map(u32::from)
+        } else {
+            std::array::from_fn(|l| {
+                (0..self.offsets.len())
+                    .filter(|&j| self.regime[j][l] >= Regime::ElastoplasticSmall as u8)
+                    .count() as u32
+            })
+        };
         (n, q)
     }
 
@@ -626,35 +678,44 @@ impl Rotors {
                 // not (δ ≤ 0), unordered: δ > 0 or NaN
                 touching[h] = _mm256_cmp_pd::<_CMP_NLE_UQ>(delta[h], zero);
             }
-            let any = _mm256_movemask_pd(_mm256_or_pd(touching[0], touching[1])) != 0;
             let mut force = [zero; 2];
             let mut q = [zero; 2];
-            let (mut slow, mut loaded) = (0, 0);
-            if any {
-                let lo = law.fast_avx(0, delta[0]);
-                let hi = law.fast_avx(1, delta[1]);
-                force = [lo[0], hi[0]];
-                q = [lo[1], hi[1]];
-                slow = byte_mask(lo[2], hi[2]);
-                loaded = byte_mask(lo[3], hi[3]);
+            let mut q_raw = [zero; 2];
+            let mut aux = [zero; 2];
+            let (mut slow_bits, mut loaded_bits) = (0, 0);
+            for h in 0..2 {
+                // a half no lane of which touches has no force: its divisions are skipped
+                if _mm256_movemask_pd(touching[h]) != 0 {
+                    let r = law.fast_avx(h, delta[h]);
+                    (force[h], q[h], q_raw[h], aux[h]) = (r[0], r[1], r[4], r[5]);
+                    slow_bits |= _mm256_movemask_pd(r[2]) << (4 * h);
+                    loaded_bits |= _mm256_movemask_pd(r[3]) << (4 * h);
+                }
             }
+            let (slow, loaded) = (
+                BYTE_MASKS[slow_bits as usize],
+                BYTE_MASKS[loaded_bits as usize],
+            );
             if record {
                 // Regime::Elastic is 1, Regime::NoContact 0: the loaded flags are the codes
                 self.regime[j] = loaded.to_ne_bytes();
             }
             let slow = slow & self.alive;
             if slow != 0 {
-                let (mut fa, mut qa, mut da) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+                let mut a = [[0.0; LANES]; 5];
                 for h in 0..2 {
-                    store(&mut fa, h, force[h]);
-                    store(&mut qa, h, q[h]);
-                    store(&mut da, h, delta[h]);
+                    store(&mut a[0], h, force[h]);
+                    store(&mut a[1], h, q[h]);
+                    store(&mut a[2], h, delta[h]);
+                    store(&mut a[3], h, q_raw[h]);
+                    store(&mut a[4], h, aux[h]);
                 }
+                let [fa, qa, da, qr, xa] = &mut a;
                 for l in Self::lanes_of(slow) {
-                    self.scalar_lane(j, l, t, da[l], &mut fa[l], &mut qa[l]);
+                    self.slow_lane(law, j, l, t, [da[l], qr[l], xa[l]], &mut fa[l], &mut qa[l]);
                 }
-                force = [load(&fa, 0), load(&fa, 1)];
-                q = [load(&qa, 0), load(&qa, 1)];
+                force = [load(fa, 0), load(fa, 1)];
+                q = [load(qa, 0), load(qa, 1)];
             }
             for h in 0..2 {
                 fx[h] = _mm256_add_pd(fx[h], _mm256_mul_pd(force[h], ct[h]));
@@ -691,6 +752,30 @@ impl Rotors {
                     _mm256_mul_pd(_mm256_add_pd(fy[h], _mm256_mul_pd(c, vy)), inv_m),
                 ),
             );
+        }
+    }
+
+    /// Ball `j` of lane `l` off the fast branch: [`LaneContact::off_branch`] where it applies,
+    /// else [`Rotors::scalar_lane`].
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn slow_lane<C: LaneContact>(
+        &mut self,
+        law: &C,
+        j: usize,
+        l: usize,
+        t: f64,
+        [delta, q_raw, aux]: [f64; 3],
+        force: &mut f64,
+        q: &mut f64,
+    ) {
+        match law.off_branch(l, delta, q_raw, aux) {
+            Some((f, regime, ql)) => {
+                *force = f;
+                *q = ql;
+                self.regime[j][l] = regime as u8;
+            }
+            None => self.scalar_lane(j, l, t, delta, force, q),
         }
     }
 
