@@ -51,7 +51,7 @@ impl Draw for ContactFig<'_> {
             .0
             .iter()
             .enumerate()
-            .map(|(i, c)| (c.label.clone(), color(i), LegendMark::Dot))
+            .map(|(i, c)| (c.label.clone(), color(i), LegendMark::Line))
             .collect();
         let area = legend_row(&area, th, &legend)?;
         let all = || {

@@ -39,10 +39,10 @@ impl Draw for ModesFig<'_> {
         let mut legend: Vec<(String, RGBColor, LegendMark)> = d
             .modes
             .iter()
-            .map(|m| (m.label.clone(), axis_color(m.axis), LegendMark::Dot))
+            .map(|m| (m.label.clone(), axis_color(m.axis), LegendMark::Line))
             .collect();
         if !d.excitations.is_empty() {
-            legend.push(("excitation lines".into(), MARK, LegendMark::Dot));
+            legend.push(("excitation lines".into(), MARK, LegendMark::Line));
         }
         if !d.crossings.is_empty() {
             legend.push(("predicted crossing".into(), INK, LegendMark::Dot));

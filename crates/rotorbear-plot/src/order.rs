@@ -129,7 +129,7 @@ impl Draw for OrderFig<'_> {
                 (
                     format!("{l} = {f:.1} Hz at order 60·f/N"),
                     MARK,
-                    LegendMark::Dot,
+                    LegendMark::Dashed,
                 )
             })
             .collect();

@@ -43,12 +43,12 @@ impl Draw for RaceFig<'_> {
                 (
                     "inner race (rotating frame)".to_string(),
                     INNER,
-                    LegendMark::Dot,
+                    LegendMark::Line,
                 ),
                 (
                     "outer race (stationary)".to_string(),
                     OUTER,
-                    LegendMark::Dot,
+                    LegendMark::Line,
                 ),
             ],
         )?;

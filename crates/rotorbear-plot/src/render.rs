@@ -408,6 +408,10 @@ pub(crate) fn draw_dots<DB: DrawingBackend>(
 pub(crate) enum LegendMark {
     /// A square dot.
     Dot,
+    /// A short solid line (a curve).
+    Line,
+    /// A short dashed line (a marker line or curve drawn dashed).
+    Dashed,
 }
 
 /// A one-line legend strip (for dense plots, where an inset box would hide data);
@@ -444,6 +448,22 @@ pub(crate) fn legend_row<DB: DrawingBackend>(
                 top.draw(&Rectangle::new(
                     [(x + mark / 2 - r, cy - r), (x + mark / 2 + r, cy + r)],
                     color.filled(),
+                ))
+                .map_err(de)?
+            }
+            LegendMark::Line => top
+                .draw(&PathElement::new(
+                    vec![(x, cy), (x + mark, cy)],
+                    color.stroke_width(th.line),
+                ))
+                .map_err(de)?,
+            LegendMark::Dashed => {
+                let dash = (mark / 4).max(2) as u32;
+                top.draw(&plotters::element::DashedPathElement::new(
+                    vec![(x, cy), (x + mark, cy)],
+                    dash,
+                    dash * 2 / 3 + 1,
+                    color.stroke_width(th.line),
                 ))
                 .map_err(de)?
             }

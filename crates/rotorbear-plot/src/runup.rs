@@ -84,11 +84,11 @@ impl Draw for RunUpFig<'_> {
         let p = &self.0.points;
         let area = titled(root, ctx, "Run-up: response amplitude against shaft speed")?;
         let mut items = vec![
-            ("x, per revolution".to_string(), X_COLOR, LegendMark::Dot),
-            ("y, per revolution".to_string(), Y_COLOR, LegendMark::Dot),
+            ("x, per revolution".to_string(), X_COLOR, LegendMark::Line),
+            ("y, per revolution".to_string(), Y_COLOR, LegendMark::Line),
         ];
         for (rpm, label) in &self.0.critical_speeds {
-            items.push((format!("{label}: {rpm:.0} rpm"), MARK, LegendMark::Dot));
+            items.push((format!("{label}: {rpm:.0} rpm"), MARK, LegendMark::Dashed));
         }
         let area = legend_row(&area, th, &items)?;
         let x = match ctx.opts.xlim {

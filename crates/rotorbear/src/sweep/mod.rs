@@ -536,7 +536,9 @@ pub fn run(
                 tables::csv_to_parquet(s, &partial, &tmp)?;
             }
             Sink::Memory(text) => {
-                tables::csv_text_to_parquet(s, text.as_bytes(), &partial, &tmp)?;
+                // no file holds this table: messages name it as what it would have been
+                let source = dir.join(format!("{}.csv (held in memory)", s.name));
+                tables::csv_text_to_parquet(s, text.as_bytes(), &source, &tmp)?;
             }
         }
         durable::checkpoint();
