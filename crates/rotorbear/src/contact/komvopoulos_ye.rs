@@ -139,6 +139,49 @@ impl KomvopoulosYe {
         self.area_force_at(truncated_area, q)
     }
 
+    /// The forces of [`ContactLaw::evaluate`] at two interferences `d` at once, where both are
+    /// on the elastic branch (0 < δ ≤ R, Q ≤ 1.78, Eqs. 1, 2, 4–6): the same operations on
+    /// each, in one SSE2 register of two (x86-64; elsewhere one after the other), so the same
+    /// bits. None when either is not, for `evaluate` to decide. The rotor's finite-difference
+    /// stiffness evaluates the law at δ and δ + h, nearly always both elastic.
+    #[inline]
+    pub(crate) fn elastic_pair(&self, d: [f64; 2]) -> Option<[f64; 2]> {
+        let r = self.radius;
+        let m = self.modulus / self.yield_stress;
+        let sy = self.yield_stress;
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: SSE2 is enabled on every x86-64 target; the stores write two f64 each
+        let (force, q) = unsafe {
+            use std::arch::x86_64::*;
+            let dv = _mm_set_pd(d[1], d[0]);
+            let two_r_minus_d = _mm_sub_pd(_mm_set1_pd(2.0 * r), dv);
+            let a_prime_sq = _mm_mul_pd(dv, two_r_minus_d); // Eq. 2
+            let truncated_area = _mm_mul_pd(_mm_set1_pd(PI), a_prime_sq); // Eq. 6
+            let q = _mm_mul_pd(_mm_set1_pd(m), _mm_sqrt_pd(_mm_div_pd(dv, two_r_minus_d))); // Eq. 1
+                                                                                            // x/2 and x·½ are the same correctly rounded value
+            let area = _mm_mul_pd(truncated_area, _mm_set1_pd(0.5)); // Eq. 5
+            let force = _mm_mul_pd(
+                _mm_mul_pd(_mm_mul_pd(area, _mm_set1_pd(4.0 * SQRT_2 / (3.0 * PI))), q),
+                _mm_set1_pd(sy),
+            ); // Eq. 4
+            let (mut f, mut qq) = ([0.0; 2], [0.0; 2]);
+            _mm_storeu_pd(f.as_mut_ptr(), force);
+            _mm_storeu_pd(qq.as_mut_ptr(), q);
+            (f, qq)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let (force, q) = {
+            let f = |d: f64| {
+                let (_, force, _, q) = self.area_force(d);
+                (force, q)
+            };
+            let (a, b) = (f(d[0]), f(d[1]));
+            ([a.0, b.0], [a.1, b.1])
+        };
+        let elastic = |k: usize| d[k] > 0.0 && d[k] <= r && q[k] <= Q_ELASTIC_LIMIT;
+        (elastic(0) && elastic(1)).then_some(force)
+    }
+
     /// [`KomvopoulosYe::area_force`] from its truncated area A' (Eq. 6) and Q (Eq. 1): the
     /// branches of Eqs. 4–10 (the SIMD lanes, which have both already, call it for the
     /// contacts past the elastic range, `ensemble::lanes`).
@@ -185,6 +228,50 @@ mod tests {
     fn paper_law() -> KomvopoulosYe {
         let e = effective_modulus(200e9, 0.3, 2.5e9, 0.46);
         KomvopoulosYe::new(3.465e-3 / 2.0, e, 120e6, 2.9)
+    }
+
+    #[test]
+    fn the_elastic_pair_is_two_evaluations_bit_for_bit_or_none() {
+        let ky = paper_law();
+        let limit = ky.interference_at_q(Q_ELASTIC_LIMIT);
+        // δ from below zero to past R, dense around the elastic limit (both sides of Q = 1.78)
+        let mut ds: Vec<f64> = (0..400)
+            .map(|k| limit * (-0.1 + 1.4 * k as f64 / 399.0))
+            .collect();
+        let mut x = limit;
+        for _ in 0..20 {
+            ds.extend([x, f64::from_bits(x.to_bits() + 1)]);
+            x = f64::from_bits(x.to_bits() - 1);
+        }
+        ds.extend([0.0, -0.0, 1e-300, ky.radius, ky.radius * 1.0001, f64::NAN]);
+        let (mut some, mut none) = (0, 0);
+        for &a in &ds {
+            for b in [a, a * (1.0 + 1e-6), a * 1.3, 0.5 * limit] {
+                let e = |d: f64| ky.evaluate(d);
+                let both_elastic = [a, b]
+                    .iter()
+                    .all(|&d| matches!(e(d), Ok(v) if v.regime == Regime::Elastic));
+                match ky.elastic_pair([a, b]) {
+                    Some([fa, fb]) => {
+                        assert!(
+                            both_elastic,
+                            "δ = {a:e}, {b:e}: pair where evaluate is not elastic"
+                        );
+                        assert_eq!(fa.to_bits(), e(a).unwrap().force.to_bits(), "δ = {a:e}");
+                        assert_eq!(fb.to_bits(), e(b).unwrap().force.to_bits(), "δ = {b:e}");
+                        some += 1;
+                    }
+                    None => {
+                        assert!(
+                            !both_elastic,
+                            "δ = {a:e}, {b:e}: no pair where both are elastic"
+                        );
+                        none += 1;
+                    }
+                }
+            }
+        }
+        assert!(some > 500 && none > 500, "{some} pairs, {none} refused");
     }
 
     #[test]

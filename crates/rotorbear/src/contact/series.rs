@@ -69,6 +69,20 @@ impl BallContact {
         }
     }
 
+    /// The forces at total interferences `a` and `b` when a Komvopoulos–Ye contact has both on
+    /// its elastic branch ([`crate::contact::KomvopoulosYe`]'s `elastic_pair`: the same bits as
+    /// [`Self::evaluate_summary`] on each, regime `Elastic`); None otherwise.
+    #[inline]
+    pub(crate) fn elastic_pair(&self, a: f64, b: f64) -> Option<[f64; 2]> {
+        match self {
+            BallContact::Symmetric(super::Law::KomvopoulosYe(k)) => {
+                k.elastic_pair([0.5 * a, 0.5 * b])
+            }
+            BallContact::Whole(super::Law::KomvopoulosYe(k)) => k.elastic_pair([a, b]),
+            _ => None,
+        }
+    }
+
     /// (force, more plastic regime, larger Q) at total interference `delta` (m): what the
     /// rotor's right-hand side keeps, without building both races' evaluations for the
     /// symmetric contact (where both are the same value). Same numbers as [`Self::evaluate`].

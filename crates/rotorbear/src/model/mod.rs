@@ -457,8 +457,12 @@ impl RotorBearing {
         &self,
         delta: f64,
     ) -> std::result::Result<(f64, Regime, f64), ContactFault> {
-        let (f, regime, _) = self.contact.evaluate_summary(delta)?;
         let h = STIFFNESS_STEP * delta;
+        // both ends on the elastic branch (nearly always): one pass, the same bits
+        if let Some([f, fu]) = self.contact.elastic_pair(delta, delta + h) {
+            return Ok((f, Regime::Elastic, (fu - f) / h));
+        }
+        let (f, regime, _) = self.contact.evaluate_summary(delta)?;
         let (fu, ru, _) = self.contact.evaluate_summary(delta + h)?;
         if ru == regime {
             return Ok((f, regime, (fu - f) / h));
