@@ -38,9 +38,8 @@ pub(crate) trait LaneSink {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Isa {
     /// [`Isa::Avx2`] when this CPU has it (detected at run time), else the baseline. AVX-512 is
-    /// not chosen: the kernel is bound by divisions and square roots, whose throughput per
-    /// lane is the same in 256- and 512-bit registers on this project's machine, and the
-    /// compiler-vectorised AVX-512 loops ran slower than AVX2's (docs/performance.md).
+    /// not chosen: its compiler-vectorised loops ran slower than the AVX2 kernel on this
+    /// project's machine (docs/performance.md).
     Auto,
     /// The plain lane loops in the baseline x86-64 build (SSE2, two lanes per register) or the
     /// target's default.

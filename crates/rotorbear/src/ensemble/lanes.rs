@@ -2,13 +2,18 @@
 //!
 //! Every function here repeats, lane by lane, the arithmetic of the scalar model
 //! ([`crate::model::RotorBearing`]'s right-hand side and the contact laws' `evaluate`) in the
-//! same order, so that each lane's result has the same bits. The loops over lanes are plain
-//! `for l in 0..LANES` loops over arrays: the compiler turns them into vector instructions for
-//! the target the caller was compiled for (see [`super::kernel`]); IEEE `+ − × ÷ √` give the
-//! same bits in a vector lane as in a scalar register, and Rust never fuses a multiply and an
-//! add on its own. Only the elastic branches run in lanes; anything else (the logarithms of
-//! the elastoplastic Komvopoulos–Ye branches, faults, NaN) is handed back as a lane mask and
-//! evaluated by the scalar law itself.
+//! same order, so that each lane's result has the same bits. Two forms of the same code:
+//! [`Rotors::rhs`] and [`LaneContact::fast`] are plain `for l in 0..LANES` loops over arrays,
+//! which the compiler vectorises for the target the caller was compiled for (the baseline and
+//! the forced AVX-512 path, see [`super::kernel`]); [`Rotors::rhs_avx`] and
+//! [`LaneContact::fast_avx`] write the same operations out in AVX intrinsics, two registers of
+//! four lanes per quantity (the AVX2 path). IEEE `+ − × ÷ √` give the same bits in a vector lane
+//! as in a scalar register, and neither form fuses a multiply and an add. Only the elastic
+//! branches run in lanes. Off them, a Komvopoulos–Ye contact inside the law's range takes the
+//! law's own branch code (`KomvopoulosYe::area_force_at`, with the Q and truncated area the
+//! vector code computed, [`LaneContact::off_branch`]) on the AVX path; everything else (NaN,
+//! interference beyond the range, the portable path's elastoplastic contacts) is handed back
+//! as a lane mask and evaluated by the scalar law itself.
 
 // One lane index across several per-lane arrays reads as the scalar formula it repeats.
 #![allow(clippy::needless_range_loop)]
@@ -32,6 +37,9 @@ pub(crate) const Q_ELASTIC_LIMIT: f64 = 1.78;
 /// One value per lane.
 pub(crate) type V = [f64; LANES];
 
+// the AVX form holds a quantity in two registers of four lanes and a lane mask in one byte
+const _: () = assert!(LANES == 8);
+
 /// The per-lane evaluation of one family of contacts at the total interference δ of one ball.
 pub(crate) trait LaneContact {
     /// Writes force (N) and Q of the lanes whose contact is on the elastic branch (0 for
@@ -45,7 +53,8 @@ pub(crate) trait LaneContact {
     /// or all zeros per lane.
     ///
     /// # Safety
-    /// Only where the CPU has AVX (the caller is compiled with it, see [`super::kernel`]).
+    /// Only where the CPU has AVX (the caller is compiled with it, see [`super::kernel`]), and
+    /// `half` is 0 or 1.
     #[cfg(target_arch = "x86_64")]
     unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 6];
 
@@ -106,6 +115,26 @@ unsafe fn settle_avx(
     ]
 }
 
+/// `a ≤ b` per lane (ordered: false for NaN).
+///
+/// # Safety
+/// AVX.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn le_avx(a: __m256d, b: __m256d) -> __m256d {
+    _mm256_cmp_pd::<_CMP_LE_OQ>(a, b)
+}
+
+/// `a > b` per lane (ordered: false for NaN).
+///
+/// # Safety
+/// AVX.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn gt_avx(a: __m256d, b: __m256d) -> __m256d {
+    _mm256_cmp_pd::<_CMP_GT_OQ>(a, b)
+}
+
 /// No intermediate for [`LaneContact::off_branch`].
 ///
 /// # Safety
@@ -117,6 +146,7 @@ unsafe fn zero_aux() -> __m256d {
 }
 
 /// The byte mask (lane l in byte l) of a 8-bit lane mask (lane l in bit l).
+#[cfg(target_arch = "x86_64")]
 const BYTE_MASKS: [u64; 256] = {
     let mut t = [0u64; 256];
     let mut b = 0;
@@ -278,7 +308,7 @@ impl HertzLanes {
     /// (K·d·√d, Q) of four lanes (`Hertz::evaluate`).
     ///
     /// # Safety
-    /// AVX.
+    /// AVX; `half` is 0 or 1.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     unsafe fn force_q_avx(&self, half: usize, d: __m256d) -> (__m256d, __m256d) {
@@ -343,8 +373,8 @@ impl LaneContact for HertzSeriesLanes {
         let (fi, qi) = self.inner.force_q_avx(half, di);
         let (fo, qo) = self.outer.force_q_avx(half, d_o);
         let zero = _mm256_setzero_pd();
-        let le = |a, b| _mm256_cmp_pd::<_CMP_LE_OQ>(a, b);
-        let gt = |a, b| _mm256_cmp_pd::<_CMP_GT_OQ>(a, b);
+        let le = le_avx;
+        let gt = gt_avx;
         let inside = _mm256_and_pd(
             _mm256_and_pd(
                 _mm256_and_pd(le(d, load(&self.limit, half)), gt(di, zero)),
@@ -355,7 +385,8 @@ impl LaneContact for HertzSeriesLanes {
             ),
             le(d_o, load(&self.outer.equivalent_radius, half)),
         );
-        // Q of a loaded elastic lane: both Q finite and positive, so `max` is `f64::max`
+        // Q of a loaded elastic lane: 0 < di ≤ R_i and 0 < d_o ≤ R_o with the validated
+        // (finite, positive) E'/S_y make both Q finite and positive, so `max` is `f64::max`
         let f = _mm256_mul_pd(_mm256_set1_pd(0.5), _mm256_add_pd(fi, fo));
         settle_avx(
             _mm256_cmp_pd::<_CMP_UNORD_Q>(d, d),
@@ -584,18 +615,19 @@ impl Rotors {
         const ONES: u64 = u64::from_ne_bytes([1; LANES]);
         debug_assert!(Regime::ALL[2..].iter().all(|r| *r as u8 & 6 != 0));
         debug_assert!(Regime::ALL[..2].iter().all(|r| *r as u8 & 6 == 0));
-        // at most 255 balls fit a byte's count; more fall back to one count per lane
-        let mut counts = 0u64;
         let mut q = [0.0f64; LANES];
-        for j in 0..self.offsets.len() {
-            let r = u64::from_ne_bytes(self.regime[j]);
-            counts += ((r >> 1) | (r >> 2)) & ONES;
-            let qj = &self.q[j];
+        for qj in &self.q {
             for l in 0..LANES {
                 q[l] = if qj[l] > q[l] { qj[l] } else { q[l] };
             }
         }
+        // at most 255 balls fit a byte's count; more are counted one lane at a time
         let n = if self.offsets.len() <= u8::MAX as usize {
+            let mut counts = 0u64;
+            for r in &self.regime {
+                let r = u64::from_ne_bytes(*r);
+                counts += ((r >> 1) | (r >> 2)) & ONES;
+            }
             counts.to_ne_bytes().map(u32::from)
         } else {
             std::array::from_fn(|l| {
@@ -758,6 +790,7 @@ impl Rotors {
     /// Ball `j` of lane `l` off the fast branch: [`LaneContact::off_branch`] where it applies,
     /// else [`Rotors::scalar_lane`].
     #[allow(clippy::too_many_arguments)]
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn slow_lane<C: LaneContact>(
         &mut self,

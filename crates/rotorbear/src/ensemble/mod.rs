@@ -14,7 +14,8 @@
 //! keeps the scalar [`crate::bearing::PhaseClock`] of its speeds; and everything off the
 //! elastic branch — the logarithms of the elastoplastic Komvopoulos–Ye regimes, interference
 //! beyond the law's range, NaN — is evaluated, for the lanes that need it only, by the scalar
-//! law itself. So a run's samples, report and error are the same bits whatever runs share its
+//! law's own code (its branches with the lane's Q on the AVX path, its whole evaluation
+//! otherwise). So a run's samples, report and error are the same bits whatever runs share its
 //! lanes, and a sweep's tables the same bytes whatever the thread count, shard split or
 //! grouping (tested against [`crate::simulate::run_model`] on every path this CPU has).
 //!

@@ -399,3 +399,117 @@ fn an_observer_that_reads_no_balls_gets_the_summary_of_the_balls_it_was_spared()
         }
     }
 }
+
+/// One right-hand side of both forms on the same rotors and state: (dydt, alive, faults and the
+/// recorded ball arrays) of the alive lanes, as bits.
+#[cfg(target_arch = "x86_64")]
+fn both_forms(models: &[RotorBearing], t: f64, y: &[lanes::V; 4]) -> [Vec<u64>; 2] {
+    let mut out = [Vec::new(), Vec::new()];
+    for (form, bits) in out.iter_mut().enumerate() {
+        let mut r = lanes::Rotors::new(models);
+        let law = lanes::lane_law(&r.contacts);
+        let lanes::LaneLaw::Ky(ky) = &law else {
+            panic!("the paper case is Komvopoulos–Ye")
+        };
+        let mut dydt = [[0.0; LANES]; 4];
+        if form == 0 {
+            r.rhs(ky, t, y, &mut dydt, true);
+        } else {
+            // SAFETY: the caller checked AVX2
+            unsafe { r.rhs_avx(ky, t, y, &mut dydt, true) };
+        }
+        bits.push(r.alive);
+        for l in 0..LANES {
+            bits.push(format!("{:?}", r.faults[l]).len() as u64);
+            if !r.is_alive(l) {
+                continue;
+            }
+            bits.extend(dydt.iter().map(|d| d[l].to_bits()));
+            for j in 0..r.offsets.len() {
+                bits.extend([
+                    r.interference[j][l].to_bits(),
+                    r.q[j][l].to_bits(),
+                    r.force[j][l].to_bits(),
+                    r.regime[j][l] as u64,
+                ]);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(target_arch = "x86_64")]
+#[test]
+#[allow(clippy::needless_range_loop)] // one lane index across the state's rows
+fn the_avx_right_hand_side_equals_the_portable_one_on_edge_states() {
+    if !Isa::Avx2.is_available() {
+        eprintln!("no AVX2 on this CPU: skipped");
+        return;
+    }
+    let models: Vec<RotorBearing> = (0..LANES)
+        .map(|l| {
+            let m = format!("{}", 1.0 + 0.1 * l as f64);
+            RotorBearing::from_case(&case(0.01, &[("rotor.mass", &m)])).unwrap()
+        })
+        .collect();
+    let ky = match &models[0].contact {
+        crate::contact::BallContact::Symmetric(crate::contact::Law::KomvopoulosYe(k)) => k.clone(),
+        _ => panic!("the paper contact"),
+    };
+    // ball 1's direction at t = 0: its interference at x = 1 m, y = 0, plus the clearance
+    let probe = {
+        let mut r = lanes::Rotors::new(&models);
+        let lanes::LaneLaw::Ky(law) = lanes::lane_law(&r.contacts) else {
+            unreachable!()
+        };
+        let mut d = [[0.0; LANES]; 4];
+        let mut y = [[0.0; LANES]; 4];
+        y[0] = [1e-9; LANES];
+        r.rhs(&law, 0.0, &y, &mut d, true);
+        (r.interference[0][0] + models[0].clearance) / 1e-9
+    };
+    // total interferences (m) that straddle the law's edges: the elastic limit Q = 1.78
+    // (Eq. 4 → 7), Q = 21 and 400, and the range δ/2 ≤ R
+    let edges = [
+        2.0 * ky.interference_at_q(lanes::Q_ELASTIC_LIMIT),
+        2.0 * ky.interference_at_q(21.0),
+        2.0 * ky.interference_at_q(400.0),
+        2.0 * ky.radius,
+        1e-9,
+    ];
+    let x_at = |delta: f64| (delta + models[0].clearance) / probe;
+    let mut compared = 0;
+    for (e, &edge) in edges.iter().enumerate() {
+        for ulps in -24i64..=24 {
+            let mut y = [[0.0; LANES]; 4];
+            for l in 0..LANES {
+                let x = x_at(edge);
+                // lanes 0–3: at the origin (no ball touches: every half-register of the low
+                // lanes is skipped) on odd ulps, else one lane (e % 4) on the edge and the rest
+                // pushed the other way; lanes 4–7: every lane on the edge, a few ulps apart
+                y[0][l] = if l < 4 {
+                    if ulps % 2 != 0 {
+                        0.0
+                    } else if l == e % 4 {
+                        x
+                    } else {
+                        -1e-3
+                    }
+                } else {
+                    f64::from_bits((x.to_bits() as i64 + ulps * (l as i64 - 3)) as u64)
+                };
+                y[1][l] = 0.01 * l as f64;
+                y[3][l] = -0.02;
+            }
+            // a NaN lane and a lane at rest at the origin
+            if ulps == 0 {
+                y[0][2] = f64::NAN;
+                y[0][3] = 0.0;
+            }
+            let [portable, avx] = both_forms(&models, 0.0, &y);
+            assert_eq!(portable, avx, "edge {e} ({edge:e} m), {ulps} ulps");
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, edges.len() * 49);
+}
