@@ -40,6 +40,17 @@ impl Hertz {
     }
 }
 
+impl Hertz {
+    /// The forces of [`ContactLaw::evaluate`] at two interferences `d` (the same expression, so
+    /// the same bits; its Q, which a force difference does not need, is not computed); None
+    /// unless both are in 0 < δ ≤ R_eq, for `evaluate` to decide.
+    #[inline]
+    pub(crate) fn elastic_pair(&self, d: [f64; 2]) -> Option<[f64; 2]> {
+        let inside = |x: f64| x > 0.0 && x <= self.equivalent_radius;
+        (inside(d[0]) && inside(d[1])).then(|| d.map(|x| self.stiffness * x * x.sqrt()))
+    }
+}
+
 impl ContactLaw for Hertz {
     #[inline]
     fn evaluate(&self, delta: f64) -> Result<ContactEval, ContactFault> {
@@ -72,5 +83,39 @@ impl ContactLaw for Hertz {
             delta_max,
             self.evaluate(delta_max)?.force,
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_elastic_pair_is_two_evaluations_bit_for_bit_or_none() {
+        let h = Hertz::sphere_on_flat(1.7325e-3, 3.126e9, 100e6);
+        let r = h.equivalent_radius;
+        let ds: Vec<f64> = (0..300)
+            .map(|k| r * (-0.05 + 1.1 * k as f64 / 299.0))
+            .chain([0.0, r, f64::from_bits(r.to_bits() + 1), f64::NAN])
+            .collect();
+        let (mut some, mut none) = (0, 0);
+        for &a in &ds {
+            for b in [a, a * (1.0 + 1e-6), 0.3 * r] {
+                let ok = |d: f64| d > 0.0 && h.evaluate(d).is_ok();
+                match h.elastic_pair([a, b]) {
+                    Some([fa, fb]) => {
+                        assert!(ok(a) && ok(b), "δ = {a:e}, {b:e}");
+                        assert_eq!(fa.to_bits(), h.evaluate(a).unwrap().force.to_bits());
+                        assert_eq!(fb.to_bits(), h.evaluate(b).unwrap().force.to_bits());
+                        some += 1;
+                    }
+                    None => {
+                        assert!(!(ok(a) && ok(b)), "δ = {a:e}, {b:e}");
+                        none += 1;
+                    }
+                }
+            }
+        }
+        assert!(some > 500 && none > 50, "{some} pairs, {none} refused");
     }
 }

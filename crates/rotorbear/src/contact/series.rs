@@ -69,8 +69,8 @@ impl BallContact {
         }
     }
 
-    /// The forces at total interferences `a` and `b` when a Komvopoulos–Ye contact has both on
-    /// its elastic branch ([`crate::contact::KomvopoulosYe`]'s `elastic_pair`: the same bits as
+    /// The forces at total interferences `a` and `b` when a Komvopoulos–Ye or Hertz contact has
+    /// both on its elastic branch (the laws' `elastic_pair`: the same bits as
     /// [`Self::evaluate_summary`] on each, regime `Elastic`); None otherwise.
     #[inline]
     pub(crate) fn elastic_pair(&self, a: f64, b: f64) -> Option<[f64; 2]> {
@@ -79,6 +79,8 @@ impl BallContact {
                 k.elastic_pair([0.5 * a, 0.5 * b])
             }
             BallContact::Whole(super::Law::KomvopoulosYe(k)) => k.elastic_pair([a, b]),
+            BallContact::Symmetric(super::Law::Hertz(h)) => h.elastic_pair([0.5 * a, 0.5 * b]),
+            BallContact::Whole(super::Law::Hertz(h)) => h.elastic_pair([a, b]),
             _ => None,
         }
     }
