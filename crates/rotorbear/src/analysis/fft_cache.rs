@@ -6,9 +6,13 @@
 //! The cached plan is the plan the planner would build again for that length, and the window
 //! is computed by the same expression, so a spectrum is bit-for-bit what a fresh plan gives
 //! (tested in `analysis::tests`).
+//!
+//! [`with_pair`] keeps the same for the complex FFT of length n that transforms the x and y
+//! records of a [`super::spectrum::Spectrum`] together (z = x + i·y).
 
 use realfft::num_complex::Complex;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
+use rustfft::{Fft, FftPlanner};
 use std::cell::RefCell;
 use std::sync::Arc;
 
@@ -45,10 +49,7 @@ impl FftCache {
             return;
         }
         let plan = self.planner.plan_fft_forward(n);
-        self.window = (0..n)
-            .map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / n as f64).cos())
-            .collect();
-        self.gain = self.window.iter().sum();
+        (self.window, self.gain) = hann(n);
         self.input = plan.make_input_vec();
         self.output = plan.make_output_vec();
         self.scratch = plan.make_scratch_vec();
@@ -60,6 +61,69 @@ impl FftCache {
         let plan = self.plan.as_ref().expect("prepared");
         plan.process_with_scratch(&mut self.input, &mut self.output, &mut self.scratch)
     }
+}
+
+/// The periodic Hann window `0.5 − 0.5 cos(2π i/n)`, i = 0 … n−1, and its sum (the coherent
+/// gain × n).
+fn hann(n: usize) -> (Vec<f64>, f64) {
+    let window: Vec<f64> = (0..n)
+        .map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / n as f64).cos())
+        .collect();
+    let gain = window.iter().sum();
+    (window, gain)
+}
+
+/// Per-thread reuse for the complex FFT of a pair of real records: the planner, the plan, Hann
+/// window and buffers of the last length.
+pub(super) struct PairCache {
+    planner: FftPlanner<f64>,
+    plan: Option<Arc<dyn Fft<f64>>>,
+    /// Hann window of length `plan.len()`.
+    pub window: Vec<f64>,
+    /// Sum of `window`.
+    pub gain: f64,
+    /// In-place FFT buffer: z = x + i·y (windowed, mean-removed) in, Z out.
+    pub buffer: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
+}
+
+thread_local! {
+    static PAIR: RefCell<PairCache> = RefCell::new(PairCache {
+        planner: FftPlanner::new(),
+        plan: None,
+        window: Vec::new(),
+        gain: 0.0,
+        buffer: Vec::new(),
+        scratch: Vec::new(),
+    });
+}
+
+impl PairCache {
+    fn prepare(&mut self, n: usize) {
+        if self.plan.as_ref().is_some_and(|p| p.len() == n) {
+            return;
+        }
+        let plan = self.planner.plan_fft_forward(n);
+        (self.window, self.gain) = hann(n);
+        self.buffer = vec![Complex::new(0.0, 0.0); n];
+        self.scratch = vec![Complex::new(0.0, 0.0); plan.get_inplace_scratch_len()];
+        self.plan = Some(plan);
+    }
+
+    /// Runs the forward FFT of `self.buffer` in place.
+    pub fn process(&mut self) {
+        let plan = self.plan.as_ref().expect("prepared");
+        plan.process_with_scratch(&mut self.buffer, &mut self.scratch);
+    }
+}
+
+/// Calls `f` with this thread's complex-pair cache prepared for length `n`.
+pub(super) fn with_pair<R>(n: usize, f: impl FnOnce(&mut PairCache) -> R) -> R {
+    PAIR.with(|c| {
+        let mut c = c.borrow_mut();
+        c.prepare(n);
+        f(&mut c)
+    })
 }
 
 /// The forward and inverse real FFT plans of length `n` from this thread's planner, which

@@ -41,10 +41,8 @@ pub struct Line {
     pub ball_pass_order: Option<i32>,
 }
 
-/// Hann-window one-sided amplitude spectrum of one real signal sampled at `dt` (s); the mean
-/// is removed first. Returns the amplitude per bin k = 0 … N/2.
-pub fn amplitude_spectrum(signal: &[f64], dt: f64) -> Result<Vec<f64>> {
-    let n = signal.len();
+/// Checks what every spectrum needs: at least 8 samples and a finite positive `dt`.
+fn check_record(n: usize, dt: f64) -> Result<()> {
     if n < 8 {
         return Err(Error::Analysis(format!(
             "a spectrum needs at least 8 samples, got {n}"
@@ -55,6 +53,24 @@ pub fn amplitude_spectrum(signal: &[f64], dt: f64) -> Result<Vec<f64>> {
             "sampling interval must be > 0, got {dt}"
         )));
     }
+    Ok(())
+}
+
+/// One-sided amplitude of bin k of an n-point transform: DC and Nyquist have no
+/// negative-frequency twin, every other bin counts twice.
+fn one_sided(k: usize, n: usize) -> f64 {
+    if k == 0 || (n % 2 == 0 && k == n / 2) {
+        1.0
+    } else {
+        2.0
+    }
+}
+
+/// Hann-window one-sided amplitude spectrum of one real signal sampled at `dt` (s); the mean
+/// is removed first. Returns the amplitude per bin k = 0 … N/2.
+pub fn amplitude_spectrum(signal: &[f64], dt: f64) -> Result<Vec<f64>> {
+    let n = signal.len();
+    check_record(n, dt)?;
     let mean = signal.iter().sum::<f64>() / n as f64;
     // plan, Hann window and buffers are reused per thread (analysis::fft_cache)
     super::fft_cache::with(n, |c| {
@@ -67,24 +83,56 @@ pub fn amplitude_spectrum(signal: &[f64], dt: f64) -> Result<Vec<f64>> {
         Ok(c.output
             .iter()
             .enumerate()
-            .map(|(k, c)| {
-                // DC and Nyquist have no negative-frequency twin
-                let one_sided = if k == 0 || (n % 2 == 0 && k == n / 2) {
-                    1.0
-                } else {
-                    2.0
-                };
-                one_sided * c.norm() / gain
-            })
+            .map(|(k, c)| one_sided(k, n) * c.norm() / gain)
             .collect())
     })
 }
 
+/// [`amplitude_spectrum`] of `x` and of `y` from ONE complex FFT of length N of
+/// z = x̃ + i·ỹ (x̃, ỹ the windowed, mean-removed records): since x̃ and ỹ are real,
+/// X_k = (Z_k + conj Z_{N−k})/2 and Y_k = (Z_k − conj Z_{N−k})/(2i) (e.g. Press et al.,
+/// *Numerical Recipes*, 3rd ed., §12.3, FFT of two real functions simultaneously), so
+/// |X_k| = |Z_k + conj Z_{N−k}|/2 and |Y_k| = |Z_k − conj Z_{N−k}|/2. For the odd window of a
+/// sweep (N = 30 001, which realfft transforms as a full complex FFT of length N) this is half
+/// the cost of two real transforms. It agrees with them to rounding: the error of a bin is
+/// ~1e-16 of the larger of the two records' largest amplitudes (tested against a direct DFT
+/// and against [`amplitude_spectrum`] to 1e-12 of the largest amplitude).
+fn amplitude_spectra_pair(x: &[f64], y: &[f64], dt: f64) -> Result<(Vec<f64>, Vec<f64>)> {
+    let n = x.len();
+    if y.len() != n {
+        return Err(Error::Analysis(format!(
+            "a spectrum needs x and y of the same length, got {n} and {}",
+            y.len()
+        )));
+    }
+    check_record(n, dt)?;
+    let mean_x = x.iter().sum::<f64>() / n as f64;
+    let mean_y = y.iter().sum::<f64>() / n as f64;
+    super::fft_cache::with_pair(n, |c| {
+        for (((z, &xv), &yv), &w) in c.buffer.iter_mut().zip(x).zip(y).zip(&c.window) {
+            *z = realfft::num_complex::Complex::new((xv - mean_x) * w, (yv - mean_y) * w);
+        }
+        c.process();
+        let gain = c.gain;
+        let bins = n / 2 + 1;
+        let (mut ax, mut ay) = (Vec::with_capacity(bins), Vec::with_capacity(bins));
+        for k in 0..bins {
+            let zk = c.buffer[k];
+            let zc = c.buffer[(n - k) % n].conj();
+            let scale = one_sided(k, n);
+            ax.push(scale * ((zk + zc) * 0.5).norm() / gain);
+            ay.push(scale * ((zk - zc) * 0.5).norm() / gain);
+        }
+        Ok((ax, ay))
+    })
+}
+
 impl Spectrum {
-    /// Spectrum of x and y sampled at `dt` (s).
+    /// Spectrum of x and y sampled at `dt` (s), both records transformed by one complex FFT
+    /// (z = x + i·y, split by the conjugate symmetry of real records' transforms); `x` and `y`
+    /// must have the same length.
     pub fn of(x: &[f64], y: &[f64], dt: f64) -> Result<Self> {
-        let ax = amplitude_spectrum(x, dt)?;
-        let ay = amplitude_spectrum(y, dt)?;
+        let (ax, ay) = amplitude_spectra_pair(x, y, dt)?;
         let df = 1.0 / (x.len() as f64 * dt);
         Ok(Spectrum {
             resolution_hz: df,
@@ -246,6 +294,117 @@ mod tests {
             assert!((lines[0].amplitude_x - a).abs() < 2e-3 * a, "{lines:?}");
             assert!((lines[0].frequency_hz - f).abs() < 0.01, "{lines:?}");
         }
+    }
+
+    /// Test records: two tones off-bin, a slow drift, a deterministic pseudo-random broadband
+    /// part and an offset, different in x and y; y is 1/50 of x so that a leak of x's rounding
+    /// into y would show against y's own scale.
+    fn test_pair(n: usize) -> (Vec<f64>, Vec<f64>) {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut noise = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let dt = 1.0 / 3000.0;
+        (0..n)
+            .map(|i| {
+                let t = i as f64 * dt;
+                let x = 3e-5
+                    + 2e-6 * (2.0 * PI * 41.67 * t + 0.4).sin()
+                    + 5e-7 * (2.0 * PI * 198.6 * t).cos()
+                    + 1e-7 * t
+                    + 1e-8 * noise();
+                let y = (-1e-5
+                    + 1.5e-6 * (2.0 * PI * 41.67 * t + 2.0).cos()
+                    + 8e-7 * (2.0 * PI * 157.1 * t).sin()
+                    + 2e-8 * noise())
+                    / 50.0;
+                (x, y)
+            })
+            .unzip()
+    }
+
+    /// Direct O(N²) DFT of the mean-removed, Hann-windowed record, one-sided and scaled by the
+    /// window's sum: the definition the spectrum implements, independent of any FFT.
+    fn direct_amplitudes(signal: &[f64]) -> Vec<f64> {
+        let n = signal.len();
+        let mean = signal.iter().sum::<f64>() / n as f64;
+        let w: Vec<f64> = (0..n)
+            .map(|i| 0.5 * (1.0 - (2.0 * PI * i as f64 / n as f64).cos()))
+            .collect();
+        let gain: f64 = w.iter().sum();
+        let v: Vec<f64> = signal.iter().zip(&w).map(|(s, w)| (s - mean) * w).collect();
+        // e^{-2πi j/N} for j = 0 … N−1; bin k reads entry (k·i) mod N
+        let twiddle: Vec<(f64, f64)> = (0..n)
+            .map(|j| {
+                let a = 2.0 * PI * j as f64 / n as f64;
+                (a.cos(), -a.sin())
+            })
+            .collect();
+        (0..=n / 2)
+            .map(|k| {
+                let (mut re, mut im) = (0.0, 0.0);
+                for (i, v) in v.iter().enumerate() {
+                    let (c, s) = twiddle[(k * i) % n];
+                    re += v * c;
+                    im += v * s;
+                }
+                let twice = if k == 0 || (n % 2 == 0 && k == n / 2) {
+                    1.0
+                } else {
+                    2.0
+                };
+                twice * (re * re + im * im).sqrt() / gain
+            })
+            .collect()
+    }
+
+    /// Largest |a − b| over the bins, relative to the largest amplitude of `b`.
+    fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
+        assert_eq!(a.len(), b.len());
+        let top = b.iter().fold(0.0_f64, |m, v| m.max(*v));
+        a.iter()
+            .zip(b)
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()))
+            / top
+    }
+
+    #[test]
+    fn one_complex_fft_of_x_and_y_matches_a_direct_dft_and_two_real_ffts() {
+        let dt = 1.0 / 3000.0;
+        // odd (Bluestein/Rader in rustfft), even, and a sweep window's length (against the
+        // two real FFTs only: a direct DFT of 30 001 points is too slow for a unit test)
+        for n in [1001, 2999, 1000, 2048, 30_001] {
+            let (x, y) = test_pair(n);
+            let s = Spectrum::of(&x, &y, dt).unwrap();
+            assert_eq!(s.amplitude_x.len(), n / 2 + 1);
+            assert_eq!(s.amplitude_y.len(), n / 2 + 1);
+            let (real_x, real_y) = (
+                amplitude_spectrum(&x, dt).unwrap(),
+                amplitude_spectrum(&y, dt).unwrap(),
+            );
+            for (pair, real) in [(&s.amplitude_x, &real_x), (&s.amplitude_y, &real_y)] {
+                let d = relative_difference(pair, real);
+                assert!(d <= 1e-12, "n = {n}: pair vs two real FFTs {d:e}");
+            }
+            if n <= 3000 {
+                let (direct_x, direct_y) = (direct_amplitudes(&x), direct_amplitudes(&y));
+                for (computed, direct) in [
+                    (&s.amplitude_x, &direct_x),
+                    (&s.amplitude_y, &direct_y),
+                    (&real_x, &direct_x),
+                    (&real_y, &direct_y),
+                ] {
+                    let d = relative_difference(computed, direct);
+                    assert!(d <= 1e-12, "n = {n}: vs direct DFT {d:e}");
+                }
+            }
+        }
+        // x and y of different lengths are refused with both lengths named
+        let e = Spectrum::of(&[1.0; 16], &[1.0; 15], dt).unwrap_err().to_string();
+        assert!(e.contains("16") && e.contains("15"), "{e}");
     }
 
     #[test]
