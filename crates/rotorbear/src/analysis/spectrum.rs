@@ -403,9 +403,7 @@ mod tests {
             }
         }
         // x and y of different lengths are refused with both lengths named
-        let e = Spectrum::of(&[1.0; 16], &[1.0; 15], dt)
-            .unwrap_err()
-            .to_string();
+        let e = Spectrum::of(&[1.0; 16], &[1.0; 15], dt).unwrap_err().to_string();
         assert!(e.contains("16") && e.contains("15"), "{e}");
     }
 
