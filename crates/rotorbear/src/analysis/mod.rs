@@ -416,8 +416,7 @@ pub fn analyze_series(
 
     // spectrum
     let spec = Spectrum::of(&x, &y, dt)?;
-    let mut lines = spec.lines(settings.line_threshold);
-    let line_power_fraction = spec.line_power_fraction(&lines);
+    let (mut lines, line_power_fraction) = spec.lines_and_power_fraction(settings.line_threshold);
     for l in &mut lines {
         spectrum::label_line(
             l,

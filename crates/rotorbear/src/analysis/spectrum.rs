@@ -150,8 +150,28 @@ impl Spectrum {
     /// bins (the Hann main lobe) and at least `relative_threshold` times the largest such
     /// maximum; interpolated, largest first. The DC bin is excluded.
     pub fn lines(&self, relative_threshold: f64) -> Vec<Line> {
+        self.lines_of(&self.combined_all(), relative_threshold)
+    }
+
+    /// √(A_x² + A_y²) of every bin.
+    fn combined_all(&self) -> Vec<f64> {
+        (0..self.amplitude_x.len())
+            .map(|k| self.combined(k))
+            .collect()
+    }
+
+    /// [`Spectrum::lines`] and [`Spectrum::line_power_fraction`] of those lines, the combined
+    /// amplitudes computed once for both (the same bits as the two calls).
+    pub fn lines_and_power_fraction(&self, relative_threshold: f64) -> (Vec<Line>, f64) {
+        let a = self.combined_all();
+        let lines = self.lines_of(&a, relative_threshold);
+        let fraction = self.power_fraction_of(&a, &lines);
+        (lines, fraction)
+    }
+
+    /// [`Spectrum::lines`] given the combined amplitudes `a`.
+    fn lines_of(&self, a: &[f64], relative_threshold: f64) -> Vec<Line> {
         let n = self.amplitude_x.len();
-        let a: Vec<f64> = (0..n).map(|k| self.combined(k)).collect();
         let mut candidates = Vec::new();
         for k in 2..n.saturating_sub(1) {
             let lo = k.saturating_sub(2).max(1);
@@ -194,8 +214,13 @@ impl Spectrum {
     /// Share of the AC power (bins ≥ 1) that lies within ±3 bins of the given lines: near 1 for
     /// a line spectrum (periodic or quasi-periodic motion), well below 1 for a broadband one.
     pub fn line_power_fraction(&self, lines: &[Line]) -> f64 {
+        self.power_fraction_of(&self.combined_all(), lines)
+    }
+
+    /// [`Spectrum::line_power_fraction`] given the combined amplitudes `a`.
+    fn power_fraction_of(&self, a: &[f64], lines: &[Line]) -> f64 {
         let n = self.amplitude_x.len();
-        let p: Vec<f64> = (0..n).map(|k| self.combined(k).powi(2)).collect();
+        let p: Vec<f64> = a.iter().map(|a| a.powi(2)).collect();
         let total: f64 = p[1..].iter().sum();
         if total == 0.0 {
             return 1.0;
@@ -402,6 +427,13 @@ mod tests {
                 }
             }
         }
+        // the combined pass gives the bits of the two separate calls
+        let (x, y) = test_pair(2999);
+        let s = Spectrum::of(&x, &y, dt).unwrap();
+        let (lines, fraction) = s.lines_and_power_fraction(1e-3);
+        assert!(!lines.is_empty());
+        assert_eq!(lines, s.lines(1e-3));
+        assert_eq!(fraction.to_bits(), s.line_power_fraction(&lines).to_bits());
         // x and y of different lengths are refused with both lengths named
         let e = Spectrum::of(&[1.0; 16], &[1.0; 15], dt).unwrap_err().to_string();
         assert!(e.contains("16") && e.contains("15"), "{e}");
