@@ -435,7 +435,9 @@ mod tests {
         assert_eq!(lines, s.lines(1e-3));
         assert_eq!(fraction.to_bits(), s.line_power_fraction(&lines).to_bits());
         // x and y of different lengths are refused with both lengths named
-        let e = Spectrum::of(&[1.0; 16], &[1.0; 15], dt).unwrap_err().to_string();
+        let e = Spectrum::of(&[1.0; 16], &[1.0; 15], dt)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("16") && e.contains("15"), "{e}");
     }
 
