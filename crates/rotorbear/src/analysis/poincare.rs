@@ -131,20 +131,26 @@ pub fn period_test<const D: usize>(
     let mut period = None;
     let mut harmonics_n1 = 0;
     let n_pts = points.len();
-    // cos, sin of j·2π·phase for every point and harmonic, computed once for all n (each class
-    // fit reads the rows of its points)
-    let trig: Option<Vec<Harmonics>> = other_phase.map(|p| {
-        p[..n_pts]
-            .iter()
-            .map(|&phase| {
-                let a = 2.0 * std::f64::consts::PI * phase;
-                std::array::from_fn(|j| {
-                    let (s, c) = ((j + 1) as f64 * a).sin_cos();
-                    (c, s)
-                })
-            })
-            .collect()
+    // harmonics such that a class of `len` points has ≥ 2 points per unknown
+    let harmonics_for = |len: usize| ((len / 2).saturating_sub(1) / 2).min(MAX_HARMONICS);
+    // cos, sin of j·2π·phase for every point and harmonic up to the most any class uses (the
+    // whole section's, n = 1), computed once for all n; each class fit reads its points' rows
+    let h_top = harmonics_for(n_pts);
+    let trig: Option<Vec<(f64, f64)>> = other_phase.map(|p| {
+        let mut t = Vec::with_capacity(n_pts * h_top);
+        for &phase in &p[..n_pts] {
+            let a = 2.0 * std::f64::consts::PI * phase;
+            for j in 0..h_top {
+                let (s, c) = ((j + 1) as f64 * a).sin_cos();
+                t.push((c, s));
+            }
+        }
+        t
     });
+    // one set of buffers for every class fit of every n
+    let mut fit = FitScratch::default();
+    let mut values: Vec<f64> = Vec::with_capacity(n_pts * used.len());
+    let mut class: Vec<usize> = Vec::with_capacity(n_pts);
     for n in 1..=max_period as usize {
         if n_pts / n < 4 {
             break;
@@ -152,35 +158,33 @@ pub fn period_test<const D: usize>(
         let mut sum_sq = 0.0;
         let mut count = 0usize;
         for r in 0..n {
-            let idx: Vec<usize> = (r..n_pts).step_by(n).collect();
-            let phases: Option<Vec<&Harmonics>> =
-                trig.as_ref().map(|t| idx.iter().map(|&i| &t[i]).collect());
-            // harmonics such that the class has ≥ 2 points per unknown
-            let mut h = match &phases {
-                None => 0,
-                Some(_) => ((idx.len() / 2).saturating_sub(1) / 2).min(MAX_HARMONICS),
+            class.clear();
+            class.extend((r..n_pts).step_by(n));
+            let len = class.len();
+            let mut h = if trig.is_some() {
+                harmonics_for(len)
+            } else {
+                0
             };
             if r == 0 && n == 1 {
                 harmonics_n1 = h;
             }
-            let values: Vec<Vec<f64>> = used
-                .iter()
-                .map(|&c| idx.iter().map(|&i| points[i][c] / scale[c]).collect())
-                .collect();
-            let sum_sq_per_component = if values.is_empty() {
-                Vec::new()
-            } else {
-                loop {
-                    match fit_residuals(&values, phases.as_deref(), h) {
-                        Some(res) => break res,
-                        None => h -= 1, // h = 0 (the mean) always succeeds
-                    }
-                }
-            };
-            for res in &sum_sq_per_component {
-                sum_sq += res;
+            // component-major: values[u·len + t] is used component u of the class's t-th point
+            values.clear();
+            for &c in &used {
+                values.extend(class.iter().map(|&i| points[i][c] / scale[c]));
             }
-            count += idx.len() * used.len().max(1);
+            if !used.is_empty() {
+                let rows = trig.as_deref().map(|t| (t, h_top));
+                // h = 0 (the mean) always succeeds
+                while !fit.residuals(&values, len, &class, rows, h) {
+                    h -= 1;
+                }
+                for res in &fit.sum_sq {
+                    sum_sq += res;
+                }
+            }
+            count += len * used.len().max(1);
         }
         let rel = (sum_sq / count as f64).sqrt();
         residuals.push(rel);
@@ -197,119 +201,160 @@ pub fn period_test<const D: usize>(
     }
 }
 
-/// (cos, sin) of j·2π·phase of one point, j = 1 … [`MAX_HARMONICS`].
-type Harmonics = [(f64, f64); MAX_HARMONICS];
+/// Buffers of the class fits of [`period_test`], reused from class to class.
+#[derive(Default)]
+struct FitScratch {
+    /// Basis rows [1, cos φ, sin φ, cos 2φ, …] of the class's points, m = 2h + 1 per row.
+    basis: Vec<f64>,
+    /// Upper triangle of the normal matrix (m × m, row-major).
+    upper: Vec<f64>,
+    /// The full normal matrix, then its Cholesky factor in the lower triangle.
+    factor: Vec<f64>,
+    /// Right-hand side, then the coefficients, of one series.
+    coef: Vec<f64>,
+    /// Sum of squared residuals per series of the last successful fit.
+    sum_sq: Vec<f64>,
+}
 
-/// Sums of squared residuals of the least-squares fits of each series in `values` by a Fourier
-/// series with `h` harmonics of the points' phase (`trig`, each point's [`Harmonics`]); the
-/// mean for h = 0. All series share the points' phases, so the basis and the normal matrix are
-/// built and factored once. None when the normal equations are singular (fewer distinct phases
-/// than unknowns).
-fn fit_residuals(values: &[Vec<f64>], trig: Option<&[&Harmonics]>, h: usize) -> Option<Vec<f64>> {
-    let m = 2 * h + 1;
-    let n = values.first().map_or(0, |v| v.len());
-    let mut basis = Vec::with_capacity(n * m);
-    for i in 0..n {
-        basis.push(1.0);
-        if let Some(t) = trig {
-            for &(c, s) in &t[i][..h] {
-                basis.push(c);
-                basis.push(s);
+impl FitScratch {
+    /// Least-squares fits of each series in `values` (`values.len() / len` series of `len`
+    /// points, series-major) by a Fourier series with `h` harmonics of the points' phase —
+    /// `trig`: the (cos, sin) rows of all points, `stride` harmonics a point, read at the
+    /// class's point indices `class` — or by the mean for h = 0; the sums of squared residuals
+    /// land in `self.sum_sq`. All series share the points' phases, so the basis and the normal
+    /// matrix are built and factored once. False when the normal equations are singular (fewer
+    /// distinct phases than unknowns).
+    fn residuals(
+        &mut self,
+        values: &[f64],
+        len: usize,
+        class: &[usize],
+        trig: Option<(&[(f64, f64)], usize)>,
+        h: usize,
+    ) -> bool {
+        let m = 2 * h + 1;
+        let basis = &mut self.basis;
+        basis.clear();
+        for &i in class {
+            basis.push(1.0);
+            if let Some((t, stride)) = trig {
+                for &(c, s) in &t[i * stride..i * stride + h] {
+                    basis.push(c);
+                    basis.push(s);
+                }
             }
         }
+        let upper = &mut self.upper;
+        upper.clear();
+        upper.resize(m * m, 0.0);
+        normal_upper(upper, basis, m);
+        let factor = &mut self.factor;
+        factor.clear();
+        for r in 0..m {
+            for c in 0..m {
+                factor.push(if c >= r {
+                    upper[r * m + c]
+                } else {
+                    upper[c * m + r]
+                });
+            }
+        }
+        if !cholesky(factor, m) {
+            return false;
+        }
+        self.sum_sq.clear();
+        self.coef.clear();
+        self.coef.resize(m, 0.0);
+        for v in values.chunks_exact(len) {
+            self.sum_sq
+                .push(series_sum_sq(v, basis, factor, m, &mut self.coef));
+        }
+        true
     }
-    let row = |i: usize| &basis[i * m..(i + 1) * m];
-    // the normal matrix is symmetric: accumulate its upper triangle (each entry the same sum,
-    // in the same order, as the full product) and mirror it
-    let mut ata = vec![0.0; m * m];
-    for i in 0..n {
-        let b = row(i);
+}
+
+/// Accumulates the upper triangle of the normal matrix BᵀB of the basis rows (m a row) into
+/// `upper` (zeroed, m × m): each entry the same sum, in the same point order, as the full
+/// product. Slices as arguments tell the compiler the buffers do not alias.
+fn normal_upper(upper: &mut [f64], basis: &[f64], m: usize) {
+    for b in basis.chunks_exact(m) {
         for r in 0..m {
             let br = b[r];
-            let dst = &mut ata[r * m + r..(r + 1) * m];
+            let dst = &mut upper[r * m + r..(r + 1) * m];
             for (d, bc) in dst.iter_mut().zip(&b[r..]) {
                 *d += br * bc;
             }
         }
     }
-    let ata: Vec<Vec<f64>> = (0..m)
-        .map(|r| {
-            (0..m)
-                .map(|c| {
-                    if c >= r {
-                        ata[r * m + c]
-                    } else {
-                        ata[c * m + r]
-                    }
-                })
-                .collect()
-        })
-        .collect();
-    let factor = cholesky(ata)?;
-    Some(
-        values
-            .iter()
-            .map(|v| {
-                let mut atb = vec![0.0; m];
-                for (i, &vi) in v.iter().enumerate() {
-                    for (r, b) in row(i).iter().enumerate() {
-                        atb[r] += b * vi;
-                    }
-                }
-                let coef = cholesky_solve(&factor, atb);
-                v.iter()
-                    .enumerate()
-                    .map(|(i, &vi)| {
-                        let e = vi - row(i).iter().zip(&coef).map(|(b, c)| b * c).sum::<f64>();
-                        e * e
-                    })
-                    .sum::<f64>()
-            })
-            .collect(),
-    )
 }
 
-/// Cholesky factor of a symmetric positive definite matrix; None if not safely positive.
-fn cholesky(mut a: Vec<Vec<f64>>) -> Option<Vec<Vec<f64>>> {
-    let m = a.len();
-    let scale = (0..m).fold(0.0_f64, |s, i| s.max(a[i][i]));
+/// Sum of squared residuals of the least-squares fit of series `v` on the basis rows, given the
+/// Cholesky factor of the normal matrix; `work` (length m) holds Bᵀv, then the coefficients.
+fn series_sum_sq(v: &[f64], basis: &[f64], factor: &[f64], m: usize, work: &mut [f64]) -> f64 {
+    let atb = &mut work[..m];
+    atb.fill(0.0);
+    for (&vi, b) in v.iter().zip(basis.chunks_exact(m)) {
+        for (a, b) in atb.iter_mut().zip(b) {
+            *a += b * vi;
+        }
+    }
+    cholesky_solve(factor, m, atb);
+    let coef = &*atb;
+    v.iter()
+        .zip(basis.chunks_exact(m))
+        .map(|(&vi, b)| {
+            let e = vi - b.iter().zip(coef).map(|(b, c)| b * c).sum::<f64>();
+            e * e
+        })
+        .sum::<f64>()
+}
+
+/// In-place Cholesky factor (lower triangle) of the symmetric positive definite m × m matrix
+/// `a` (row-major); false if it is not safely positive.
+fn cholesky(a: &mut [f64], m: usize) -> bool {
+    let scale = (0..m).fold(0.0_f64, |s, i| s.max(a[i * m + i]));
     for j in 0..m {
-        let mut d = a[j][j];
-        for k in 0..j {
-            d -= a[j][k] * a[j][k];
+        let (_, from_j) = a.split_at_mut(j * m);
+        let (row_j, below) = from_j.split_at_mut(m);
+        let mut d = row_j[j];
+        for &ajk in &row_j[..j] {
+            d -= ajk * ajk;
         }
         if d.is_nan() || d <= 1e-9 * scale {
-            return None;
+            return false;
         }
         let d = d.sqrt();
-        a[j][j] = d;
-        for i in j + 1..m {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= a[i][k] * a[j][k];
+        row_j[j] = d;
+        let lj = &row_j[..j];
+        for row_i in below.chunks_exact_mut(m) {
+            let mut s = row_i[j];
+            for (aik, ajk) in row_i[..j].iter().zip(lj) {
+                s -= aik * ajk;
             }
-            a[i][j] = s / d;
+            row_i[j] = s / d;
         }
     }
-    Some(a)
+    true
 }
 
-/// Solves `L Lᵀ x = b` with the factor of [`cholesky`].
-fn cholesky_solve(a: &[Vec<f64>], mut b: Vec<f64>) -> Vec<f64> {
-    let m = b.len();
+/// Solves `L Lᵀ x = b` in place with the factor of [`cholesky`].
+fn cholesky_solve(a: &[f64], m: usize, b: &mut [f64]) {
     for i in 0..m {
-        for k in 0..i {
-            b[i] -= a[i][k] * b[k];
+        let (solved, rest) = b.split_at_mut(i);
+        let mut bi = rest[0];
+        for (aik, bk) in a[i * m..i * m + i].iter().zip(solved.iter()) {
+            bi -= aik * bk;
         }
-        b[i] /= a[i][i];
+        rest[0] = bi / a[i * m + i];
     }
     for i in (0..m).rev() {
-        for k in i + 1..m {
-            b[i] -= a[k][i] * b[k];
+        let (head, solved) = b.split_at_mut(i + 1);
+        let mut bi = head[i];
+        for (k, bk) in (i + 1..m).zip(solved.iter()) {
+            bi -= a[k * m + i] * bk;
         }
-        b[i] /= a[i][i];
+        head[i] = bi / a[i * m + i];
     }
-    b
 }
 
 /// Number of clusters of `points` (leader clustering: a point joins the first cluster whose
@@ -402,5 +447,264 @@ mod tests {
             Some(1)
         );
         assert_eq!(cluster_count(&p2, [2.0], 1e-3), 2);
+    }
+
+    // ---- the period test as it was before its class fits shared their buffers (flat
+    // matrices, no per-class vectors): kept to show the new one gives the same bits
+    fn reference_period_test<const D: usize>(
+        points: &[[f64; D]],
+        other_phase: Option<&[f64]>,
+        scale: [f64; D],
+        tolerance: f64,
+        max_period: u32,
+    ) -> PeriodTest {
+        let used: Vec<usize> = (0..D).filter(|&i| scale[i] > 0.0).collect();
+        let mut residuals = Vec::new();
+        let mut period = None;
+        let mut harmonics_n1 = 0;
+        let n_pts = points.len();
+        // cos, sin of j·2π·phase for every point and harmonic, computed once for all n (each class
+        // fit reads the rows of its points)
+        let trig: Option<Vec<Harmonics>> = other_phase.map(|p| {
+            p[..n_pts]
+                .iter()
+                .map(|&phase| {
+                    let a = 2.0 * std::f64::consts::PI * phase;
+                    std::array::from_fn(|j| {
+                        let (s, c) = ((j + 1) as f64 * a).sin_cos();
+                        (c, s)
+                    })
+                })
+                .collect()
+        });
+        for n in 1..=max_period as usize {
+            if n_pts / n < 4 {
+                break;
+            }
+            let mut sum_sq = 0.0;
+            let mut count = 0usize;
+            for r in 0..n {
+                let idx: Vec<usize> = (r..n_pts).step_by(n).collect();
+                let phases: Option<Vec<&Harmonics>> =
+                    trig.as_ref().map(|t| idx.iter().map(|&i| &t[i]).collect());
+                // harmonics such that the class has ≥ 2 points per unknown
+                let mut h = match &phases {
+                    None => 0,
+                    Some(_) => ((idx.len() / 2).saturating_sub(1) / 2).min(MAX_HARMONICS),
+                };
+                if r == 0 && n == 1 {
+                    harmonics_n1 = h;
+                }
+                let values: Vec<Vec<f64>> = used
+                    .iter()
+                    .map(|&c| idx.iter().map(|&i| points[i][c] / scale[c]).collect())
+                    .collect();
+                let sum_sq_per_component = if values.is_empty() {
+                    Vec::new()
+                } else {
+                    loop {
+                        match reference_fit_residuals(&values, phases.as_deref(), h) {
+                            Some(res) => break res,
+                            None => h -= 1, // h = 0 (the mean) always succeeds
+                        }
+                    }
+                };
+                for res in &sum_sq_per_component {
+                    sum_sq += res;
+                }
+                count += idx.len() * used.len().max(1);
+            }
+            let rel = (sum_sq / count as f64).sqrt();
+            residuals.push(rel);
+            if rel <= tolerance && period.is_none() {
+                period = Some(n as u32);
+                break;
+            }
+        }
+        PeriodTest {
+            period,
+            residuals,
+            harmonics: harmonics_n1,
+            points: n_pts,
+        }
+    }
+
+    // (cos, sin) of j·2π·phase of one point, j = 1 … [`MAX_HARMONICS`].
+    type Harmonics = [(f64, f64); MAX_HARMONICS];
+
+    // Sums of squared residuals of the least-squares fits of each series in `values` by a Fourier
+    // series with `h` harmonics of the points' phase (`trig`, each point's [`Harmonics`]); the
+    // mean for h = 0. All series share the points' phases, so the basis and the normal matrix are
+    // built and factored once. None when the normal equations are singular (fewer distinct phases
+    // than unknowns).
+    fn reference_fit_residuals(
+        values: &[Vec<f64>],
+        trig: Option<&[&Harmonics]>,
+        h: usize,
+    ) -> Option<Vec<f64>> {
+        let m = 2 * h + 1;
+        let n = values.first().map_or(0, |v| v.len());
+        let mut basis = Vec::with_capacity(n * m);
+        for i in 0..n {
+            basis.push(1.0);
+            if let Some(t) = trig {
+                for &(c, s) in &t[i][..h] {
+                    basis.push(c);
+                    basis.push(s);
+                }
+            }
+        }
+        let row = |i: usize| &basis[i * m..(i + 1) * m];
+        // the normal matrix is symmetric: accumulate its upper triangle (each entry the same sum,
+        // in the same order, as the full product) and mirror it
+        let mut ata = vec![0.0; m * m];
+        for i in 0..n {
+            let b = row(i);
+            for r in 0..m {
+                let br = b[r];
+                let dst = &mut ata[r * m + r..(r + 1) * m];
+                for (d, bc) in dst.iter_mut().zip(&b[r..]) {
+                    *d += br * bc;
+                }
+            }
+        }
+        let ata: Vec<Vec<f64>> = (0..m)
+            .map(|r| {
+                (0..m)
+                    .map(|c| {
+                        if c >= r {
+                            ata[r * m + c]
+                        } else {
+                            ata[c * m + r]
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let factor = reference_cholesky(ata)?;
+        Some(
+            values
+                .iter()
+                .map(|v| {
+                    let mut atb = vec![0.0; m];
+                    for (i, &vi) in v.iter().enumerate() {
+                        for (r, b) in row(i).iter().enumerate() {
+                            atb[r] += b * vi;
+                        }
+                    }
+                    let coef = reference_cholesky_solve(&factor, atb);
+                    v.iter()
+                        .enumerate()
+                        .map(|(i, &vi)| {
+                            let e = vi - row(i).iter().zip(&coef).map(|(b, c)| b * c).sum::<f64>();
+                            e * e
+                        })
+                        .sum::<f64>()
+                })
+                .collect(),
+        )
+    }
+
+    // Cholesky factor of a symmetric positive definite matrix; None if not safely positive.
+    fn reference_cholesky(mut a: Vec<Vec<f64>>) -> Option<Vec<Vec<f64>>> {
+        let m = a.len();
+        let scale = (0..m).fold(0.0_f64, |s, i| s.max(a[i][i]));
+        for j in 0..m {
+            let mut d = a[j][j];
+            for k in 0..j {
+                d -= a[j][k] * a[j][k];
+            }
+            if d.is_nan() || d <= 1e-9 * scale {
+                return None;
+            }
+            let d = d.sqrt();
+            a[j][j] = d;
+            for i in j + 1..m {
+                let mut s = a[i][j];
+                for k in 0..j {
+                    s -= a[i][k] * a[j][k];
+                }
+                a[i][j] = s / d;
+            }
+        }
+        Some(a)
+    }
+
+    // Solves `L Lᵀ x = b` with the factor of the reference Cholesky.
+    fn reference_cholesky_solve(a: &[Vec<f64>], mut b: Vec<f64>) -> Vec<f64> {
+        let m = b.len();
+        for i in 0..m {
+            for k in 0..i {
+                b[i] -= a[i][k] * b[k];
+            }
+            b[i] /= a[i][i];
+        }
+        for i in (0..m).rev() {
+            for k in i + 1..m {
+                b[i] -= a[k][i] * b[k];
+            }
+            b[i] /= a[i][i];
+        }
+        b
+    }
+    #[test]
+    fn period_test_gives_the_bits_of_the_per_class_vector_version() {
+        // a torus-like section (two incommensurate phases), a period-3 one with noise, points
+        // with few distinct phases (singular normal equations: the fit drops harmonics), and
+        // a zero-size component
+        let golden = (5f64.sqrt() - 1.0) / 2.0;
+        let mut cases: Vec<(Vec<[f64; 4]>, Option<Vec<f64>>)> = Vec::new();
+        for n_pts in [42usize, 199, 61, 7] {
+            let phase: Vec<f64> = (0..n_pts).map(|k| (k as f64 * golden).fract()).collect();
+            let pts: Vec<[f64; 4]> = (0..n_pts)
+                .map(|k| {
+                    let p = 2.0 * PI * phase[k];
+                    let q = 2.0 * PI * (k as f64 * 0.2098).fract();
+                    [
+                        1e-5 * (p.cos() + 0.3 * (2.0 * p).sin() + 0.05 * q.cos()),
+                        2e-3 * (p.sin() - 0.1 * (3.0 * p).cos()),
+                        7e-6 * (q + p).sin(),
+                        0.0,
+                    ]
+                })
+                .collect();
+            cases.push((pts.clone(), Some(phase)));
+            cases.push((pts, None));
+        }
+        let p3: Vec<[f64; 4]> = (0..90)
+            .map(|k| {
+                let v = [1.0, -0.5, 0.25][k % 3] + 1e-7 * ((k * 7919) % 13) as f64;
+                [v, 2.0 * v, -v, 0.5]
+            })
+            .collect();
+        let p3_phase: Vec<f64> = (0..90).map(|k| (k as f64 * 0.31).fract()).collect();
+        cases.push((p3.clone(), None));
+        cases.push((p3, Some(p3_phase)));
+        let few: Vec<[f64; 4]> = (0..120)
+            .map(|k| {
+                [
+                    ((k % 5) as f64).sin(),
+                    (k as f64).cos(),
+                    0.1 * k as f64,
+                    1.0,
+                ]
+            })
+            .collect();
+        let few_phase: Vec<f64> = (0..120).map(|k| (k % 5) as f64 / 5.0).collect();
+        cases.push((few, Some(few_phase)));
+        for (pts, phase) in &cases {
+            let scale = [2e-5, 4e-3, 1.4e-5, 0.0];
+            for (tolerance, max_period) in [(1e-3, 12), (1e-9, 12), (0.5, 3)] {
+                let new = period_test(&pts[..], phase.as_deref(), scale, tolerance, max_period);
+                let old =
+                    reference_period_test(&pts[..], phase.as_deref(), scale, tolerance, max_period);
+                assert_eq!(new.period, old.period);
+                assert_eq!(new.harmonics, old.harmonics);
+                assert_eq!(new.points, old.points);
+                let bits =
+                    |r: &PeriodTest| r.residuals.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&new), bits(&old), "{} points", pts.len());
+            }
+        }
     }
 }
