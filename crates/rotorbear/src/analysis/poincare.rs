@@ -653,7 +653,9 @@ mod tests {
         // with few distinct phases (singular normal equations: the fit drops harmonics), and
         // a zero-size component
         let golden = (5f64.sqrt() - 1.0) / 2.0;
-        let mut cases: Vec<(Vec<[f64; 4]>, Option<Vec<f64>>)> = Vec::new();
+        // (section points, the other clock's phase at each)
+        type Case = (Vec<[f64; 4]>, Option<Vec<f64>>);
+        let mut cases: Vec<Case> = Vec::new();
         for n_pts in [42usize, 199, 61, 7] {
             let phase: Vec<f64> = (0..n_pts).map(|k| (k as f64 * golden).fract()).collect();
             let pts: Vec<[f64; 4]> = (0..n_pts)
