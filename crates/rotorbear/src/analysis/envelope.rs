@@ -5,7 +5,7 @@
 //! is band-pass filtered around a resonance the impacts excite (an ideal FFT filter: bins
 //! outside `[f_lo, f_hi]` set to zero), its analytic signal `x_b + i H{x_b}` formed with the
 //! Hilbert transform (`H` multiplies bin k > 0 by −i), and the magnitude — the envelope — is
-//! analysed like any record by [`super::spectrum::amplitude_spectrum`] (Hann window, mean
+//! analysed like any record by [`Spectrum::of`] (the Hann-window amplitude spectrum, mean
 //! removed). Impacts at a defect frequency f_d modulate the resonance, so the envelope
 //! spectrum shows f_d and its harmonics however high the carrier is.
 
