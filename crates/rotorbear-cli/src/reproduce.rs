@@ -950,18 +950,30 @@ pub fn reproduce(a: ReproduceArgs) -> Result<(), CliError> {
     write("report.md", &md)?;
     // HTML: the same content, figures inlined so the page opens offline.
     let mut html = String::from("<!doctype html><html><head><meta charset=\"utf-8\"><title>rotorbear reproduction</title><style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;line-height:1.4}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 6px;font-size:90%}.agrees{background:#dff0d8}.differs{background:#f8d7da}img{max-width:100%;border:1px solid #ddd;margin:6px 0}</style></head><body>\n");
-    let mut in_table = false;
-    for line in md.lines() {
-        if let Some(src) = line
-            .strip_prefix("![")
+    let figure_src = |line: &str| -> Option<String> {
+        line.strip_prefix("![")
             .and_then(|l| l.split_once("]("))
-            .map(|(_, s)| s.trim_end_matches(')'))
-        {
+            .map(|(_, s)| s.trim_end_matches(')').to_string())
+    };
+    // each figure's thumbnail (decode, box filter, encode) on its own: in parallel, used in
+    // the page's order
+    let sources: Vec<String> = md.lines().filter_map(figure_src).collect();
+    let thumbnails: Vec<Result<String, CliError>> = sources
+        .par_iter()
+        .map(|src| {
             let path = out.join(src);
             let bytes = std::fs::read(&path).map_err(|e| CliError::Other(format!("{src}: {e}")))?;
             let thumb = rotorbear_plot::png_thumbnail(&bytes, THUMBNAIL_WIDTH, &path)
                 .map_err(CliError::Plot)?;
-            let _ = writeln!(html, "<figure><a href=\"{src}\"><img alt=\"{src}\" src=\"data:image/png;base64,{}\"></a><figcaption>{} (click for full resolution)</figcaption></figure>", base64(&thumb), html_escape(src));
+            Ok(base64(&thumb))
+        })
+        .collect();
+    let mut thumbnails = thumbnails.into_iter();
+    let mut in_table = false;
+    for line in md.lines() {
+        if let Some(src) = figure_src(line) {
+            let thumb = thumbnails.next().expect("one thumbnail per figure line")?;
+            let _ = writeln!(html, "<figure><a href=\"{src}\"><img alt=\"{src}\" src=\"data:image/png;base64,{thumb}\"></a><figcaption>{} (click for full resolution)</figcaption></figure>", html_escape(&src));
             continue;
         }
         if line.starts_with('|') {
