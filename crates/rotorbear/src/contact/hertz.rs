@@ -47,7 +47,13 @@ impl Hertz {
     #[inline]
     pub(crate) fn elastic_pair(&self, d: [f64; 2]) -> Option<[f64; 2]> {
         let inside = |x: f64| x > 0.0 && x <= self.equivalent_radius;
-        (inside(d[0]) && inside(d[1])).then(|| d.map(|x| self.stiffness * x * x.sqrt()))
+        (inside(d[0]) && inside(d[1])).then(|| d.map(|x| self.force_at(x)))
+    }
+
+    /// K δ^{3/2} as `evaluate` computes it.
+    #[inline]
+    fn force_at(&self, delta: f64) -> f64 {
+        self.stiffness * delta * delta.sqrt()
     }
 }
 
@@ -67,7 +73,7 @@ impl ContactLaw for Hertz {
             });
         }
         Ok(ContactEval {
-            force: self.stiffness * delta * delta.sqrt(),
+            force: self.force_at(delta),
             regime: Regime::Elastic,
             q: plasticity_index(delta, self.equivalent_radius, self.modulus_over_yield),
         })

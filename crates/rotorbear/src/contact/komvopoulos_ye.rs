@@ -5,6 +5,8 @@ use std::f64::consts::{PI, SQRT_2};
 
 /// Upper bound of the elastic range of Q (Eq. 4).
 pub const Q_ELASTIC_LIMIT: f64 = 1.78;
+/// Eq. 4's factor 4√2/(3π) (force = A · factor · Q · S_y on the elastic branch).
+pub(crate) const ELASTIC_FORCE_FACTOR: f64 = 4.0 * SQRT_2 / (3.0 * PI);
 /// Upper bound of the small elastic–plastic range of Q (Eqs. 7–8).
 pub const Q_SMALL_LIMIT: f64 = 21.0;
 /// Upper bound of the medium elastic–plastic range of Q (Eq. 9).
@@ -161,7 +163,7 @@ impl KomvopoulosYe {
                                                                                             // x/2 and x·½ are the same correctly rounded value
             let area = _mm_mul_pd(truncated_area, _mm_set1_pd(0.5)); // Eq. 5
             let force = _mm_mul_pd(
-                _mm_mul_pd(_mm_mul_pd(area, _mm_set1_pd(4.0 * SQRT_2 / (3.0 * PI))), q),
+                _mm_mul_pd(_mm_mul_pd(area, _mm_set1_pd(ELASTIC_FORCE_FACTOR)), q),
                 _mm_set1_pd(sy),
             ); // Eq. 4
             let (mut f, mut qq) = ([0.0; 2], [0.0; 2]);
@@ -192,7 +194,7 @@ impl KomvopoulosYe {
             let area = truncated_area / 2.0; // Eq. 5
             (
                 area,
-                area * (4.0 * SQRT_2 / (3.0 * PI)) * q * sy,
+                area * ELASTIC_FORCE_FACTOR * q * sy,
                 Regime::Elastic,
                 q,
             ) // Eq. 4

@@ -25,14 +25,10 @@ use crate::model::{BallState, RotorBearing, RotorFault};
 use crate::solver::SolveError;
 #[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::*;
-use std::f64::consts::{PI, SQRT_2};
+use std::f64::consts::PI;
 
-/// Eq. 4's factor 4√2/(3π), the same constant expression as `KomvopoulosYe::area_force`'s.
-const KY_ELASTIC_FACTOR: f64 = 4.0 * SQRT_2 / (3.0 * PI);
-
-/// Upper bound of the elastic range of Q (Eq. 4; `contact::komvopoulos_ye::Q_ELASTIC_LIMIT`,
-/// private to the contact laws; a test pins the two together through the law's regimes).
-pub(crate) const Q_ELASTIC_LIMIT: f64 = 1.78;
+/// Eq. 4's factor and the upper bound of the elastic range of Q: the law's own constants.
+pub(crate) use crate::contact::{ELASTIC_FORCE_FACTOR as KY_ELASTIC_FACTOR, Q_ELASTIC_LIMIT};
 
 /// One value per lane.
 pub(crate) type V = [f64; LANES];

@@ -400,12 +400,12 @@ fn an_observer_that_reads_no_balls_gets_the_summary_of_the_balls_it_was_spared()
     }
 }
 
-/// One right-hand side of both forms on the same rotors and state: (dydt, alive, faults and the
-/// recorded ball arrays) of the alive lanes, as bits.
+/// One right-hand side of both forms on the same rotors and state: the alive mask, dydt and the
+/// recorded ball arrays of the alive lanes as bits, and every lane's fault as text.
 #[cfg(target_arch = "x86_64")]
-fn both_forms(models: &[RotorBearing], t: f64, y: &[lanes::V; 4]) -> [Vec<u64>; 2] {
-    let mut out = [Vec::new(), Vec::new()];
-    for (form, bits) in out.iter_mut().enumerate() {
+fn both_forms(models: &[RotorBearing], t: f64, y: &[lanes::V; 4]) -> [(Vec<u64>, Vec<String>); 2] {
+    let mut out = [(Vec::new(), Vec::new()), (Vec::new(), Vec::new())];
+    for (form, (bits, faults)) in out.iter_mut().enumerate() {
         let mut r = lanes::Rotors::new(models);
         let law = lanes::lane_law(&r.contacts);
         let lanes::LaneLaw::Ky(ky) = &law else {
@@ -420,7 +420,7 @@ fn both_forms(models: &[RotorBearing], t: f64, y: &[lanes::V; 4]) -> [Vec<u64>; 
         }
         bits.push(r.alive);
         for l in 0..LANES {
-            bits.push(format!("{:?}", r.faults[l]).len() as u64);
+            faults.push(format!("{:?}", r.faults[l]));
             if !r.is_alive(l) {
                 continue;
             }
