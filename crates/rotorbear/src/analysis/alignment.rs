@@ -258,7 +258,7 @@ fn start_vectors<const N: usize, const K: usize>(active: &[bool; N]) -> [[f64; N
 }
 
 /// Collects per-interval values and finishes into [`AlignmentIndices`].
-struct Tracker<const N: usize> {
+pub(crate) struct Tracker<const N: usize> {
     metric: [f64; N],
     sum: f64,
     averaged: usize,
@@ -269,10 +269,23 @@ struct Tracker<const N: usize> {
 }
 
 impl<const N: usize> Tracker<N> {
+    /// An empty record for vectors measured in `metric`.
+    pub(crate) fn new(metric: [f64; N]) -> Self {
+        Tracker {
+            metric,
+            sum: 0.0,
+            averaged: 0,
+            lyap_history: Vec::new(),
+            sali: Vec::new(),
+            gali2: Vec::new(),
+            gali3: Vec::new(),
+        }
+    }
+
     /// Normalises the vectors (scaled metric), records the indices at time `t` (since the
     /// start) and, past the transient, the first vector's growth. Returns false when a vector
     /// collapsed or overflowed.
-    fn record<const K: usize>(
+    pub(crate) fn record<const K: usize>(
         &mut self,
         w: &mut [[f64; N]; K],
         t: f64,
@@ -311,7 +324,7 @@ impl<const N: usize> Tracker<N> {
         true
     }
 
-    fn finish(self, span: f64) -> AlignmentIndices {
+    pub(crate) fn finish(self, span: f64) -> AlignmentIndices {
         let lyapunov = finish_lyapunov(self.sum, span, self.averaged, &self.lyap_history);
         AlignmentIndices {
             lyapunov,
@@ -369,12 +382,37 @@ pub fn flow_indices<const N: usize, S: Variational<N>>(
     metric: [f64; N],
     settings: FlowIndexSettings,
 ) -> std::result::Result<AlignmentIndices, SolveError<S::Fault>> {
-    // as many vectors as active dimensions allow, up to three
-    if metric.iter().filter(|m| **m > 0.0).count() >= 3 {
+    if vector_count(&metric) == 3 {
         flow_indices_k::<N, 3, S>(system, t0, y0, metric, settings)
     } else {
         flow_indices_k::<N, 2, S>(system, t0, y0, metric, settings)
     }
+}
+
+/// How many deviation vectors [`flow_indices`] integrates in `metric`: as many as active
+/// dimensions allow, up to three (at least two).
+pub(crate) fn vector_count<const N: usize>(metric: &[f64; N]) -> usize {
+    if metric.iter().filter(|m| **m > 0.0).count() >= 3 {
+        3
+    } else {
+        2
+    }
+}
+
+/// The K start vectors of [`flow_indices`] in `metric` (unit vectors of the scaled metric,
+/// scaled back).
+pub(crate) fn initial_deviations<const N: usize, const K: usize>(
+    metric: &[f64; N],
+) -> [[f64; N]; K] {
+    let active = metric.map(|m| m > 0.0);
+    let unit: [[f64; N]; K] = start_vectors(&active);
+    unit.map(|u| {
+        let mut v = [0.0; N];
+        for i in 0..N {
+            v[i] = u[i] * metric[i];
+        }
+        v
+    })
 }
 
 fn flow_indices_k<const N: usize, const K: usize, S: Variational<N>>(
@@ -384,28 +422,12 @@ fn flow_indices_k<const N: usize, const K: usize, S: Variational<N>>(
     metric: [f64; N],
     settings: FlowIndexSettings,
 ) -> std::result::Result<AlignmentIndices, SolveError<S::Fault>> {
-    let active = metric.map(|m| m > 0.0);
-    let unit: [[f64; N]; K] = start_vectors(&active);
-    let mut w = unit.map(|u| {
-        let mut v = [0.0; N];
-        for i in 0..N {
-            v[i] = u[i] * metric[i];
-        }
-        v
-    });
+    let mut w: [[f64; N]; K] = initial_deviations(&metric);
     let h = settings.step;
     let m = settings.steps_per_renormalisation.max(1);
     let interval = m as f64 * h;
     let rk = TangentRk4::new(h);
-    let mut tracker = Tracker {
-        metric,
-        sum: 0.0,
-        averaged: 0,
-        lyap_history: Vec::new(),
-        sali: Vec::new(),
-        gali2: Vec::new(),
-        gali3: Vec::new(),
-    };
+    let mut tracker = Tracker::new(metric);
     let mut y = y0;
     let total = settings.transient_renormalisations + settings.renormalisations;
     for k in 0..total {

@@ -199,43 +199,47 @@ pub use crate::simulate::steady_start as window_start;
 /// the largest exponent is computed by [`lyapunov::rotor_largest_exponent`] from the first
 /// sample over the window's span (cost: two model integrations of the window).
 pub fn analyze(case: &Case, samples: &[StoredSample]) -> Result<AnalysisReport> {
-    analyze_inner(case, samples, case.analysis.envelope)
+    analyze_inner(case, samples, case.analysis.envelope, None)
 }
 
 /// [`analyze`] without the envelope spectrum whatever `analysis.envelope` says (a sweep's
 /// tables hold nothing of it): `envelope` is `None` and
 /// `characteristic.envelope_skipped` says why; everything else is the same bits.
 pub fn analyze_without_envelope(case: &Case, samples: &[StoredSample]) -> Result<AnalysisReport> {
-    analyze_inner(case, samples, false)
+    analyze_inner(case, samples, false, None)
+}
+
+/// [`analyze_without_envelope`] with the alignment indices already computed by the caller
+/// (the SIMD lanes integrate several points' variational equations at once,
+/// [`crate::ensemble`]): `indices` must be what [`tangent_plan`]'s plan gives, or its error;
+/// None computes them here as [`analyze`] does.
+pub(crate) fn analyze_without_envelope_given(
+    case: &Case,
+    samples: &[StoredSample],
+    indices: Option<Result<AlignmentIndices>>,
+) -> Result<AnalysisReport> {
+    analyze_inner(case, samples, false, indices)
 }
 
 fn analyze_inner(
     case: &Case,
     samples: &[StoredSample],
     with_envelope: bool,
+    given: Option<Result<AlignmentIndices>>,
 ) -> Result<AnalysisReport> {
     case.validate()?;
-    let start = window_start(case);
-    let tol = 1e-9 * case.solver.dt;
-    let first = samples.partition_point(|s| s.t < start - tol);
-    let samples = &samples[first..];
+    let samples = steady_window(case, samples);
     let settings = AnalysisSettings::from_case(case)?;
     let (lyap, indices) = if case.analysis.lyapunov && samples.len() >= 2 {
         let span = samples[samples.len() - 1].t - samples[0].t;
         let scale = state_ranges(samples);
         let s0 = samples[0];
-        // the variational equations follow the loading curve only: with unloading histories
-        // or dented races, and with bearing faults (whose interference changes they do not
-        // follow) the two-trajectory method (its `method` field says so) is used
-        let method =
-            if case.contact.unloading || case.contact.race_memory || case.bearing.has_faults() {
-                crate::case::LyapunovMethod::TwoTrajectory
-            } else {
-                case.analysis.lyapunov_method
-            };
-        match method {
+        match effective_lyapunov_method(case) {
             crate::case::LyapunovMethod::Tangent => {
-                let ind = rotor_alignment_indices(case, s0.state, s0.t, scale, span)?;
+                let ind = match given {
+                    Some(indices) => indices?,
+                    None => rotor_alignment_indices(case, s0.state, s0.t, scale, span)?,
+                };
                 (Some(ind.lyapunov.clone()), Some(ind))
             }
             crate::case::LyapunovMethod::TwoTrajectory => (
@@ -272,6 +276,62 @@ fn analyze_inner(
     Ok(report)
 }
 
+/// The samples of `samples` from [`window_start`] on.
+fn steady_window<'s>(case: &Case, samples: &'s [StoredSample]) -> &'s [StoredSample] {
+    let tol = 1e-9 * case.solver.dt;
+    let first = samples.partition_point(|s| s.t < window_start(case) - tol);
+    &samples[first..]
+}
+
+/// The exponent method [`analyze`] takes: the variational equations follow the loading curve
+/// only, so with unloading histories or dented races, and with bearing faults (whose
+/// interference changes they do not follow), the two-trajectory method (its `method` field
+/// says so) replaces the tangent one.
+fn effective_lyapunov_method(case: &Case) -> crate::case::LyapunovMethod {
+    if case.contact.unloading || case.contact.race_memory || case.bearing.has_faults() {
+        crate::case::LyapunovMethod::TwoTrajectory
+    } else {
+        case.analysis.lyapunov_method
+    }
+}
+
+/// What [`analyze`] integrates for a run's alignment indices by the variational equations:
+/// the start of the steady window, the metric and the renormalisation schedule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct TangentPlan {
+    /// Time of the first window sample (s).
+    pub start_time: f64,
+    /// State there.
+    pub start_state: [f64; 4],
+    /// Size of the motion per state component ([`isotropic_metric`]).
+    pub metric: [f64; 4],
+    /// RK4 step and renormalisation schedule.
+    pub settings: alignment::FlowIndexSettings,
+}
+
+/// The plan of the alignment indices [`analyze`] computes from a run's `samples` (all of
+/// them or the steady window), or None when it computes none or takes the two-trajectory
+/// exponent; an error where [`analyze`] would fail before integrating (too short a window,
+/// an equilibrium).
+pub(crate) fn tangent_plan(case: &Case, samples: &[StoredSample]) -> Option<Result<TangentPlan>> {
+    let samples = steady_window(case, samples);
+    if !(case.analysis.lyapunov
+        && samples.len() >= 2
+        && effective_lyapunov_method(case) == crate::case::LyapunovMethod::Tangent)
+    {
+        return None;
+    }
+    let span = samples[samples.len() - 1].t - samples[0].t;
+    let s0 = samples[0];
+    Some(plan_alignment(
+        case,
+        s0.state,
+        s0.t,
+        state_ranges(samples),
+        span,
+    ))
+}
+
 /// Metric of the deviation vectors: one scale for both displacements and one for both
 /// velocities (the larger ranges), so the norm is isotropic in the bearing plane.
 fn isotropic_metric(scale: [f64; 4]) -> [f64; 4] {
@@ -290,7 +350,18 @@ pub fn rotor_alignment_indices(
     scale: [f64; 4],
     span: f64,
 ) -> Result<AlignmentIndices> {
-    let mut model = crate::model::RotorBearing::from_case(case)?;
+    let plan = plan_alignment(case, start_state, start_time, scale, span)?;
+    run_tangent_plan(case, &plan)
+}
+
+/// The [`TangentPlan`] of [`rotor_alignment_indices`].
+fn plan_alignment(
+    case: &Case,
+    start_state: [f64; 4],
+    start_time: f64,
+    scale: [f64; 4],
+    span: f64,
+) -> Result<TangentPlan> {
     let dt = case.solver.dt;
     let steps = ((case.analysis.lyapunov_interval / dt).round() as u64).max(1);
     let intervals = (span / (steps as f64 * dt)).floor() as usize;
@@ -311,29 +382,30 @@ pub fn rotor_alignment_indices(
             "alignment indices: the motion has zero size (an equilibrium)".into(),
         ));
     }
-    alignment::flow_indices(
-        &mut model,
+    Ok(TangentPlan {
         start_time,
         start_state,
         metric,
-        alignment::FlowIndexSettings {
+        settings: alignment::FlowIndexSettings {
             step: dt,
             steps_per_renormalisation: steps,
             transient_renormalisations: transient,
             renormalisations: intervals - transient,
         },
-    )
-    .map_err(|e| match e {
-        crate::solver::SolveError::Rhs { time, fault } => model.fault_error(time, fault),
-        crate::solver::SolveError::NonFinite { time } => Error::Diverged { time },
-        crate::solver::SolveError::StepSizeUnderflow { time, step } => {
-            Error::StepSizeUnderflow { time, step }
-        }
-        crate::solver::SolveError::StepBudget { time, step, steps } => {
-            Error::StepBudget { time, step, steps }
-        }
-        crate::solver::SolveError::Sink(e) => e,
     })
+}
+
+/// Integrates `plan` with the rotor model of `case` on the scalar path.
+pub(crate) fn run_tangent_plan(case: &Case, plan: &TangentPlan) -> Result<AlignmentIndices> {
+    let mut model = crate::model::RotorBearing::from_case(case)?;
+    alignment::flow_indices(
+        &mut model,
+        plan.start_time,
+        plan.start_state,
+        plan.metric,
+        plan.settings,
+    )
+    .map_err(|e| crate::simulate::solve_error(&model, e))
 }
 
 /// True when consecutive samples are exactly one solver step apart (RK4 runs recorded with

@@ -70,7 +70,7 @@ pub(crate) trait LaneContact {
 /// AVX; `half` is 0 or 1.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-unsafe fn load(v: &V, half: usize) -> __m256d {
+pub(super) unsafe fn load(v: &V, half: usize) -> __m256d {
     _mm256_loadu_pd(v.as_ptr().add(4 * half))
 }
 
@@ -80,7 +80,7 @@ unsafe fn load(v: &V, half: usize) -> __m256d {
 /// AVX; `half` is 0 or 1.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-unsafe fn store(v: &mut V, half: usize, x: __m256d) {
+pub(super) unsafe fn store(v: &mut V, half: usize, x: __m256d) {
     _mm256_storeu_pd(v.as_mut_ptr().add(4 * half), x)
 }
 
@@ -143,7 +143,7 @@ unsafe fn zero_aux() -> __m256d {
 
 /// The byte mask (lane l in byte l) of a 8-bit lane mask (lane l in bit l).
 #[cfg(target_arch = "x86_64")]
-const BYTE_MASKS: [u64; 256] = {
+pub(super) const BYTE_MASKS: [u64; 256] = {
     let mut t = [0u64; 256];
     let mut b = 0;
     while b < 256 {
@@ -648,7 +648,7 @@ impl Rotors {
 
     /// (cos ωt, sin ωt, cos ω_c t, sin ω_c t) of every lane.
     #[inline(always)]
-    fn phases(&mut self, t: f64) -> [V; 4] {
+    pub(super) fn phases(&mut self, t: f64) -> [V; 4] {
         let mut out = [[0.0; LANES]; 4];
         if self.clocks.len() == 1 {
             let p = self.clocks[0].at(t);

@@ -52,10 +52,12 @@
 
 mod kernel;
 mod lanes;
+mod tangent;
 #[cfg(test)]
 mod tests;
 
 pub use kernel::Isa;
+pub(crate) use tangent::{alignment, TangentRun};
 
 use crate::case::{Case, SolverMethod};
 use crate::model::{BallState, RotorBearing};

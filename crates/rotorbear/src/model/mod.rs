@@ -447,30 +447,37 @@ impl RotorBearing {
 
 /// Relative interference step of the one-sided difference that gives a contact's stiffness
 /// dF/dδ inside its regime (truncation error ≈ step/4 for F ∝ δ^{3/2}).
-const STIFFNESS_STEP: f64 = 1e-6;
+pub(crate) const STIFFNESS_STEP: f64 = 1e-6;
+
+/// Contact force F(δ) and stiffness dF/dδ of one ball of `contact` at total interference
+/// `delta > 0`, the derivative taken inside the regime of δ (one-sided where the neighbour lies
+/// in another regime), so it is the stiffness of the smooth branch the ball is on.
+pub(crate) fn force_and_stiffness(
+    contact: &BallContact,
+    delta: f64,
+) -> std::result::Result<(f64, Regime, f64), ContactFault> {
+    let h = STIFFNESS_STEP * delta;
+    // both ends on the elastic branch (nearly always): one pass, the same bits
+    if let Some([f, fu]) = contact.elastic_pair(delta, delta + h) {
+        return Ok((f, Regime::Elastic, (fu - f) / h));
+    }
+    let (f, regime, _) = contact.evaluate_summary(delta)?;
+    let (fu, ru, _) = contact.evaluate_summary(delta + h)?;
+    if ru == regime {
+        return Ok((f, regime, (fu - f) / h));
+    }
+    let (fd, _, _) = contact.evaluate_summary(delta - h)?;
+    Ok((f, regime, (f - fd) / h))
+}
+
+/// Whether a ball whose regime went from `previous` to `regime` over a step receives a
+/// saltation (a force jump between them: not from or to the elastic branch or no contact only).
+#[inline(always)]
+pub(crate) fn needs_saltation(previous: Regime, regime: Regime) -> bool {
+    regime != previous && regime.max(previous) != Regime::Elastic
+}
 
 impl RotorBearing {
-    /// Contact force F(δ) and stiffness dF/dδ of one ball at total interference `delta > 0`,
-    /// the derivative taken inside the regime of δ (one-sided where the neighbour lies in
-    /// another regime), so it is the stiffness of the smooth branch the ball is on.
-    fn force_and_stiffness(
-        &self,
-        delta: f64,
-    ) -> std::result::Result<(f64, Regime, f64), ContactFault> {
-        let h = STIFFNESS_STEP * delta;
-        // both ends on the elastic branch (nearly always): one pass, the same bits
-        if let Some([f, fu]) = self.contact.elastic_pair(delta, delta + h) {
-            return Ok((f, Regime::Elastic, (fu - f) / h));
-        }
-        let (f, regime, _) = self.contact.evaluate_summary(delta)?;
-        let (fu, ru, _) = self.contact.evaluate_summary(delta + h)?;
-        if ru == regime {
-            return Ok((f, regime, (fu - f) / h));
-        }
-        let (fd, _, _) = self.contact.evaluate_summary(delta - h)?;
-        Ok((f, regime, (f - fd) / h))
-    }
-
     /// Sum of the force jumps F(δ*⁺) − F(δ*⁻) at every regime boundary δ* between the
     /// interferences `a` and `b` (N). Boundaries from no contact are continuous (F(0⁺) = 0).
     fn force_jump_between(&self, a: f64, b: f64) -> std::result::Result<f64, ContactFault> {
@@ -532,8 +539,7 @@ impl Variational<4> for RotorBearing {
             let st = sc * co + cc * so;
             let delta = y[0] * ct + y[2] * st - self.clearance;
             if delta > 0.0 {
-                let (f, _, k) = self
-                    .force_and_stiffness(delta)
+                let (f, _, k) = force_and_stiffness(&self.contact, delta)
                     .map_err(|fault| RotorFault { ball: j + 1, fault })?;
                 fx += f * ct;
                 fy += f * st;
@@ -574,8 +580,6 @@ impl Variational<4> for RotorBearing {
         if first {
             self.saltation_balls = vec![(0.0, Regime::NoContact); self.ball_offsets.len()];
         }
-        let inv_m = 1.0 / self.mass;
-        let wc = self.cage_speed_at(t);
         for j in 0..self.ball_offsets.len() {
             let (co, so) = self.ball_offsets[j];
             let ct = cc * co - sc * so;
@@ -591,23 +595,42 @@ impl Variational<4> for RotorBearing {
             };
             let (previous_delta, previous_regime) = self.saltation_balls[j];
             self.saltation_balls[j] = (delta, regime);
-            if first || regime == previous_regime || regime.max(previous_regime) == Regime::Elastic
-            {
+            if first || !needs_saltation(previous_regime, regime) {
                 continue;
             }
-            let jump = self
-                .force_jump_between(previous_delta, delta)
-                .map_err(|fault| RotorFault { ball: j + 1, fault })?;
-            let rate = (y[1] * ct + y[3] * st + wc * (-y[0] * st + y[2] * ct)).abs();
-            if jump == 0.0 || rate == 0.0 {
-                continue;
-            }
-            let gain = -jump * inv_m / rate;
-            for w in deviations.iter_mut() {
-                let along = ct * w[0] + st * w[2];
-                w[1] += gain * ct * along;
-                w[3] += gain * st * along;
-            }
+            self.kick_ball(j, (ct, st), (previous_delta, delta), t, y, deviations)?;
+        }
+        Ok(())
+    }
+}
+
+impl RotorBearing {
+    /// The saltation of ball `j` (direction (cos θ, sin θ) = `ct_st`) whose interference went
+    /// from `previous_delta` to `delta` across a regime boundary over the step ending at
+    /// `(t, y)`: [`Variational::saltation`]'s kick, applied to every deviation vector.
+    pub(crate) fn kick_ball(
+        &self,
+        j: usize,
+        (ct, st): (f64, f64),
+        (previous_delta, delta): (f64, f64),
+        t: f64,
+        y: &[f64; 4],
+        deviations: &mut [[f64; 4]],
+    ) -> std::result::Result<(), RotorFault> {
+        let inv_m = 1.0 / self.mass;
+        let wc = self.cage_speed_at(t);
+        let jump = self
+            .force_jump_between(previous_delta, delta)
+            .map_err(|fault| RotorFault { ball: j + 1, fault })?;
+        let rate = (y[1] * ct + y[3] * st + wc * (-y[0] * st + y[2] * ct)).abs();
+        if jump == 0.0 || rate == 0.0 {
+            return Ok(());
+        }
+        let gain = -jump * inv_m / rate;
+        for w in deviations.iter_mut() {
+            let along = ct * w[0] + st * w[2];
+            w[1] += gain * ct * along;
+            w[3] += gain * st * along;
         }
         Ok(())
     }

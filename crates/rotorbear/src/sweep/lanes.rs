@@ -5,11 +5,14 @@
 //! on its own. A lane computes exactly what the scalar path computes, so the rows are the same
 //! bytes as [`super::evaluate_point`]'s whatever the block boundaries, the thread count or the
 //! shard split; only the `timing` table (wall time, which is never reproducible) differs: a
-//! point's wall time there is its share of the block's simulation plus its own analyses.
+//! point's wall time there is its share of the block's simulation and variational integration
+//! plus its own analyses.
 //!
-//! The analyses themselves (spectrum, sections, period test, classification, and the Lyapunov
-//! exponent where asked, computed by [`crate::analysis::analyze`] exactly as for a scalar run)
-//! stay per point and scalar.
+//! The alignment indices and tangent exponent (the variational equations over the steady
+//! window, where the analysis asks for them) are integrated in lanes as well
+//! ([`crate::ensemble::alignment`], the same bits as the scalar integration); the other
+//! analyses (spectrum, sections, period test, classification, computed by
+//! [`crate::analysis::analyze`] exactly as for a scalar run) stay per point and scalar.
 
 use super::point::{reduce_point, PointResult};
 use super::SweepSpec;
@@ -62,9 +65,32 @@ pub(crate) fn run_point_block(spec: &SweepSpec, first: u64, end: u64) -> Vec<Vec
         .zip(recorders.iter_mut())
         .map(|(c, r)| ensemble::Run::new(c, r))
         .collect();
-    let mut reports = ensemble::run(&mut runs).into_iter();
+    let reports = ensemble::run(&mut runs);
     drop(runs);
+    // the variational equations of the points whose analyses integrate them, in lanes too
+    let plans: Vec<Option<analysis::TangentPlan>> = ok
+        .iter()
+        .zip(&reports)
+        .zip(&recorders)
+        .map(|((case, report), rec)| match report {
+            // a plan's error is met again, as the scalar path meets it, by the analysis
+            Ok(_) => analysis::tangent_plan(case, &rec.samples).and_then(|p| p.ok()),
+            Err(_) => None,
+        })
+        .collect();
+    let tangent_runs: Vec<ensemble::TangentRun> = ok
+        .iter()
+        .zip(&plans)
+        .filter_map(|(&case, plan)| plan.map(|plan| ensemble::TangentRun { case, plan }))
+        .collect();
+    let mut computed = ensemble::alignment(&tangent_runs).into_iter();
+    let mut given = plans
+        .iter()
+        .map(|p| p.map(|_| computed.next().expect("one result per plan")))
+        .collect::<Vec<_>>()
+        .into_iter();
     let simulation_share = started.elapsed().as_secs_f64() / indices.len() as f64;
+    let mut reports = reports.into_iter();
     let mut recorders = recorders.into_iter();
     indices
         .iter()
@@ -74,8 +100,9 @@ pub(crate) fn run_point_block(spec: &SweepSpec, first: u64, end: u64) -> Vec<Vec
             let outcome = case.as_ref().map_err(|e| e.to_string()).and_then(|case| {
                 let report = reports.next().expect("one report per run");
                 let rec = recorders.next().expect("one recorder per run");
+                let indices = given.next().expect("one entry per run");
                 report
-                    .and_then(|r| reduce_point(case, &r, &rec.samples, &spec.point))
+                    .and_then(|r| reduce_point(case, &r, &rec.samples, &spec.point, indices))
                     .map_err(|e| e.to_string())
             });
             let mut r = outcome.unwrap_or_else(PointResult::failed);

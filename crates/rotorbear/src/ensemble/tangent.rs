@@ -1,0 +1,896 @@
+//! The variational equations of several runs in SIMD lanes: the alignment indices (SALI,
+//! GALI_2, GALI_3) and the tangent largest exponent of up to [`LANES`] sweep points at once.
+//!
+//! [`crate::analysis::alignment::flow_indices`] integrates a rotor's state with K deviation
+//! vectors by [`crate::solver::TangentRk4`]: four right-hand sides with the bearing stiffness
+//! matrix per step (each ball's stiffness a one-sided difference of its force,
+//! `model::force_and_stiffness`), the Komvopoulos–Ye saltations after each step
+//! (`Variational::saltation`), a renormalisation every `steps_per_renormalisation` steps. Here
+//! the lanes of one [`super::Family`] do the same together, and **each lane computes exactly
+//! what the scalar path computes**: the ball loop is written out in AVX intrinsics with the
+//! lane contact forms of [`super::lanes`] at δ and at δ + 10⁻⁶ δ, both on the elastic branch
+//! (nearly always) — the same bits as the scalar law's `elastic_pair`; a lane off it takes the
+//! scalar `force_and_stiffness` itself. The Jacobian–vector products and RK4 stages repeat
+//! `TangentRk4`'s arithmetic operation for operation (plain lane loops the compiler vectorises);
+//! the saltations and the renormalisations (rare, and per lane) are the scalar code's.
+//!
+//! One change of order, none of result: the scalar path evaluates each step's end state twice
+//! — the saltation's regimes, then the next step's first stage at the same time and state —
+//! and the lanes once, keeping the saltation's faults (which come first) apart from the
+//! stage's (which the scalar path meets only if a next step in the same interval follows; the
+//! next interval restarts its clock grid and evaluates its first stage afresh, as the scalar
+//! path does).
+//!
+//! Lanes run where the CPU has AVX2; elsewhere every run takes the scalar path.
+
+// One lane index across several per-lane arrays reads as the scalar formula it repeats.
+#![allow(clippy::needless_range_loop)]
+
+use super::lanes::{LaneContact, LaneLaw, Rotors, V};
+use super::{family, Family, LANES};
+use crate::analysis::alignment::{initial_deviations, vector_count, AlignmentIndices, Tracker};
+use crate::analysis::{run_tangent_plan, TangentPlan};
+use crate::case::Case;
+use crate::contact::{ContactFault, Regime};
+use crate::model::{force_and_stiffness, needs_saltation, RotorBearing, RotorFault};
+use crate::solver::SolveError;
+use crate::Result;
+
+/// One run's variational integration for [`alignment`].
+pub(crate) struct TangentRun<'a> {
+    /// The case (its model is built from it).
+    pub case: &'a Case,
+    /// What to integrate ([`crate::analysis::tangent_plan`]).
+    pub plan: TangentPlan,
+}
+
+/// What runs sharing lanes must have in common: the model family and the schedule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Key {
+    family: Family,
+    start_time_bits: u64,
+    step_bits: u64,
+    steps_per_renormalisation: u64,
+    transient: usize,
+    renormalisations: usize,
+}
+
+fn key(run: &TangentRun<'_>, model: &RotorBearing) -> Option<Key> {
+    let s = run.plan.settings;
+    Some(Key {
+        family: family(run.case, model)?,
+        start_time_bits: run.plan.start_time.to_bits(),
+        step_bits: s.step.to_bits(),
+        steps_per_renormalisation: s.steps_per_renormalisation.max(1),
+        transient: s.transient_renormalisations,
+        renormalisations: s.renormalisations,
+    })
+}
+
+/// The alignment indices of every run: result `i` is what
+/// [`crate::analysis::rotor_alignment_indices`] returns for run `i`, bit for bit. Consecutive
+/// runs of one family and schedule share lanes (groups of up to [`LANES`]) where the CPU has
+/// AVX2; the rest run one by one on the scalar path.
+pub(crate) fn alignment(runs: &[TangentRun<'_>]) -> Vec<Result<AlignmentIndices>> {
+    let lanes_available = super::Isa::Avx2.is_available();
+    let models: Vec<Result<RotorBearing>> = runs
+        .iter()
+        .map(|r| RotorBearing::from_case(r.case))
+        .collect();
+    let keys: Vec<Option<Key>> = runs
+        .iter()
+        .zip(&models)
+        .map(|(r, m)| match m {
+            Ok(m) if lanes_available => key(r, m),
+            _ => None,
+        })
+        .collect();
+    let mut out: Vec<Result<AlignmentIndices>> = Vec::with_capacity(runs.len());
+    let mut i = 0;
+    while i < runs.len() {
+        let mut end = i + 1;
+        if keys[i].is_some() {
+            while end < runs.len() && end - i < LANES && keys[end] == keys[i] {
+                end += 1;
+            }
+        }
+        if end - i == 1 {
+            out.push(run_tangent_plan(runs[i].case, &runs[i].plan));
+        } else {
+            let group: Vec<RotorBearing> = models[i..end]
+                .iter()
+                .map(|m| m.as_ref().expect("runs with a key have a model").clone())
+                .collect();
+            out.extend(run_group(&runs[i..end], group));
+        }
+        i = end;
+    }
+    out
+}
+
+/// 2 ≤ runs.len() ≤ LANES runs of one [`Key`], with their models.
+fn run_group(runs: &[TangentRun<'_>], models: Vec<RotorBearing>) -> Vec<Result<AlignmentIndices>> {
+    let k = runs.len();
+    debug_assert!((2..=LANES).contains(&k));
+    // padding lanes repeat the first run; their results are dropped
+    let pick = |l: usize| if l < k { l } else { 0 };
+    let models: Vec<RotorBearing> = (0..LANES).map(|l| models[pick(l)].clone()).collect();
+    let plans: [TangentPlan; LANES] = std::array::from_fn(|l| runs[pick(l)].plan);
+    let rotors = Rotors::new(&models);
+    let law = super::lanes::lane_law(&rotors.contacts);
+    let n = rotors.offsets.len();
+    let mut lanes = LaneTangent {
+        rotors,
+        models,
+        y: std::array::from_fn(|i| std::array::from_fn(|l| plans[l].start_state[i])),
+        w: [[[0.0; LANES]; 4]; 3],
+        vectors: std::array::from_fn(|l| vector_count(&plans[l].metric)),
+        trackers: plans.iter().map(|p| Tracker::new(p.metric)).collect(),
+        end: StepEnd::new(n),
+        previous_delta: vec![[0.0; LANES]; n],
+        previous_regime: vec![[Regime::NoContact as u8; LANES]; n],
+    };
+    for l in 0..LANES {
+        let w: [[f64; 4]; 3] = if lanes.vectors[l] == 3 {
+            initial_deviations::<4, 3>(&plans[l].metric)
+        } else {
+            let [a, b] = initial_deviations::<4, 2>(&plans[l].metric);
+            // a third vector of zeros stays zero and is never read
+            [a, b, [0.0; 4]]
+        };
+        lanes.set_deviations(l, &w);
+    }
+    // SAFETY: the caller checked that the CPU has AVX2.
+    unsafe { integrate_avx2(&mut lanes, &law, &plans[0]) };
+    let span = plans[0].settings.renormalisations as f64
+        * (plans[0].settings.steps_per_renormalisation.max(1) as f64 * plans[0].settings.step);
+    let LaneTangent {
+        mut rotors,
+        models,
+        trackers,
+        ..
+    } = lanes;
+    trackers
+        .into_iter()
+        .take(k)
+        .enumerate()
+        .map(|(l, tracker)| match rotors.faults[l].take() {
+            Some(fault) => Err(crate::simulate::solve_error(&models[l], fault)),
+            None => Ok(tracker.finish(span)),
+        })
+        .collect()
+}
+
+/// The ball records of an evaluation at a step's end, for the saltations.
+struct StepEnd {
+    /// Interference of each ball and lane.
+    delta: Vec<V>,
+    /// `Regime as u8` of each ball and lane.
+    regime: Vec<[u8; LANES]>,
+    /// cos and sin of the cage angle of each lane.
+    cage_phase: [V; 2],
+    /// The first ball (index, fault) whose regime could not be evaluated: the saltation fails.
+    saltation_fault: [Option<(usize, ContactFault)>; LANES],
+    /// The first ball whose force and stiffness could not be evaluated: the next step's first
+    /// stage fails.
+    stage_fault: [Option<(usize, ContactFault)>; LANES],
+}
+
+impl StepEnd {
+    fn new(balls: usize) -> Self {
+        StepEnd {
+            delta: vec![[0.0; LANES]; balls],
+            regime: vec![[0; LANES]; balls],
+            cage_phase: [[0.0; LANES]; 2],
+            saltation_fault: [None; LANES],
+            stage_fault: [None; LANES],
+        }
+    }
+}
+
+/// The lanes' state, deviation vectors and records.
+struct LaneTangent {
+    rotors: Rotors,
+    /// Each lane's model (saltation kicks, error messages).
+    models: Vec<RotorBearing>,
+    y: [V; 4],
+    /// Deviation vector v, component i, lane l: `w[v][i][l]`.
+    w: [[V; 4]; 3],
+    /// Vectors each lane integrates (2 or 3, `vector_count`).
+    vectors: [usize; LANES],
+    trackers: Vec<Tracker<4>>,
+    end: StepEnd,
+    /// The saltation's record of the previous step end (`RotorBearing::saltation_balls`).
+    previous_delta: Vec<V>,
+    previous_regime: Vec<[u8; LANES]>,
+}
+
+impl LaneTangent {
+    fn deviations(&self, l: usize) -> [[f64; 4]; 3] {
+        std::array::from_fn(|v| std::array::from_fn(|i| self.w[v][i][l]))
+    }
+
+    fn set_deviations(&mut self, l: usize, w: &[[f64; 4]; 3]) {
+        for v in 0..3 {
+            for i in 0..4 {
+                self.w[v][i][l] = w[v][i];
+            }
+        }
+    }
+
+    /// `Variational::saltation` of lane `l` at the step end `(t, y)` from the records in
+    /// `self.end` (the first call only records); a fault stops the lane.
+    fn saltation(&mut self, l: usize, t: f64, first: bool) {
+        let y = [self.y[0][l], self.y[1][l], self.y[2][l], self.y[3][l]];
+        let mut w = self.deviations(l);
+        let k = self.vectors[l];
+        let (cc, sc) = (self.end.cage_phase[0][l], self.end.cage_phase[1][l]);
+        let fault_ball = self.end.saltation_fault[l].map(|(j, _)| j);
+        for j in 0..self.rotors.offsets.len() {
+            if fault_ball == Some(j) {
+                let (_, fault) = self.end.saltation_fault[l].expect("a fault at this ball");
+                self.rotors.fail(
+                    l,
+                    SolveError::Rhs {
+                        time: t,
+                        fault: RotorFault { ball: j + 1, fault },
+                    },
+                );
+                return;
+            }
+            let (previous, regime) = (
+                Regime::ALL[self.previous_regime[j][l] as usize],
+                Regime::ALL[self.end.regime[j][l] as usize],
+            );
+            if first || !needs_saltation(previous, regime) {
+                continue;
+            }
+            let (co, so) = self.rotors.offsets[j];
+            let ct = cc * co - sc * so;
+            let st = sc * co + cc * so;
+            let deltas = (self.previous_delta[j][l], self.end.delta[j][l]);
+            if let Err(fault) = self.models[l].kick_ball(j, (ct, st), deltas, t, &y, &mut w[..k]) {
+                self.rotors.fail(l, SolveError::Rhs { time: t, fault });
+                return;
+            }
+        }
+        self.set_deviations(l, &w);
+    }
+
+    /// Whether any running lane needs [`LaneTangent::saltation`] at this step end: a regime
+    /// fault, or a ball whose regime changed to or from an elastoplastic one (codes ≥ 2,
+    /// eight lanes at a time in one word).
+    fn saltation_lanes(&self) -> u64 {
+        const ONES: u64 = u64::from_ne_bytes([1; LANES]);
+        let mut lanes = 0u64;
+        for (now, before) in self.end.regime.iter().zip(&self.previous_regime) {
+            let (now, before) = (u64::from_ne_bytes(*now), u64::from_ne_bytes(*before));
+            // codes are 0..=4: three bits a byte
+            let changed = now ^ before;
+            let changed = (changed | (changed >> 1) | (changed >> 2)) & ONES;
+            let either = now | before;
+            let plastic = ((either >> 1) | (either >> 2)) & ONES;
+            lanes |= changed & plastic;
+        }
+        for l in 0..LANES {
+            if self.end.saltation_fault[l].is_some() {
+                lanes |= 1 << (8 * l);
+            }
+        }
+        lanes & self.rotors.alive
+    }
+}
+
+/// `TangentRk4`'s matrix–vector product `J·v` in every lane: the full 4 × 4 sum, in order.
+#[inline(always)]
+fn mat_vec(jac: &[[V; 4]; 4], v: &[V; 4], out: &mut [V; 4]) {
+    for i in 0..4 {
+        for l in 0..LANES {
+            let mut s = 0.0;
+            for k in 0..4 {
+                s += jac[i][k][l] * v[k][l];
+            }
+            out[i][l] = s;
+        }
+    }
+}
+
+/// `out = y + a·k` in every lane.
+#[inline(always)]
+fn stage(out: &mut [V; 4], y: &[V; 4], a: f64, k: &[V; 4]) {
+    for i in 0..4 {
+        for l in 0..LANES {
+            out[i][l] = y[i][l] + a * k[i][l];
+        }
+    }
+}
+
+/// The group's integration compiled for AVX2.
+///
+/// # Safety
+/// The CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[multiversion::target("x86_64+avx2")]
+unsafe fn integrate_avx2(lanes: &mut LaneTangent, law: &LaneLaw, plan: &TangentPlan) {
+    match law {
+        LaneLaw::Ky(c) => integrate(lanes, c, plan),
+        LaneLaw::Hertz(c) => integrate(lanes, c, plan),
+        LaneLaw::HertzSeries(c) => integrate(lanes, c, plan),
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+unsafe fn integrate_avx2(_: &mut LaneTangent, _: &LaneLaw, _: &TangentPlan) {
+    unreachable!("lanes run only where the CPU has AVX2")
+}
+
+/// `flow_indices_k` over the lanes: intervals of `TangentRk4::integrate` with the saltations,
+/// each followed by the trackers' renormalisation.
+///
+/// # Safety
+/// AVX2.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn integrate<C: LaneContact>(lanes: &mut LaneTangent, law: &C, plan: &TangentPlan) {
+    let s = plan.settings;
+    let (t0, h) = (plan.start_time, s.step);
+    let m = s.steps_per_renormalisation.max(1);
+    let interval = m as f64 * h;
+    let total = s.transient_renormalisations + s.renormalisations;
+    let zero = [[0.0; LANES]; 4];
+    let mut jac = [[[0.0; LANES]; 4]; 4];
+    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (zero, zero, zero, zero, zero);
+    let mut w1 = [zero; 3];
+    let (mut w2, mut w3, mut w4, mut wtmp) = (w1, w1, w1, w1);
+    let mut first = true;
+    for k in 0..total {
+        if lanes.rotors.alive == 0 {
+            return;
+        }
+        let ta = t0 + (k as u64 * m) as f64 * h;
+        lanes.rotors.set_time_grid(ta, 0.5 * h);
+        lanes
+            .rotors
+            .rhs_jacobian_avx(law, ta, &lanes.y, &mut k1, &mut jac, None);
+        for step in 0..m {
+            let t = ta + step as f64 * h;
+            let t_mid = t + 0.5 * h;
+            let t_next = ta + (step + 1) as f64 * h;
+            for v in 0..3 {
+                mat_vec(&jac, &lanes.w[v], &mut w1[v]);
+            }
+            stage(&mut tmp, &lanes.y, 0.5 * h, &k1);
+            for v in 0..3 {
+                stage(&mut wtmp[v], &lanes.w[v], 0.5 * h, &w1[v]);
+            }
+            lanes
+                .rotors
+                .rhs_jacobian_avx(law, t_mid, &tmp, &mut k2, &mut jac, None);
+            for v in 0..3 {
+                mat_vec(&jac, &wtmp[v], &mut w2[v]);
+            }
+            stage(&mut tmp, &lanes.y, 0.5 * h, &k2);
+            for v in 0..3 {
+                stage(&mut wtmp[v], &lanes.w[v], 0.5 * h, &w2[v]);
+            }
+            lanes
+                .rotors
+                .rhs_jacobian_avx(law, t_mid, &tmp, &mut k3, &mut jac, None);
+            for v in 0..3 {
+                mat_vec(&jac, &wtmp[v], &mut w3[v]);
+            }
+            stage(&mut tmp, &lanes.y, h, &k3);
+            for v in 0..3 {
+                stage(&mut wtmp[v], &lanes.w[v], h, &w3[v]);
+            }
+            lanes
+                .rotors
+                .rhs_jacobian_avx(law, t_next, &tmp, &mut k4, &mut jac, None);
+            for v in 0..3 {
+                mat_vec(&jac, &wtmp[v], &mut w4[v]);
+            }
+            let sixth = h / 6.0;
+            for i in 0..4 {
+                for l in 0..LANES {
+                    lanes.y[i][l] += sixth * (k1[i][l] + 2.0 * (k2[i][l] + k3[i][l]) + k4[i][l]);
+                }
+            }
+            for v in 0..3 {
+                for i in 0..4 {
+                    for l in 0..LANES {
+                        lanes.w[v][i][l] +=
+                            sixth * (w1[v][i][l] + 2.0 * (w2[v][i][l] + w3[v][i][l]) + w4[v][i][l]);
+                    }
+                }
+            }
+            // `TangentRk4::integrate`'s check, on the vectors the lane integrates
+            let mut infinite = [false; LANES];
+            for l in 0..LANES {
+                let mut bad = false;
+                for i in 0..4 {
+                    bad |= !lanes.y[i][l].is_finite();
+                    for v in 0..3 {
+                        bad |= (v < lanes.vectors[l]) & !lanes.w[v][i][l].is_finite();
+                    }
+                }
+                infinite[l] = bad;
+            }
+            for l in 0..LANES {
+                if infinite[l] {
+                    lanes.rotors.fail(l, SolveError::NonFinite { time: t_next });
+                }
+            }
+            // the step end: the saltations' regimes and the next step's first stage at once
+            let LaneTangent { rotors, y, end, .. } = &mut *lanes;
+            rotors.rhs_jacobian_avx(law, t_next, y, &mut k1, &mut jac, Some(end));
+            for l in Rotors::lanes_of(lanes.saltation_lanes()) {
+                lanes.saltation(l, t_next, first);
+            }
+            first = false;
+            std::mem::swap(&mut lanes.previous_delta, &mut lanes.end.delta);
+            std::mem::swap(&mut lanes.previous_regime, &mut lanes.end.regime);
+            if step + 1 < m {
+                for l in 0..LANES {
+                    if let Some((j, fault)) = lanes.end.stage_fault[l] {
+                        lanes.rotors.fail(
+                            l,
+                            SolveError::Rhs {
+                                time: t_next,
+                                fault: RotorFault { ball: j + 1, fault },
+                            },
+                        );
+                    }
+                }
+            }
+            if lanes.rotors.alive == 0 {
+                return;
+            }
+        }
+        // `flow_indices_k`'s renormalisation and records
+        let averaging = k >= s.transient_renormalisations;
+        let j = (k + 1).saturating_sub(s.transient_renormalisations);
+        for l in Rotors::lanes_of(lanes.rotors.alive) {
+            let mut w = lanes.deviations(l);
+            let at = (k + 1) as f64 * interval;
+            let averaging_time = j as f64 * interval;
+            let ok = if lanes.vectors[l] == 3 {
+                lanes.trackers[l].record(&mut w, at, averaging, averaging_time)
+            } else {
+                let mut two = [w[0], w[1]];
+                let ok = lanes.trackers[l].record(&mut two, at, averaging, averaging_time);
+                [w[0], w[1]] = two;
+                ok
+            };
+            if ok {
+                lanes.set_deviations(l, &w);
+            } else {
+                lanes.rotors.fail(
+                    l,
+                    SolveError::NonFinite {
+                        time: t0 + ((k as u64 + 1) * m) as f64 * h,
+                    },
+                );
+            }
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+use std::arch::x86_64::*;
+
+/// `sum + term` in the lanes of `mask`, `sum` in the others.
+///
+/// # Safety
+/// AVX.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn masked_add(sum: __m256d, term: __m256d, mask: __m256d) -> __m256d {
+    _mm256_blendv_pd(sum, _mm256_add_pd(sum, term), mask)
+}
+
+impl Rotors {
+    /// `Variational::rhs_jacobian` of [`RotorBearing`] in every lane: `f(t, y)` into `dydt`,
+    /// `∂f/∂y` into `jac` (its constant entries too). The ball loop in AVX registers (two of
+    /// four lanes per quantity) with the lane contact at δ and δ + 10⁻⁶ δ; lanes with a ball
+    /// off the elastic branch at either take `force_and_stiffness` for that ball. With `end`
+    /// (a step end), the balls' interference and regime are recorded and faults are kept
+    /// there (see [`StepEnd`]); otherwise a fault stops its lane.
+    ///
+    /// # Safety
+    /// AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn rhs_jacobian_avx<C: LaneContact>(
+        &mut self,
+        law: &C,
+        t: f64,
+        y: &[V; 4],
+        dydt: &mut [V; 4],
+        jac: &mut [[V; 4]; 4],
+        mut end: Option<&mut StepEnd>,
+    ) {
+        use super::lanes::{load, store, BYTE_MASKS};
+        let [cw, sw, cc, sc] = self.phases(t);
+        if let Some(e) = end.as_deref_mut() {
+            e.cage_phase = [cc, sc];
+            e.saltation_fault = [None; LANES];
+            e.stage_fault = [None; LANES];
+        }
+        let (cc, sc) = ([load(&cc, 0), load(&cc, 1)], [load(&sc, 0), load(&sc, 1)]);
+        let x = [load(&y[0], 0), load(&y[0], 1)];
+        let yy = [load(&y[2], 0), load(&y[2], 1)];
+        let clearance = [load(&self.clearance, 0), load(&self.clearance, 1)];
+        let zero = _mm256_setzero_pd();
+        let step = _mm256_set1_pd(crate::model::STIFFNESS_STEP);
+        let (mut fx, mut fy) = ([zero; 2], [zero; 2]);
+        let (mut kxx, mut kxy, mut kyy) = ([zero; 2], [zero; 2], [zero; 2]);
+        for j in 0..self.offsets.len() {
+            let (co, so) = self.offsets[j];
+            let (co, so) = (_mm256_set1_pd(co), _mm256_set1_pd(so));
+            let mut ct = [zero; 2];
+            let mut st = [zero; 2];
+            let mut delta = [zero; 2];
+            let mut touching = [zero; 2];
+            for h in 0..2 {
+                ct[h] = _mm256_sub_pd(_mm256_mul_pd(cc[h], co), _mm256_mul_pd(sc[h], so));
+                st[h] = _mm256_add_pd(_mm256_mul_pd(sc[h], co), _mm256_mul_pd(cc[h], so));
+                delta[h] = _mm256_sub_pd(
+                    _mm256_add_pd(_mm256_mul_pd(x[h], ct[h]), _mm256_mul_pd(yy[h], st[h])),
+                    clearance[h],
+                );
+                // not (δ ≤ 0), unordered: δ > 0 or NaN
+                touching[h] = _mm256_cmp_pd::<_CMP_NLE_UQ>(delta[h], zero);
+            }
+            let mut force = [zero; 2];
+            let mut stiffness = [zero; 2];
+            // the forms' unmasked Q and intermediate at δ and δ + h, for `off_branch`
+            let mut raw = [[zero; 2]; 4];
+            let (mut slow_bits, mut elastic_bits) = (0, 0);
+            for h in 0..2 {
+                // a half no lane of which touches has no force: its divisions are skipped
+                if _mm256_movemask_pd(touching[h]) != 0 {
+                    // `force_and_stiffness`: h = 10⁻⁶ δ, F(δ) and F(δ + h) on the elastic branch
+                    let dh = _mm256_mul_pd(step, delta[h]);
+                    let at = law.fast_avx(h, delta[h]);
+                    let above = law.fast_avx(h, _mm256_add_pd(delta[h], dh));
+                    let both = _mm256_and_pd(at[3], above[3]);
+                    raw[0][h] = at[4];
+                    raw[1][h] = at[5];
+                    raw[2][h] = above[4];
+                    raw[3][h] = above[5];
+                    force[h] = _mm256_and_pd(both, at[0]);
+                    stiffness[h] =
+                        _mm256_and_pd(both, _mm256_div_pd(_mm256_sub_pd(above[0], at[0]), dh));
+                    slow_bits |= _mm256_movemask_pd(_mm256_andnot_pd(both, touching[h])) << (4 * h);
+                    elastic_bits |= _mm256_movemask_pd(both) << (4 * h);
+                }
+            }
+            let slow = BYTE_MASKS[slow_bits as usize] & self.alive;
+            if let Some(e) = end.as_deref_mut() {
+                // Regime::Elastic is 1, Regime::NoContact 0
+                e.regime[j] = BYTE_MASKS[elastic_bits as usize].to_ne_bytes();
+                for h in 0..2 {
+                    store(&mut e.delta[j], h, delta[h]);
+                }
+            }
+            if slow != 0 {
+                let (mut fa, mut ka, mut da) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+                let mut ra = [[0.0; LANES]; 4];
+                for h in 0..2 {
+                    store(&mut fa, h, force[h]);
+                    store(&mut ka, h, stiffness[h]);
+                    store(&mut da, h, delta[h]);
+                    for (r, x) in ra.iter_mut().zip(&raw) {
+                        store(r, h, x[h]);
+                    }
+                }
+                for l in Self::lanes_of(slow) {
+                    let raw = [ra[0][l], ra[1][l], ra[2][l], ra[3][l]];
+                    let (f, regime, k) =
+                        self.slow_stiffness(law, (j, l), t, da[l], raw, end.as_deref_mut());
+                    (fa[l], ka[l]) = (f, k);
+                    if let Some(e) = end.as_deref_mut() {
+                        e.regime[j][l] = regime as u8;
+                    }
+                }
+                force = [load(&fa, 0), load(&fa, 1)];
+                stiffness = [load(&ka, 0), load(&ka, 1)];
+            }
+            for h in 0..2 {
+                // only balls with δ > 0 add to the sums, as in the scalar loop
+                let loaded = _mm256_cmp_pd::<_CMP_GT_OQ>(delta[h], zero);
+                let (f, k) = (force[h], stiffness[h]);
+                fx[h] = masked_add(fx[h], _mm256_mul_pd(f, ct[h]), loaded);
+                fy[h] = masked_add(fy[h], _mm256_mul_pd(f, st[h]), loaded);
+                kxx[h] = masked_add(
+                    kxx[h],
+                    _mm256_mul_pd(_mm256_mul_pd(k, ct[h]), ct[h]),
+                    loaded,
+                );
+                kxy[h] = masked_add(
+                    kxy[h],
+                    _mm256_mul_pd(_mm256_mul_pd(k, ct[h]), st[h]),
+                    loaded,
+                );
+                kyy[h] = masked_add(
+                    kyy[h],
+                    _mm256_mul_pd(_mm256_mul_pd(k, st[h]), st[h]),
+                    loaded,
+                );
+            }
+        }
+        let mut sums = [[0.0; LANES]; 5];
+        for h in 0..2 {
+            store(&mut sums[0], h, fx[h]);
+            store(&mut sums[1], h, fy[h]);
+            store(&mut sums[2], h, kxx[h]);
+            store(&mut sums[3], h, kxy[h]);
+            store(&mut sums[4], h, kyy[h]);
+        }
+        let [fx, fy, kxx, kxy, kyy] = sums;
+        for l in 0..LANES {
+            let inv_m = self.inv_mass[l];
+            let a_u = self.unbalance_acceleration[l];
+            let damping = self.damping[l];
+            dydt[0][l] = y[1][l];
+            dydt[1][l] = self.gravity[l] + a_u * cw[l] - (fx[l] + damping * y[1][l]) * inv_m;
+            dydt[2][l] = y[3][l];
+            dydt[3][l] = a_u * sw[l] - (fy[l] + damping * y[3][l]) * inv_m;
+            let c = damping * inv_m;
+            let rows = [
+                [0.0, 1.0, 0.0, 0.0],
+                [-kxx[l] * inv_m, -c, -kxy[l] * inv_m, 0.0],
+                [0.0, 0.0, 0.0, 1.0],
+                [-kxy[l] * inv_m, 0.0, -kyy[l] * inv_m, -c],
+            ];
+            for i in 0..4 {
+                for k in 0..4 {
+                    jac[i][k][l] = rows[i][k];
+                }
+            }
+        }
+    }
+
+    /// (force, regime, stiffness) of ball `j` of lane `l` at `delta` off the elastic pair:
+    /// `force_and_stiffness`'s second branch straight from the lane form's values at δ and
+    /// δ + h (`raw`: unmasked Q and intermediate at each, [`LaneContact::off_branch`]) when
+    /// both lie in one regime the form evaluates itself, else the scalar `force_and_stiffness`
+    /// (a NaN interference is a non-finite fault). At a step end the regime's fault and the
+    /// stiffness's are recorded in `end` (the first of each); else a fault stops the lane. A
+    /// faulting ball contributes nothing.
+    #[inline(never)]
+    fn slow_stiffness<C: LaneContact>(
+        &mut self,
+        law: &C,
+        (j, l): (usize, usize),
+        t: f64,
+        delta: f64,
+        raw: [f64; 4],
+        end: Option<&mut StepEnd>,
+    ) -> (f64, Regime, f64) {
+        let h = crate::model::STIFFNESS_STEP * delta;
+        if let (Some((f, regime, _)), Some((fu, regime_above, _))) = (
+            law.off_branch(l, delta, raw[0], raw[1]),
+            law.off_branch(l, delta + h, raw[2], raw[3]),
+        ) {
+            // not both elastic (else the lane were not here), so `elastic_pair` is None and
+            // `force_and_stiffness` compares the two regimes
+            if regime == regime_above {
+                return (f, regime, (fu - f) / h);
+            }
+        }
+        let contact = &self.contacts[l];
+        let result = if delta > 0.0 {
+            force_and_stiffness(contact, delta)
+        } else {
+            Err(ContactFault::NonFinite)
+        };
+        match (result, end) {
+            (Ok(r), _) => r,
+            (Err(fault), None) => {
+                self.fail(
+                    l,
+                    SolveError::Rhs {
+                        time: t,
+                        fault: RotorFault { ball: j + 1, fault },
+                    },
+                );
+                (0.0, Regime::NoContact, 0.0)
+            }
+            (Err(fault), Some(e)) => {
+                // the saltation evaluates the regime of δ > 0 only (NaN: no contact)
+                let regime = if delta > 0.0 {
+                    contact.evaluate_summary(delta).map(|r| r.1)
+                } else {
+                    Ok(Regime::NoContact)
+                };
+                let regime = match regime {
+                    Ok(r) => r,
+                    Err(f) => {
+                        e.saltation_fault[l].get_or_insert((j, f));
+                        Regime::NoContact
+                    }
+                };
+                e.stage_fault[l].get_or_insert((j, fault));
+                (0.0, regime, 0.0)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::{self, alignment::FlowIndexSettings};
+    use crate::simulate::{self, Recorder};
+
+    fn case(duration: f64, sets: &[(&str, &str)]) -> Case {
+        let mut c = Case::builtin("paper-6804").unwrap();
+        c.set("simulation.duration", &duration.to_string()).unwrap();
+        for (k, v) in sets {
+            c.set(k, v).unwrap();
+        }
+        c
+    }
+
+    /// Each case's plan as the sweep makes it (from a scalar run's steady window), with the
+    /// largest number of elastoplastic balls the run's window saw.
+    fn plans(cases: &[Case]) -> Vec<(TangentPlan, u32)> {
+        cases
+            .iter()
+            .map(|c| {
+                let mut rec = Recorder::new(analysis::window_start(c), 1);
+                let report = simulate::run(c, &mut rec).unwrap();
+                let plan = analysis::tangent_plan(c, &rec.samples)
+                    .expect("the case asks for the tangent indices")
+                    .unwrap();
+                (plan, report.steady.max_elastoplastic_balls)
+            })
+            .collect()
+    }
+
+    /// Every field of a result, every bit (Debug prints the shortest round-trip form).
+    fn text(r: &Result<AlignmentIndices>) -> String {
+        format!("{:?}", r.as_ref().map_err(|e| e.to_string()))
+    }
+
+    /// Lanes against the scalar integration of each run; returns the scalar results.
+    fn assert_lanes_match(runs: &[TangentRun<'_>]) -> Vec<Result<AlignmentIndices>> {
+        let lanes = alignment(runs);
+        let scalar: Vec<Result<AlignmentIndices>> = runs
+            .iter()
+            .map(|r| run_tangent_plan(r.case, &r.plan))
+            .collect();
+        assert_eq!(lanes.len(), runs.len());
+        for (i, (a, b)) in lanes.iter().zip(&scalar).enumerate() {
+            assert_eq!(text(a), text(b), "run {i} differs");
+        }
+        scalar
+    }
+
+    #[test]
+    fn lane_alignment_indices_through_the_elastoplastic_onset_equal_the_scalar_ones() {
+        // undamped masses around the onset: elastic lanes, and lanes whose balls cross the
+        // Q = 1.78 and 21 boundaries (saltations) in the window
+        let cases: Vec<Case> = [1.0, 1.46, 1.8, 2.0, 2.3, 2.6]
+            .iter()
+            .map(|m| case(0.3, &[("rotor.mass", &m.to_string())]))
+            .collect();
+        let planned = plans(&cases);
+        assert!(planned.iter().any(|(_, n)| *n == 0));
+        assert!(planned.iter().any(|(_, n)| *n > 0), "no elastoplastic lane");
+        let runs: Vec<TangentRun> = cases
+            .iter()
+            .zip(&planned)
+            .map(|(case, (plan, _))| TangentRun { case, plan: *plan })
+            .collect();
+        let scalar = assert_lanes_match(&runs);
+        assert!(scalar.iter().all(|r| r.is_ok()));
+    }
+
+    #[test]
+    fn lanes_with_their_own_speed_damping_law_and_geometry_equal_the_scalar_ones() {
+        let groups: Vec<Vec<Case>> = vec![
+            vec![
+                case(0.2, &[("rotor.damping", "0"), ("speed.rpm", "2500")]),
+                case(0.2, &[("rotor.damping", "40"), ("speed.rpm", "3100")]),
+                case(0.2, &[("bearing.clearance", "2e-6"), ("rotor.mass", "2.2")]),
+                case(
+                    0.2,
+                    &[("contact.yield_stress", "60e6"), ("rotor.mass", "1.9")],
+                ),
+            ],
+            ["1.2", "2.8"]
+                .iter()
+                .map(|m| case(0.2, &[("contact.law", "hertz"), ("rotor.mass", m)]))
+                .collect(),
+            ["1.2", "2.8"]
+                .iter()
+                .map(|m| {
+                    let sets = [
+                        ("contact.law", "hertz"),
+                        ("contact.geometry", "groove"),
+                        ("rotor.mass", m),
+                    ];
+                    case(0.2, &sets)
+                })
+                .collect(),
+            ["1.5", "2.4"]
+                .iter()
+                .map(|m| {
+                    case(
+                        0.2,
+                        &[("contact.deflection_sharing", "whole"), ("rotor.mass", m)],
+                    )
+                })
+                .collect(),
+        ];
+        for cases in &groups {
+            let planned = plans(cases);
+            let runs: Vec<TangentRun> = cases
+                .iter()
+                .zip(&planned)
+                .map(|(case, (plan, _))| TangentRun { case, plan: *plan })
+                .collect();
+            assert!(assert_lanes_match(&runs).iter().all(|r| r.is_ok()));
+        }
+    }
+
+    #[test]
+    fn failing_lanes_two_vector_lanes_and_other_schedules_give_the_scalar_results_in_order() {
+        let c = case(0.3, &[("rotor.mass", "1.5")]);
+        let (good, _) = plans(std::slice::from_ref(&c))[0];
+        let with = |f: &dyn Fn(&mut TangentPlan)| {
+            let mut p = good;
+            f(&mut p);
+            p
+        };
+        let other = case(0.3, &[("solver.method", "dopri5")]);
+        let runs = [
+            // two deviation vectors: the velocity components of the metric are zero
+            with(&|p| p.metric = [p.metric[0], 0.0, p.metric[2], 0.0]),
+            good,
+            // a rotor thrown at the race at 20 m/s: the interference passes the ball radius
+            with(&|p| p.start_state = [0.0, 20.0, 0.0, 0.0]),
+            // a start beyond the ball radius: the first evaluation faults
+            with(&|p| p.start_state = [4e-3, 0.0, 0.0, 0.0]),
+            // a state that overflows: a non-finite deviation vector
+            with(&|p| p.start_state = [0.0, 1e300, 0.0, 1e300]),
+            with(&|p| p.metric = [p.metric[0], 1e-300, p.metric[2], 0.0]),
+        ]
+        .map(|plan| TangentRun { case: &c, plan })
+        .into_iter()
+        .chain([
+            // another schedule and a scalar-only case split the lane groups
+            TangentRun {
+                case: &c,
+                plan: with(&|p| {
+                    p.settings = FlowIndexSettings {
+                        steps_per_renormalisation: p.settings.steps_per_renormalisation / 2,
+                        ..p.settings
+                    }
+                }),
+            },
+            TangentRun {
+                case: &other,
+                plan: good,
+            },
+            TangentRun {
+                case: &c,
+                plan: good,
+            },
+        ])
+        .collect::<Vec<_>>();
+        let scalar = assert_lanes_match(&runs);
+        let errors: Vec<String> = scalar
+            .iter()
+            .filter_map(|r| r.as_ref().err().map(|e| e.to_string()))
+            .collect();
+        assert!(errors.len() >= 2, "{errors:?}");
+        assert_eq!(
+            scalar[0].as_ref().unwrap().gali3,
+            Vec::new(),
+            "two vectors give no GALI_3"
+        );
+    }
+}
