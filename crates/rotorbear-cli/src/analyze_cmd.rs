@@ -20,7 +20,16 @@ pub fn write_analysis(
     samples: &[StoredSample],
     tables: bool,
 ) -> Result<AnalysisReport, CliError> {
-    let report = analysis::analyze(case, samples)?;
+    write_analysis_report(out, case, analysis::analyze(case, samples)?, tables)
+}
+
+/// Writes what [`write_analysis`] writes for an analysis already made.
+pub fn write_analysis_report(
+    out: &mut OutputDir,
+    case: &Case,
+    report: AnalysisReport,
+    tables: bool,
+) -> Result<AnalysisReport, CliError> {
     let json = serde_json::to_string_pretty(&report).expect("analysis serialises") + "\n";
     out.write("analysis.json", json.as_bytes())?;
     if tables {

@@ -514,43 +514,54 @@ pub(crate) fn run_variant(
     } else {
         STUDY_DECIMATION
     };
-    // independent single-threaded runs, one per core; each writes only its own directory
-    // and its own figures
+    // the runs still to do, in blocks simulated together in SIMD lanes (an even share of the
+    // blocks per core, at most a lane group each); each run writes only its own directory and
+    // its own figures, and a block's runs are committed together
+    let todo: Vec<(PathBuf, Vec<String>)> = runs
+        .into_iter()
+        .filter(|(dir, _)| {
+            let own_figures = figures_of(dir);
+            let complete = dir.join("analysis.json").exists()
+                && own_figures.iter().all(|(_, target)| target.exists())
+                && (!outputs.keep
+                    || (rotorbear::timeseries::find(dir).is_some()
+                        && DETAIL_TABLES.iter().all(|f| dir.join(f).exists())));
+            !complete
+        })
+        .collect();
+    let block = todo
+        .len()
+        .div_ceil(rayon::current_num_threads().max(1))
+        .clamp(1, rotorbear::ensemble::LANES);
     use rayon::prelude::*;
-    runs.into_par_iter().try_for_each(|(dir, set)| {
-        let own_figures = figures_of(&dir);
-        let complete = dir.join("analysis.json").exists()
-            && own_figures.iter().all(|(_, target)| target.exists())
-            && (!outputs.keep
-                || (rotorbear::timeseries::find(&dir).is_some()
-                    && DETAIL_TABLES.iter().all(|f| dir.join(f).exists())));
-        if complete {
-            return Ok(());
-        }
-        let mut args = case_args(set);
-        args.set.push(detail_duration.clone());
-        args.set.extend(no_envelope.iter().map(|s| s.to_string()));
-        let run = crate::simulate_cmd::run_into(
-            crate::args::resolve_case(&args)?,
-            &dir,
-            crate::simulate_cmd::RunFiles {
+    todo.par_chunks(block).try_for_each(|block| {
+        let mut batch = Vec::with_capacity(block.len());
+        for (dir, set) in block {
+            let mut args = case_args(set.clone());
+            args.set.push(detail_duration.clone());
+            args.set.extend(no_envelope.iter().map(|s| s.to_string()));
+            let files = crate::simulate_cmd::RunFiles {
                 decimate,
                 timeseries: outputs.timeseries,
                 write_series: outputs.keep,
                 analyse: true,
                 analysis_tables: outputs.keep,
-                series_in_memory: !own_figures.is_empty(),
-            },
-        )?;
-        let analysis = run.analysis.as_ref().expect("detail runs are analysed");
-        let memory = crate::plot_cmd::RunInMemory {
-            series: &run.series,
-            analysis,
-        };
-        for (figure, target) in &own_figures {
-            draw_into(*figure, target, |req| {
-                crate::plot_cmd::plot_run_with(&dir, req, Some(&memory))
-            })?;
+                series_in_memory: !figures_of(dir).is_empty(),
+            };
+            batch.push((crate::args::resolve_case(&args)?, dir.clone(), files));
+        }
+        for ((dir, _), run) in block.iter().zip(crate::simulate_cmd::run_all_into(batch)) {
+            let run = run?;
+            let analysis = run.analysis.as_ref().expect("detail runs are analysed");
+            let memory = crate::plot_cmd::RunInMemory {
+                series: &run.series,
+                analysis,
+            };
+            for (figure, target) in &figures_of(dir) {
+                draw_into(*figure, target, |req| {
+                    crate::plot_cmd::plot_run_with(dir, req, Some(&memory))
+                })?;
+            }
         }
         Ok(())
     })

@@ -3,12 +3,13 @@
 use crate::args::{resolve_case, SimulateArgs, TimeseriesArg};
 use crate::output::OutputDir;
 use crate::CliError;
+use rotorbear::analysis::AnalysisReport;
 use rotorbear::case::Case;
 use rotorbear::simulate::{self, Observers, StoredSample, TimeseriesCsv};
 use rotorbear::timeseries::{Format, TimeseriesParquet};
 use std::fs::File;
 use std::io::BufWriter;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The time-series writer of a run, in the chosen format.
 enum Timeseries {
@@ -47,84 +48,185 @@ pub(crate) struct FinishedRun {
 /// all are complete): summary.json always, race.csv for race-memory runs, the rest as `files`
 /// says.
 pub(crate) fn run_into(case: Case, dir: &Path, files: RunFiles) -> Result<FinishedRun, CliError> {
-    crate::bounds::check_simulate(
-        &case,
-        Some(dir),
-        files.decimate,
-        files.write_series,
-        files.analyse,
-    )?;
-    let started = std::time::Instant::now();
-    let mut out = OutputDir::create(dir)?;
-    let format = rotorbear::timeseries::Format::from(files.timeseries);
-    let mut ts: Option<Timeseries> = if files.write_series {
-        let name = format.file_name();
-        Some(match format {
-            Format::Csv => Timeseries::Csv(TimeseriesCsv::with_speed(
-                out.file(name)?,
-                files.decimate,
-                name,
-                case.speed_ramp(),
-            )?),
-            Format::Parquet => Timeseries::Parquet(Box::new(TimeseriesParquet::with_speed(
-                out.file(name)?,
-                files.decimate,
-                name,
-                case.speed_ramp(),
-            )?)),
-        })
-    } else {
-        None
-    };
-    let mut recorder = simulate::Recorder::new(
-        if files.analyse {
-            rotorbear::analysis::window_start(&case)
+    run_all_into(vec![(case, dir.to_path_buf(), files)])
+        .pop()
+        .expect("one result per run")
+}
+
+/// One run's output directory, writers and records while it runs.
+struct Pending {
+    out: OutputDir,
+    timeseries: Option<Timeseries>,
+    /// The steady window's samples, for the analysis.
+    window: simulate::Recorder,
+    /// The file's samples (every `decimate`-th step from the start), with `series_in_memory`.
+    series: simulate::Recorder,
+    series_in_memory: bool,
+}
+
+impl Pending {
+    fn create(case: &Case, dir: &Path, files: RunFiles) -> Result<Self, CliError> {
+        crate::bounds::check_simulate(
+            case,
+            Some(dir),
+            files.decimate,
+            files.write_series,
+            files.analyse,
+        )?;
+        let mut out = OutputDir::create(dir)?;
+        let format = rotorbear::timeseries::Format::from(files.timeseries);
+        let timeseries = if files.write_series {
+            let name = format.file_name();
+            Some(match format {
+                Format::Csv => Timeseries::Csv(TimeseriesCsv::with_speed(
+                    out.file(name)?,
+                    files.decimate,
+                    name,
+                    case.speed_ramp(),
+                )?),
+                Format::Parquet => Timeseries::Parquet(Box::new(TimeseriesParquet::with_speed(
+                    out.file(name)?,
+                    files.decimate,
+                    name,
+                    case.speed_ramp(),
+                )?)),
+            })
+        } else {
+            None
+        };
+        let window_start = if files.analyse {
+            rotorbear::analysis::window_start(case)
         } else {
             f64::INFINITY
-        },
-        1,
-    );
-    // the file's samples: every `decimate`-th step from the start
-    let mut series = simulate::Recorder::new(f64::NEG_INFINITY, files.decimate);
-    let mut observers: Vec<&mut dyn simulate::Observer> = vec![&mut recorder];
-    if files.series_in_memory {
-        observers.push(&mut series);
+        };
+        Ok(Pending {
+            out,
+            timeseries,
+            window: simulate::Recorder::new(window_start, 1),
+            series: simulate::Recorder::new(f64::NEG_INFINITY, files.decimate),
+            series_in_memory: files.series_in_memory,
+        })
     }
-    match ts.as_mut() {
-        Some(Timeseries::Csv(t)) => observers.push(t),
-        Some(Timeseries::Parquet(t)) => observers.push(t.as_mut()),
-        None => {}
+
+    fn observers(&mut self) -> Observers<'_> {
+        let mut observers: Vec<&mut dyn simulate::Observer> = vec![&mut self.window];
+        if self.series_in_memory {
+            observers.push(&mut self.series);
+        }
+        match self.timeseries.as_mut() {
+            Some(Timeseries::Csv(t)) => observers.push(t),
+            Some(Timeseries::Parquet(t)) => observers.push(t.as_mut()),
+            None => {}
+        }
+        Observers(observers)
     }
-    let report = simulate::run(&case, &mut Observers(observers))?;
-    match ts {
-        Some(Timeseries::Csv(t)) => drop(t.finish()?),
-        Some(Timeseries::Parquet(t)) => drop(t.finish()?),
-        None => {}
-    }
-    let wall_seconds = started.elapsed().as_secs_f64();
-    let summary = simulate::Summary::new(&case, &report, wall_seconds);
-    out.write("summary.json", summary.to_json().as_bytes())?;
-    if let Some(race) = &report.race_profiles {
-        out.write("race.csv", race.to_csv().as_bytes())?;
-    }
-    let analysis = if files.analyse {
-        Some(crate::analyze_cmd::write_analysis(
-            &mut out,
-            &case,
-            &recorder.samples,
-            files.analysis_tables,
-        )?)
-    } else {
-        None
+}
+
+/// [`run_into`] for each `(case, dir, files)`: the runs are simulated together
+/// (consecutive runs of one family in SIMD lanes, [`rotorbear::ensemble::run`]) and their
+/// variational equations integrated together ([`rotorbear::analysis::analyze_all`]); each
+/// result, file and directory is what `run_into` alone gives, bit for bit (only the
+/// wall-time fields differ: a run's is its share of the batch). A run that fails leaves its
+/// directory untouched; the others are still written.
+pub(crate) fn run_all_into(
+    runs: Vec<(Case, PathBuf, RunFiles)>,
+) -> Vec<Result<FinishedRun, CliError>> {
+    let started = std::time::Instant::now();
+    let mut pending: Vec<Result<Pending, CliError>> = runs
+        .iter()
+        .map(|(case, dir, files)| Pending::create(case, dir, *files))
+        .collect();
+    let created: Vec<bool> = pending.iter().map(|p| p.is_ok()).collect();
+    let mut reports: Vec<Option<rotorbear::Result<simulate::RunReport>>> = {
+        let mut observers: Vec<Observers> = pending
+            .iter_mut()
+            .filter_map(|p| p.as_mut().ok())
+            .map(Pending::observers)
+            .collect();
+        let mut lanes: Vec<rotorbear::ensemble::Run> = runs
+            .iter()
+            .zip(&created)
+            .filter(|(_, ok)| **ok)
+            .zip(observers.iter_mut())
+            .map(|(((case, _, _), _), o)| rotorbear::ensemble::Run::new(case, o))
+            .collect();
+        let mut done = rotorbear::ensemble::run(&mut lanes).into_iter();
+        created
+            .iter()
+            .map(|ok| ok.then(|| done.next().expect("one report per run")))
+            .collect()
     };
-    out.commit()?;
-    Ok(FinishedRun {
-        case,
-        report,
-        wall_seconds,
-        analysis,
-        series: series.samples,
-    })
+    let wall_seconds = started.elapsed().as_secs_f64() / runs.len().max(1) as f64;
+    // the simulated runs: time series finished, summaries written
+    let simulated: Vec<Result<(Pending, simulate::RunReport), CliError>> = pending
+        .into_iter()
+        .zip(reports.iter_mut())
+        .zip(&runs)
+        .map(|((p, report), (case, _, _))| {
+            let mut p = p?;
+            let report = report.take().expect("a report for every created run")?;
+            match p.timeseries.take() {
+                Some(Timeseries::Csv(t)) => drop(t.finish()?),
+                Some(Timeseries::Parquet(t)) => drop(t.finish()?),
+                None => {}
+            }
+            let summary = simulate::Summary::new(case, &report, wall_seconds);
+            p.out.write("summary.json", summary.to_json().as_bytes())?;
+            if let Some(race) = &report.race_profiles {
+                p.out.write("race.csv", race.to_csv().as_bytes())?;
+            }
+            Ok((p, report))
+        })
+        .collect();
+    let analysed: Vec<bool> = simulated
+        .iter()
+        .zip(&runs)
+        .map(|(s, (_, _, files))| s.is_ok() && files.analyse)
+        .collect();
+    let analyses: Vec<Option<rotorbear::Result<AnalysisReport>>> = {
+        let windows: Vec<(&Case, &[StoredSample])> = simulated
+            .iter()
+            .zip(&runs)
+            .zip(&analysed)
+            .filter(|(_, a)| **a)
+            .filter_map(|((s, (case, _, _)), _)| {
+                s.as_ref().ok().map(|(p, _)| (case, &p.window.samples[..]))
+            })
+            .collect();
+        let mut done = rotorbear::analysis::analyze_all(&windows).into_iter();
+        analysed
+            .iter()
+            .map(|a| a.then(|| done.next().expect("one analysis per run")))
+            .collect()
+    };
+    simulated
+        .into_iter()
+        .zip(analyses)
+        .zip(runs)
+        .map(|((s, analysis), (case, _, files))| {
+            let (p, report) = s?;
+            let Pending {
+                mut out, series, ..
+            } = p;
+            let analysis = match analysis {
+                Some(a) => Some(crate::analyze_cmd::write_analysis_report(
+                    &mut out,
+                    &case,
+                    a?,
+                    files.analysis_tables,
+                )?),
+                None => None,
+            };
+            out.commit()?;
+            Ok(FinishedRun {
+                case,
+                report,
+                wall_seconds,
+                analysis,
+                series: series.samples,
+            })
+        })
+        .collect()
 }
 
 pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {

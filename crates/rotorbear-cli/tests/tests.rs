@@ -1054,6 +1054,26 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
             "{f}: the default run's figure differs from the --keep run's"
         );
     }
+    // the detail runs, simulated and analysed in lane blocks of another size on one thread,
+    // give the same analyses
+    for variant in ["paper", "damped"] {
+        let details = kept.join(variant).join("details");
+        let mut compared = 0;
+        for e in std::fs::read_dir(&details).unwrap() {
+            let name = e.unwrap().file_name();
+            let a = std::fs::read(details.join(&name).join("analysis.json")).unwrap();
+            let b = std::fs::read(
+                out.join(variant)
+                    .join("details")
+                    .join(&name)
+                    .join("analysis.json"),
+            )
+            .unwrap();
+            assert!(a == b, "{variant}/details/{name:?}/analysis.json differs");
+            compared += 1;
+        }
+        assert!(compared >= 10, "{compared} detail runs");
+    }
     let detail = out.join("paper/details/mass-1.46");
     for f in ["timeseries.parquet", "spectrum.csv", "poincare.csv"] {
         assert!(!detail.join(f).exists(), "{f} written without --keep");

@@ -209,6 +209,41 @@ pub fn analyze_without_envelope(case: &Case, samples: &[StoredSample]) -> Result
     analyze_inner(case, samples, false, None)
 }
 
+/// [`analyze`] of several runs: result `i` is what `analyze(runs[i].0, runs[i].1)` returns,
+/// bit for bit. The runs whose analyses integrate the variational equations (the alignment
+/// indices and tangent exponent) integrate them together, consecutive runs of one
+/// [`crate::ensemble::Family`] in SIMD lanes ([`crate::ensemble`]); the other analyses run
+/// one after the other.
+pub fn analyze_all(runs: &[(&Case, &[StoredSample])]) -> Vec<Result<AnalysisReport>> {
+    runs.iter()
+        .zip(alignment_all(runs))
+        .map(|((case, samples), given)| analyze_inner(case, samples, case.analysis.envelope, given))
+        .collect()
+}
+
+/// The alignment indices [`analyze`] would compute for each run (None where it computes none
+/// by the variational equations, or fails before integrating them: it meets that error again
+/// itself), integrated together, consecutive runs of one family in SIMD lanes
+/// ([`crate::ensemble`]).
+pub(crate) fn alignment_all(
+    runs: &[(&Case, &[StoredSample])],
+) -> Vec<Option<Result<AlignmentIndices>>> {
+    let plans: Vec<Option<TangentPlan>> = runs
+        .iter()
+        .map(|(case, samples)| tangent_plan(case, samples).and_then(|p| p.ok()))
+        .collect();
+    let tangent_runs: Vec<crate::ensemble::TangentRun> = runs
+        .iter()
+        .zip(&plans)
+        .filter_map(|((case, _), plan)| plan.map(|plan| crate::ensemble::TangentRun { case, plan }))
+        .collect();
+    let mut computed = crate::ensemble::alignment(&tangent_runs).into_iter();
+    plans
+        .iter()
+        .map(|plan| plan.map(|_| computed.next().expect("one result per plan")))
+        .collect()
+}
+
 /// [`analyze_without_envelope`] with the alignment indices already computed by the caller
 /// (the SIMD lanes integrate several points' variational equations at once,
 /// [`crate::ensemble`]): `indices` must be what [`tangent_plan`]'s plan gives, or its error;

@@ -893,4 +893,47 @@ mod tests {
             "two vectors give no GALI_3"
         );
     }
+
+    #[test]
+    fn analyze_all_gives_what_analyze_gives_for_each_run() {
+        let cases = vec![
+            case(0.3, &[("rotor.mass", "1.2")]),
+            case(0.3, &[("rotor.mass", "2.0"), ("analysis.envelope", "true")]),
+            case(0.3, &[("rotor.mass", "2.4")]),
+            // the scalar path: DOPRI5 (whose indices are still RK4's), no exponent, the
+            // two-trajectory exponent
+            case(0.3, &[("solver.method", "dopri5")]),
+            case(0.3, &[("analysis.lyapunov", "false")]),
+            case(0.3, &[("contact.unloading", "true"), ("rotor.mass", "2.0")]),
+            case(0.3, &[("rotor.mass", "1.6")]),
+            // too short a window for the indices: the analysis's own error
+            case(0.02, &[("rotor.mass", "1.6")]),
+        ];
+        let windows: Vec<Vec<simulate::StoredSample>> = cases
+            .iter()
+            .map(|c| {
+                let mut rec = Recorder::new(analysis::window_start(c), 1);
+                simulate::run(c, &mut rec).unwrap();
+                rec.samples
+            })
+            .collect();
+        let runs: Vec<(&Case, &[simulate::StoredSample])> = cases
+            .iter()
+            .zip(&windows)
+            .map(|(c, w)| (c, &w[..]))
+            .collect();
+        let all = analysis::analyze_all(&runs);
+        let text = |r: &Result<analysis::AnalysisReport>| {
+            format!("{:?}", r.as_ref().map_err(|e| e.to_string()))
+        };
+        for (i, ((c, w), got)) in runs.iter().zip(&all).enumerate() {
+            assert_eq!(text(got), text(&analysis::analyze(c, w)), "run {i}");
+        }
+        assert!(all[7].is_err() && all[..7].iter().all(|r| r.is_ok()));
+        assert!(all[1].as_ref().unwrap().envelope.is_some());
+        // no exponent; the two-trajectory exponent
+        assert!(all[4].as_ref().unwrap().lyapunov.is_none());
+        let two = all[5].as_ref().unwrap();
+        assert!(two.alignment.is_none() && two.lyapunov.is_some());
+    }
 }

@@ -68,27 +68,18 @@ pub(crate) fn run_point_block(spec: &SweepSpec, first: u64, end: u64) -> Vec<Vec
     let reports = ensemble::run(&mut runs);
     drop(runs);
     // the variational equations of the points whose analyses integrate them, in lanes too
-    let plans: Vec<Option<analysis::TangentPlan>> = ok
+    // (the failed runs' empty records ask for none)
+    let windows: Vec<(&Case, &[crate::simulate::StoredSample])> = ok
         .iter()
         .zip(&reports)
         .zip(&recorders)
-        .map(|((case, report), rec)| match report {
-            // a plan's error is met again, as the scalar path meets it, by the analysis
-            Ok(_) => analysis::tangent_plan(case, &rec.samples).and_then(|p| p.ok()),
-            Err(_) => None,
+        .map(|((&case, report), rec)| match report {
+            Ok(_) => (case, &rec.samples[..]),
+            Err(_) => (case, &[][..]),
         })
         .collect();
-    let tangent_runs: Vec<ensemble::TangentRun> = ok
-        .iter()
-        .zip(&plans)
-        .filter_map(|(&case, plan)| plan.map(|plan| ensemble::TangentRun { case, plan }))
-        .collect();
-    let mut computed = ensemble::alignment(&tangent_runs).into_iter();
-    let mut given = plans
-        .iter()
-        .map(|p| p.map(|_| computed.next().expect("one result per plan")))
-        .collect::<Vec<_>>()
-        .into_iter();
+    let mut given = analysis::alignment_all(&windows).into_iter();
+    drop(windows);
     let simulation_share = started.elapsed().as_secs_f64() / indices.len() as f64;
     let mut reports = reports.into_iter();
     let mut recorders = recorders.into_iter();
