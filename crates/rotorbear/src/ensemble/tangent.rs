@@ -896,7 +896,7 @@ mod tests {
 
     #[test]
     fn analyze_all_gives_what_analyze_gives_for_each_run() {
-        let cases = vec![
+        let cases = [
             case(0.3, &[("rotor.mass", "1.2")]),
             case(0.3, &[("rotor.mass", "2.0"), ("analysis.envelope", "true")]),
             case(0.3, &[("rotor.mass", "2.4")]),
