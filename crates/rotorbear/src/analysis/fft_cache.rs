@@ -136,6 +136,15 @@ pub(super) fn plans(n: usize) -> (Arc<dyn RealToComplex<f64>>, Arc<dyn ComplexTo
     })
 }
 
+/// The forward complex FFT plan of length `n` and the inverse real (complex-to-real) plan of
+/// length `n` from this thread's planners, which keep every plan they have built (the 0–1
+/// test's autocorrelations: one pair of plans per signal length).
+pub(super) fn autocorrelation_plans(n: usize) -> (Arc<dyn Fft<f64>>, Arc<dyn ComplexToReal<f64>>) {
+    let forward = PAIR.with(|c| c.borrow_mut().planner.plan_fft_forward(n));
+    let inverse = CACHE.with(|c| c.borrow_mut().planner.plan_fft_inverse(n));
+    (forward, inverse)
+}
+
 /// Calls `f` with this thread's cache prepared for length `n`.
 pub(super) fn with<R>(n: usize, f: impl FnOnce(&mut FftCache) -> R) -> R {
     CACHE.with(|c| {
