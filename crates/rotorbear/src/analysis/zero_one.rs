@@ -14,6 +14,37 @@
 //! so results are reproducible); K ≈ 0 for regular, K ≈ 1 for chaotic dynamics. The test
 //! assumes the data are not oversampled (§5 of the paper): feed it stroboscopic or map samples,
 //! not a finely sampled flow.
+//!
+//! ## D_c(n) for every n at once (O(N log N) per c instead of O(N·n_cut))
+//!
+//! φ is standardised, φ_k/sd = μ + ψ_k with μ = Eφ/sd and ψ of zero mean, and written as one
+//! complex walk, z = p + i q: P_k = Σ_{j≤k} (μ + ψ_j) e^{ijc} = μ E_k + Ψ_k. The mean's part of
+//! an increment is exact, E_{j+n} − E_j = e^{i(j+1)c} G_n with G_n = (e^{inc} − 1)/(e^{ic} − 1)
+//! and |G_n|² = (1 − cos nc)/(1 − cos c), so the paper's oscillatory term (Eq. 3.4) is the mean
+//! term itself and cancels analytically (no M_c − μ²|G_n|² cancellation):
+//!
+//! ```text
+//! D_c(n) = 1/(N−n) Σ_{j=1}^{N−n} [ |Ψ_{j+n} − Ψ_j|² + 2μ Re( conj(G_n) e^{−i(j+1)c} (Ψ_{j+n} − Ψ_j) ) ]
+//! ```
+//!
+//! The sum of |ΔΨ|² does not change if a line is removed from Ψ, Ψ_k = Y_k + Ψ̄ + a (k − k̄) (a
+//! the least-squares slope: a walk that grows like N at a c resonant with a tone of φ leaves a
+//! bounded Y): Σ_j |ΔΨ_j|² = Σ_j |ΔY_j|² + 2n Re(conj(a) Σ_j ΔY_j) + |a|² n² (N − n), where
+//! Σ_j ΔY_j telescopes to the last n minus the first n of Y, and
+//!
+//! ```text
+//! Σ_{j=1}^{N−n} |Y_{j+n} − Y_j|² = 2 Σ_{k=1}^{N} |Y_k|² − Σ_{k≤n} |Y_k|² − Σ_{k>N−n} |Y_k|² − 2 Re Σ_{j=1}^{N−n} conj(Y_j) Y_{j+n}
+//! ```
+//!
+//! (Wiener–Khinchin: the last sum for every lag n ≤ n_cut is one FFT of Y zero-padded to
+//! L ≥ N + n_cut, |·|² symmetrised, and one real inverse FFT). The cross term's
+//! Σ_j e^{−ijc} ΔY_j is e^{inc} Σ_{k>n} V_k − Σ_{k≤N−n} V_k with V_k = e^{−ikc} Y_k (sums from
+//! either end), plus a n Σ_{j≤N−n} e^{−ijc} (geometric). The phases e^{ikc} are of the exact
+//! k·c (the argument's rounding, ≈ 1e-12 rad at N = 5000, corrected to first order).
+//! The rounding is that of the FFT, O(ε log₂ L) of the cancelled terms: tested against a
+//! double-double direct sum of M_c(n) (≤ 230 ε × the cancelled terms' size, ≤ 1e-13 relative
+//! but at lags where M_c(n) is 1e-4 of them, ≤ 3.5e-12 there); K moved ≤ 4.5e-13 from the
+//! direct O(N·n_cut) implementation it replaced (docs/performance.md, session 7).
 
 use crate::{Error, Result};
 use realfft::num_complex::Complex;
@@ -29,7 +60,7 @@ pub struct ZeroOneSettings {
     pub c_count: usize,
     /// Seed of the c draw.
     pub seed: u64,
-    /// At most this many of the last samples are used (the cost is O(N²/10) per c).
+    /// At most this many of the last samples are used (the cost is O(N log N) per c).
     pub max_points: usize,
 }
 
@@ -114,6 +145,9 @@ fn compensated_sum(values: impl Iterator<Item = f64>) -> f64 {
     sum + comp
 }
 
+/// See [`Displacement::ends`].
+type EndSums = (f64, Complex<f64>, Complex<f64>, Complex<f64>);
+
 /// D_c(n), n = 1 … n_cut, for every c of one signal: the FFT plans of length L ≥ N + n_cut
 /// (no circular wrap up to lag n_cut) and every buffer are made once and reused.
 struct Displacement<'a> {
@@ -140,7 +174,7 @@ struct Displacement<'a> {
     walk_energy: f64,
     /// The sums over the first and last n samples, n = 1 … n_cut: Σ_{k≤n} |Y_k|² +
     /// Σ_{k>N−n} |Y_k|², Σ_{k>N−n} Y_k − Σ_{k≤n} Y_k, Σ_{k≤n} V_k, Σ_{k>N−n} V_k.
-    ends: Vec<(f64, Complex<f64>, Complex<f64>, Complex<f64>)>,
+    ends: Vec<EndSums>,
 }
 
 impl<'a> Displacement<'a> {
