@@ -359,6 +359,14 @@ fn cholesky_solve(a: &[f64], m: usize, b: &mut [f64]) {
 
 /// Number of clusters of `points` (leader clustering: a point joins the first cluster whose
 /// leader lies within `tolerance` in the scaled rms distance, else founds a new one).
+///
+/// Only whether some leader is near matters for the count, and a near leader has
+/// ((a_f − b_f)/s_f)²/k ≤ tolerance² on the first used coordinate f alone (the terms are ≥ 0),
+/// so the leaders are kept in cells of width w = 2·tolerance·√k·s_f along that coordinate and
+/// a point is compared only with the leaders of its cell and the two beside it: the same
+/// comparisons that can succeed as against every leader, the same count (the factor 2 leaves
+/// room for rounding; tested against the scan of every leader), O(N) instead of O(N·leaders)
+/// for a spread-out section. Scales or points the cells cannot index fall back to that scan.
 pub fn cluster_count<const D: usize>(
     points: &[[f64; D]],
     scale: [f64; D],
@@ -378,13 +386,44 @@ pub fn cluster_count<const D: usize>(
         let s: f64 = used.iter().map(|&i| term(a, b, i)).sum();
         (s / k).sqrt() <= tolerance
     };
-    let mut leaders: Vec<[f64; D]> = Vec::new();
-    for p in points {
-        if !leaders.iter().any(|l| near(l, p)) {
-            leaders.push(*p);
+    // cells along the first used coordinate, when every point has a cell index that an i64
+    // holds exactly
+    let cells = used.first().and_then(|&f| {
+        let width = 2.0 * tolerance * k.sqrt() * scale[f];
+        let limit = 2f64.powi(52);
+        let index: Option<Vec<i64>> = points
+            .iter()
+            .map(|p| {
+                let x = (p[f] / width).floor();
+                (width > 0.0 && width.is_finite() && x.abs() < limit).then_some(x as i64)
+            })
+            .collect();
+        index
+    });
+    let Some(cell) = cells else {
+        let mut leaders: Vec<[f64; D]> = Vec::new();
+        for p in points {
+            if !leaders.iter().any(|l| near(l, p)) {
+                leaders.push(*p);
+            }
+        }
+        return leaders.len();
+    };
+    let mut leaders: std::collections::HashMap<i64, Vec<[f64; D]>> =
+        std::collections::HashMap::new();
+    let mut count = 0;
+    for (p, &c) in points.iter().zip(&cell) {
+        let joins = [c - 1, c, c + 1].iter().any(|c| {
+            leaders
+                .get(c)
+                .is_some_and(|ls| ls.iter().any(|l| near(l, p)))
+        });
+        if !joins {
+            leaders.entry(c).or_default().push(*p);
+            count += 1;
         }
     }
-    leaders.len()
+    count
 }
 
 /// Most Fourier harmonics of the other clock's phase fitted by [`period_test`] (a class of m
@@ -647,6 +686,112 @@ mod tests {
         }
         b
     }
+    /// The leader clustering as it was: every point against every leader.
+    fn reference_cluster_count<const D: usize>(
+        points: &[[f64; D]],
+        scale: [f64; D],
+        tolerance: f64,
+    ) -> usize {
+        let used: Vec<usize> = (0..D).filter(|&i| scale[i] > 0.0).collect();
+        let k = used.len().max(1) as f64;
+        let near = |a: &[f64; D], b: &[f64; D]| -> bool {
+            let s: f64 = used
+                .iter()
+                .map(|&i| ((a[i] - b[i]) / scale[i]).powi(2))
+                .sum();
+            (s / k).sqrt() <= tolerance
+        };
+        let mut leaders: Vec<[f64; D]> = Vec::new();
+        for p in points {
+            if !leaders.iter().any(|l| near(l, p)) {
+                leaders.push(*p);
+            }
+        }
+        leaders.len()
+    }
+
+    #[test]
+    fn cells_give_the_cluster_count_of_the_scan_of_every_leader() {
+        // a torus section (a closed curve), a period-3 orbit with jitter, points spaced at
+        // exactly the tolerance (the edge of "near"), repeats, negative values
+        let mut s = 0x1234_5678_u64;
+        let mut uniform = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut sets: Vec<Vec<[f64; 4]>> = Vec::new();
+        sets.push(
+            (0..3000)
+                .map(|j| {
+                    let t = j as f64 * 0.618_033_988_749_895 * 2.0 * PI;
+                    [
+                        1e-5 * t.cos(),
+                        3e-3 * t.sin(),
+                        -2e-5 + 1e-6 * (2.0 * t).cos(),
+                        0.0,
+                    ]
+                })
+                .collect(),
+        );
+        sets.push(
+            (0..2000)
+                .map(|j| {
+                    let c = (j % 3) as f64;
+                    [
+                        c * 1e-5 + 1e-9 * uniform(),
+                        -c * 1e-3 + 1e-7 * uniform(),
+                        0.0,
+                        1.0,
+                    ]
+                })
+                .collect(),
+        );
+        sets.push((0..500).map(|j| [j as f64 * 1e-3, 0.0, 0.0, 0.0]).collect());
+        sets.push(
+            (0..500)
+                .map(|j| [(j % 7) as f64 * -0.5, (j % 5) as f64, 0.0, 0.0])
+                .collect(),
+        );
+        sets.push(
+            (0..1000)
+                .map(|_| [uniform() - 0.5, uniform(), uniform(), uniform()])
+                .collect(),
+        );
+        for (n, points) in sets.iter().enumerate() {
+            let mut lo = [f64::INFINITY; 4];
+            let mut hi = [f64::NEG_INFINITY; 4];
+            for p in points {
+                for i in 0..4 {
+                    lo[i] = lo[i].min(p[i]);
+                    hi[i] = hi[i].max(p[i]);
+                }
+            }
+            let range: [f64; 4] = std::array::from_fn(|i| hi[i] - lo[i]);
+            for scale in [
+                range,
+                [range[0], 0.0, range[2], 1.0],
+                [0.0, range[1], 0.0, 0.0],
+                [1e-3; 4],
+            ] {
+                for tolerance in [0.0, 1e-3, 2e-3, 0.05, 0.3, 1e300, f64::NAN] {
+                    assert_eq!(
+                        cluster_count(points, scale, tolerance),
+                        reference_cluster_count(points, scale, tolerance),
+                        "set {n}, scale {scale:?}, tolerance {tolerance}"
+                    );
+                }
+            }
+        }
+        // NaN coordinates take the scan of every leader
+        let with_nan = [[0.0, 1.0], [f64::NAN, 1.0], [0.0, 1.0]];
+        assert_eq!(
+            cluster_count(&with_nan, [1.0, 1.0], 1e-3),
+            reference_cluster_count(&with_nan, [1.0, 1.0], 1e-3)
+        );
+    }
+
     #[test]
     fn period_test_gives_the_bits_of_the_per_class_vector_version() {
         // a torus-like section (two incommensurate phases), a period-3 one with noise, points
