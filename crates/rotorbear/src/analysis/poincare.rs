@@ -276,8 +276,30 @@ impl FitScratch {
 /// Accumulates the upper triangle of the normal matrix BᵀB of the basis rows (m a row) into
 /// `upper` (zeroed, m × m): each entry the same sum, in the same point order, as the full
 /// product. Slices as arguments tell the compiler the buffers do not alias.
+///
+/// Four points a pass (each entry still adds their products one after the other, in point
+/// order: the same rounding), so `upper` is read and written a quarter as often.
 fn normal_upper(upper: &mut [f64], basis: &[f64], m: usize) {
-    for b in basis.chunks_exact(m) {
+    let mut quads = basis.chunks_exact(4 * m);
+    for quad in &mut quads {
+        let (b0, rest) = quad.split_at(m);
+        let (b1, rest) = rest.split_at(m);
+        let (b2, b3) = rest.split_at(m);
+        for r in 0..m {
+            let (x0, x1, x2, x3) = (b0[r], b1[r], b2[r], b3[r]);
+            let dst = &mut upper[r * m + r..(r + 1) * m];
+            for ((((d, c0), c1), c2), c3) in dst
+                .iter_mut()
+                .zip(&b0[r..])
+                .zip(&b1[r..])
+                .zip(&b2[r..])
+                .zip(&b3[r..])
+            {
+                *d = *d + x0 * c0 + x1 * c1 + x2 * c2 + x3 * c3;
+            }
+        }
+    }
+    for b in quads.remainder().chunks_exact(m) {
         for r in 0..m {
             let br = b[r];
             let dst = &mut upper[r * m + r..(r + 1) * m];
