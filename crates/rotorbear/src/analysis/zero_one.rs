@@ -130,6 +130,9 @@ fn unit(k: f64, c: f64) -> Complex<f64> {
     Complex::new(co - s * delta, s + co * delta)
 }
 
+/// Phases e^{ikc} are made in blocks of this many from one sine and cosine each.
+const PHASE_BLOCK: usize = 64;
+
 /// Neumaier-compensated sum.
 fn compensated_sum(values: impl Iterator<Item = f64>) -> f64 {
     let (mut sum, mut comp) = (0.0_f64, 0.0_f64);
@@ -210,13 +213,22 @@ impl<'a> Displacement<'a> {
         let zero = Complex::new(0.0, 0.0);
         // the walk Ψ_k = Σ_{j≤k} ψ_j e^{ijc}
         let mut walk = zero;
-        for (k, (&v, (e, w))) in psi
-            .iter()
-            .zip(self.phase.iter_mut().zip(self.walk.iter_mut()))
-            .enumerate()
-        {
-            *e = unit((k + 1) as f64, c);
-            walk += *e * v;
+        // e^{ikc} = e^{iqBc} e^{irc}, k = qB + r: N/B + B sines and cosines instead of N (the
+        // product's rounding is a few ε; the argument's, ε·k·c, is corrected in `unit`)
+        let steps: Vec<Complex<f64>> = (0..PHASE_BLOCK).map(|r| unit(r as f64, c)).collect();
+        for (q, block) in self.phase.chunks_mut(PHASE_BLOCK).enumerate() {
+            // phase[i] is e^{i(i+1)c}: the block's first exponent is qB + 1
+            let base = unit((q * PHASE_BLOCK) as f64, c);
+            for (r, e) in block.iter_mut().enumerate() {
+                *e = if r + 1 < PHASE_BLOCK {
+                    base * steps[r + 1]
+                } else {
+                    unit(((q + 1) * PHASE_BLOCK) as f64, c)
+                };
+            }
+        }
+        for ((&v, e), w) in psi.iter().zip(&self.phase).zip(self.walk.iter_mut()) {
+            walk += e * v;
             *w = walk;
         }
         // its least-squares line Ψ̄ + a (k − k̄), removed: Y_k
@@ -292,10 +304,10 @@ impl<'a> Displacement<'a> {
             let line =
                 2.0 * lag_f * (slope.conj() * ends).re + slope.norm_sqr() * lag_f * lag_f * count;
             // the mean's cross term 2μ Re Σ_j conj(ΔE_j) ΔΨ_j, ΔE_j = e^{i(j+1)c} G_n
-            let en = unit(lag_f, c);
+            let en = self.phase[lag - 1];
             let g = (en - 1.0) / e1_minus_1;
             // Σ_{j=1}^{N−n} e^{−ijc}
-            let geometric = e1.conj() * (1.0 - unit(count, c).conj()) / (1.0 - e1.conj());
+            let geometric = e1.conj() * (1.0 - self.phase[n - lag - 1].conj()) / (1.0 - e1.conj());
             let shifted = en * (v_total - v_head) - (v_total - v_tail) + slope * lag_f * geometric;
             let cross = 2.0 * mu * (g.conj() * e1.conj() * shifted).re;
             *d = (walk_sq + line + cross) / count;
