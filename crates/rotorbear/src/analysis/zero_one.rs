@@ -40,10 +40,11 @@
 //! L ≥ N + n_cut, |·|² symmetrised, and one real inverse FFT). The cross term's
 //! Σ_j e^{−ijc} ΔY_j is e^{inc} Σ_{k>n} V_k − Σ_{k≤N−n} V_k with V_k = e^{−ikc} Y_k (sums from
 //! either end), plus a n Σ_{j≤N−n} e^{−ijc} (geometric). The phases e^{ikc} are of the exact
-//! k·c (the argument's rounding, ≈ 1e-12 rad at N = 5000, corrected to first order).
+//! k·c (the argument's rounding, ≈ 1e-12 rad at N = 5000, corrected to first order), made as
+//! e^{iqBc}·e^{irc} (k = qB + r, B = 64: a few ε, N/64 + 64 sines and cosines a c).
 //! The rounding is that of the FFT, O(ε log₂ L) of the cancelled terms: tested against a
-//! double-double direct sum of M_c(n) (≤ 230 ε × the cancelled terms' size, ≤ 1e-13 relative
-//! but at lags where M_c(n) is 1e-4 of them, ≤ 3.5e-12 there); K moved ≤ 4.5e-13 from the
+//! double-double direct sum of M_c(n) (≤ 230 ε × the cancelled terms' size, ≤ 3.5e-13 relative
+//! but at lags where M_c(n) is 1e-4 of them, ≤ 3.7e-12 there); K moved ≤ 4.5e-13 from the
 //! direct O(N·n_cut) implementation it replaced (docs/performance.md, session 7).
 
 use crate::{Error, Result};
