@@ -12,7 +12,9 @@
 //! (`measured_analysis`), the 0–1 test alone on x at the points of the run's first section
 //! (`measured_zero_one_section`) and on a logistic-map (r = 4) series of the same length
 //! (`measured_zero_one_logistic`). Prints the section lengths, the 0–1 test's N and K, and the
-//! wall time of each (meaningless under callgrind: read its instruction counts).
+//! wall time of each (meaningless under callgrind: read its instruction counts). The two
+//! `measured_zero_one_*` functions are the same code, which the release build folds into one
+//! symbol: callgrind then reports both calls under `measured_zero_one_section`.
 
 use rotorbear::analysis::zero_one::{zero_one_test, ZeroOne, ZeroOneSettings};
 use rotorbear::{analysis, case::Case, simulate};
