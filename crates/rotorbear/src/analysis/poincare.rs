@@ -315,7 +315,20 @@ fn normal_upper(upper: &mut [f64], basis: &[f64], m: usize) {
 fn series_sum_sq(v: &[f64], basis: &[f64], factor: &[f64], m: usize, work: &mut [f64]) -> f64 {
     let atb = &mut work[..m];
     atb.fill(0.0);
-    for (&vi, b) in v.iter().zip(basis.chunks_exact(m)) {
+    // four points a pass, each entry adding their products one after the other (the same
+    // rounding as one point a pass)
+    let mut quads = basis.chunks_exact(4 * m);
+    let mut values = v.chunks_exact(4);
+    for (quad, v4) in (&mut quads).zip(&mut values) {
+        let (b0, rest) = quad.split_at(m);
+        let (b1, rest) = rest.split_at(m);
+        let (b2, b3) = rest.split_at(m);
+        let (v0, v1, v2, v3) = (v4[0], v4[1], v4[2], v4[3]);
+        for ((((a, c0), c1), c2), c3) in atb.iter_mut().zip(b0).zip(b1).zip(b2).zip(b3) {
+            *a = *a + c0 * v0 + c1 * v1 + c2 * v2 + c3 * v3;
+        }
+    }
+    for (&vi, b) in values.remainder().iter().zip(quads.remainder().chunks_exact(m)) {
         for (a, b) in atb.iter_mut().zip(b) {
             *a += b * vi;
         }
