@@ -328,20 +328,46 @@ fn series_sum_sq(v: &[f64], basis: &[f64], factor: &[f64], m: usize, work: &mut 
             *a = *a + c0 * v0 + c1 * v1 + c2 * v2 + c3 * v3;
         }
     }
-    for (&vi, b) in values.remainder().iter().zip(quads.remainder().chunks_exact(m)) {
+    for (&vi, b) in values
+        .remainder()
+        .iter()
+        .zip(quads.remainder().chunks_exact(m))
+    {
         for (a, b) in atb.iter_mut().zip(b) {
             *a += b * vi;
         }
     }
     cholesky_solve(factor, m, atb);
     let coef = &*atb;
-    v.iter()
-        .zip(basis.chunks_exact(m))
-        .map(|(&vi, b)| {
-            let e = vi - b.iter().zip(coef).map(|(b, c)| b * c).sum::<f64>();
-            e * e
-        })
-        .sum::<f64>()
+    // the residuals four points a pass: each point's fitted value summed over the basis in
+    // order, the squares added in point order (the sum's starting zero's sign cannot show:
+    // the squares are ≥ +0)
+    let mut total = 0.0;
+    let mut quads = basis.chunks_exact(4 * m);
+    let mut values = v.chunks_exact(4);
+    for (quad, v4) in (&mut quads).zip(&mut values) {
+        let (b0, rest) = quad.split_at(m);
+        let (b1, rest) = rest.split_at(m);
+        let (b2, b3) = rest.split_at(m);
+        let (mut s0, mut s1, mut s2, mut s3) = (-0.0, -0.0, -0.0, -0.0);
+        for ((((c, x0), x1), x2), x3) in coef.iter().zip(b0).zip(b1).zip(b2).zip(b3) {
+            s0 += x0 * c;
+            s1 += x1 * c;
+            s2 += x2 * c;
+            s3 += x3 * c;
+        }
+        let (e0, e1, e2, e3) = (v4[0] - s0, v4[1] - s1, v4[2] - s2, v4[3] - s3);
+        total = total + e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3;
+    }
+    for (&vi, b) in values
+        .remainder()
+        .iter()
+        .zip(quads.remainder().chunks_exact(m))
+    {
+        let e = vi - b.iter().zip(coef).map(|(b, c)| b * c).sum::<f64>();
+        total += e * e;
+    }
+    total
 }
 
 /// In-place Cholesky factor (lower triangle) of the symmetric positive definite m × m matrix
