@@ -216,7 +216,7 @@ impl<'a> Displacement<'a> {
         let mut walk = zero;
         // e^{ikc} = e^{iqBc} e^{irc}, k = qB + r: N/B + B sines and cosines instead of N (the
         // product's rounding is a few ε; the argument's, ε·k·c, is corrected in `unit`)
-        let steps: Vec<Complex<f64>> = (0..PHASE_BLOCK).map(|r| unit(r as f64, c)).collect();
+        let steps: [Complex<f64>; PHASE_BLOCK] = std::array::from_fn(|r| unit(r as f64, c));
         for (q, block) in self.phase.chunks_mut(PHASE_BLOCK).enumerate() {
             // phase[i] is e^{i(i+1)c}: the block's first exponent is qB + 1
             let base = unit((q * PHASE_BLOCK) as f64, c);
