@@ -276,8 +276,30 @@ impl FitScratch {
 /// Accumulates the upper triangle of the normal matrix BᵀB of the basis rows (m a row) into
 /// `upper` (zeroed, m × m): each entry the same sum, in the same point order, as the full
 /// product. Slices as arguments tell the compiler the buffers do not alias.
+///
+/// Four points a pass (each entry still adds their products one after the other, in point
+/// order: the same rounding), so `upper` is read and written a quarter as often.
 fn normal_upper(upper: &mut [f64], basis: &[f64], m: usize) {
-    for b in basis.chunks_exact(m) {
+    let mut quads = basis.chunks_exact(4 * m);
+    for quad in &mut quads {
+        let (b0, rest) = quad.split_at(m);
+        let (b1, rest) = rest.split_at(m);
+        let (b2, b3) = rest.split_at(m);
+        for r in 0..m {
+            let (x0, x1, x2, x3) = (b0[r], b1[r], b2[r], b3[r]);
+            let dst = &mut upper[r * m + r..(r + 1) * m];
+            for ((((d, c0), c1), c2), c3) in dst
+                .iter_mut()
+                .zip(&b0[r..])
+                .zip(&b1[r..])
+                .zip(&b2[r..])
+                .zip(&b3[r..])
+            {
+                *d = *d + x0 * c0 + x1 * c1 + x2 * c2 + x3 * c3;
+            }
+        }
+    }
+    for b in quads.remainder().chunks_exact(m) {
         for r in 0..m {
             let br = b[r];
             let dst = &mut upper[r * m + r..(r + 1) * m];
@@ -293,20 +315,59 @@ fn normal_upper(upper: &mut [f64], basis: &[f64], m: usize) {
 fn series_sum_sq(v: &[f64], basis: &[f64], factor: &[f64], m: usize, work: &mut [f64]) -> f64 {
     let atb = &mut work[..m];
     atb.fill(0.0);
-    for (&vi, b) in v.iter().zip(basis.chunks_exact(m)) {
+    // four points a pass, each entry adding their products one after the other (the same
+    // rounding as one point a pass)
+    let mut quads = basis.chunks_exact(4 * m);
+    let mut values = v.chunks_exact(4);
+    for (quad, v4) in (&mut quads).zip(&mut values) {
+        let (b0, rest) = quad.split_at(m);
+        let (b1, rest) = rest.split_at(m);
+        let (b2, b3) = rest.split_at(m);
+        let (v0, v1, v2, v3) = (v4[0], v4[1], v4[2], v4[3]);
+        for ((((a, c0), c1), c2), c3) in atb.iter_mut().zip(b0).zip(b1).zip(b2).zip(b3) {
+            *a = *a + c0 * v0 + c1 * v1 + c2 * v2 + c3 * v3;
+        }
+    }
+    for (&vi, b) in values
+        .remainder()
+        .iter()
+        .zip(quads.remainder().chunks_exact(m))
+    {
         for (a, b) in atb.iter_mut().zip(b) {
             *a += b * vi;
         }
     }
     cholesky_solve(factor, m, atb);
     let coef = &*atb;
-    v.iter()
-        .zip(basis.chunks_exact(m))
-        .map(|(&vi, b)| {
-            let e = vi - b.iter().zip(coef).map(|(b, c)| b * c).sum::<f64>();
-            e * e
-        })
-        .sum::<f64>()
+    // the residuals four points a pass: each point's fitted value summed over the basis in
+    // order, the squares added in point order (the sum's starting zero's sign cannot show:
+    // the squares are ≥ +0)
+    let mut total = 0.0;
+    let mut quads = basis.chunks_exact(4 * m);
+    let mut values = v.chunks_exact(4);
+    for (quad, v4) in (&mut quads).zip(&mut values) {
+        let (b0, rest) = quad.split_at(m);
+        let (b1, rest) = rest.split_at(m);
+        let (b2, b3) = rest.split_at(m);
+        let (mut s0, mut s1, mut s2, mut s3) = (-0.0, -0.0, -0.0, -0.0);
+        for ((((c, x0), x1), x2), x3) in coef.iter().zip(b0).zip(b1).zip(b2).zip(b3) {
+            s0 += x0 * c;
+            s1 += x1 * c;
+            s2 += x2 * c;
+            s3 += x3 * c;
+        }
+        let (e0, e1, e2, e3) = (v4[0] - s0, v4[1] - s1, v4[2] - s2, v4[3] - s3);
+        total = total + e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3;
+    }
+    for (&vi, b) in values
+        .remainder()
+        .iter()
+        .zip(quads.remainder().chunks_exact(m))
+    {
+        let e = vi - b.iter().zip(coef).map(|(b, c)| b * c).sum::<f64>();
+        total += e * e;
+    }
+    total
 }
 
 /// In-place Cholesky factor (lower triangle) of the symmetric positive definite m × m matrix
@@ -359,6 +420,14 @@ fn cholesky_solve(a: &[f64], m: usize, b: &mut [f64]) {
 
 /// Number of clusters of `points` (leader clustering: a point joins the first cluster whose
 /// leader lies within `tolerance` in the scaled rms distance, else founds a new one).
+///
+/// Only whether some leader is near matters for the count, and a near leader has
+/// ((a_f − b_f)/s_f)²/k ≤ tolerance² on the first used coordinate f alone (the terms are ≥ 0),
+/// so the leaders are kept in cells of width w = 2·tolerance·√k·s_f along that coordinate and
+/// a point is compared only with the leaders of its cell and the two beside it: the same
+/// comparisons that can succeed as against every leader, the same count (the factor 2 leaves
+/// room for rounding; tested against the scan of every leader), O(N) instead of O(N·leaders)
+/// for a spread-out section. Scales or points the cells cannot index fall back to that scan.
 pub fn cluster_count<const D: usize>(
     points: &[[f64; D]],
     scale: [f64; D],
@@ -378,13 +447,44 @@ pub fn cluster_count<const D: usize>(
         let s: f64 = used.iter().map(|&i| term(a, b, i)).sum();
         (s / k).sqrt() <= tolerance
     };
-    let mut leaders: Vec<[f64; D]> = Vec::new();
-    for p in points {
-        if !leaders.iter().any(|l| near(l, p)) {
-            leaders.push(*p);
+    // cells along the first used coordinate, when every point has a cell index that an i64
+    // holds exactly
+    let cells = used.first().and_then(|&f| {
+        let width = 2.0 * tolerance * k.sqrt() * scale[f];
+        let limit = 2f64.powi(52);
+        let index: Option<Vec<i64>> = points
+            .iter()
+            .map(|p| {
+                let x = (p[f] / width).floor();
+                (width > 0.0 && width.is_finite() && x.abs() < limit).then_some(x as i64)
+            })
+            .collect();
+        index
+    });
+    let Some(cell) = cells else {
+        let mut leaders: Vec<[f64; D]> = Vec::new();
+        for p in points {
+            if !leaders.iter().any(|l| near(l, p)) {
+                leaders.push(*p);
+            }
+        }
+        return leaders.len();
+    };
+    let mut leaders: std::collections::HashMap<i64, Vec<[f64; D]>> =
+        std::collections::HashMap::new();
+    let mut count = 0;
+    for (p, &c) in points.iter().zip(&cell) {
+        let joins = [c - 1, c, c + 1].iter().any(|c| {
+            leaders
+                .get(c)
+                .is_some_and(|ls| ls.iter().any(|l| near(l, p)))
+        });
+        if !joins {
+            leaders.entry(c).or_default().push(*p);
+            count += 1;
         }
     }
-    leaders.len()
+    count
 }
 
 /// Most Fourier harmonics of the other clock's phase fitted by [`period_test`] (a class of m
@@ -647,6 +747,112 @@ mod tests {
         }
         b
     }
+    /// The leader clustering as it was: every point against every leader.
+    fn reference_cluster_count<const D: usize>(
+        points: &[[f64; D]],
+        scale: [f64; D],
+        tolerance: f64,
+    ) -> usize {
+        let used: Vec<usize> = (0..D).filter(|&i| scale[i] > 0.0).collect();
+        let k = used.len().max(1) as f64;
+        let near = |a: &[f64; D], b: &[f64; D]| -> bool {
+            let s: f64 = used
+                .iter()
+                .map(|&i| ((a[i] - b[i]) / scale[i]).powi(2))
+                .sum();
+            (s / k).sqrt() <= tolerance
+        };
+        let mut leaders: Vec<[f64; D]> = Vec::new();
+        for p in points {
+            if !leaders.iter().any(|l| near(l, p)) {
+                leaders.push(*p);
+            }
+        }
+        leaders.len()
+    }
+
+    #[test]
+    fn cells_give_the_cluster_count_of_the_scan_of_every_leader() {
+        // a torus section (a closed curve), a period-3 orbit with jitter, points spaced at
+        // exactly the tolerance (the edge of "near"), repeats, negative values
+        let mut s = 0x1234_5678_u64;
+        let mut uniform = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut sets: Vec<Vec<[f64; 4]>> = Vec::new();
+        sets.push(
+            (0..3000)
+                .map(|j| {
+                    let t = j as f64 * 0.618_033_988_749_895 * 2.0 * PI;
+                    [
+                        1e-5 * t.cos(),
+                        3e-3 * t.sin(),
+                        -2e-5 + 1e-6 * (2.0 * t).cos(),
+                        0.0,
+                    ]
+                })
+                .collect(),
+        );
+        sets.push(
+            (0..2000)
+                .map(|j| {
+                    let c = (j % 3) as f64;
+                    [
+                        c * 1e-5 + 1e-9 * uniform(),
+                        -c * 1e-3 + 1e-7 * uniform(),
+                        0.0,
+                        1.0,
+                    ]
+                })
+                .collect(),
+        );
+        sets.push((0..500).map(|j| [j as f64 * 1e-3, 0.0, 0.0, 0.0]).collect());
+        sets.push(
+            (0..500)
+                .map(|j| [(j % 7) as f64 * -0.5, (j % 5) as f64, 0.0, 0.0])
+                .collect(),
+        );
+        sets.push(
+            (0..1000)
+                .map(|_| [uniform() - 0.5, uniform(), uniform(), uniform()])
+                .collect(),
+        );
+        for (n, points) in sets.iter().enumerate() {
+            let mut lo = [f64::INFINITY; 4];
+            let mut hi = [f64::NEG_INFINITY; 4];
+            for p in points {
+                for i in 0..4 {
+                    lo[i] = lo[i].min(p[i]);
+                    hi[i] = hi[i].max(p[i]);
+                }
+            }
+            let range: [f64; 4] = std::array::from_fn(|i| hi[i] - lo[i]);
+            for scale in [
+                range,
+                [range[0], 0.0, range[2], 1.0],
+                [0.0, range[1], 0.0, 0.0],
+                [1e-3; 4],
+            ] {
+                for tolerance in [0.0, 1e-3, 2e-3, 0.05, 0.3, 1e300, f64::NAN] {
+                    assert_eq!(
+                        cluster_count(points, scale, tolerance),
+                        reference_cluster_count(points, scale, tolerance),
+                        "set {n}, scale {scale:?}, tolerance {tolerance}"
+                    );
+                }
+            }
+        }
+        // NaN coordinates take the scan of every leader
+        let with_nan = [[0.0, 1.0], [f64::NAN, 1.0], [0.0, 1.0]];
+        assert_eq!(
+            cluster_count(&with_nan, [1.0, 1.0], 1e-3),
+            reference_cluster_count(&with_nan, [1.0, 1.0], 1e-3)
+        );
+    }
+
     #[test]
     fn period_test_gives_the_bits_of_the_per_class_vector_version() {
         // a torus-like section (two incommensurate phases), a period-3 one with noise, points
