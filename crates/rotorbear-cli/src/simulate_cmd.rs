@@ -55,8 +55,10 @@ pub(crate) fn run_into(case: Case, dir: &Path, files: RunFiles) -> Result<Finish
 
 /// One run's output directory, writers and records while it runs.
 struct Pending {
-    out: OutputDir,
+    // declared (so dropped) before `out`: a failed run's writer is closed before its partial
+    // files are removed
     timeseries: Option<Timeseries>,
+    out: OutputDir,
     /// The steady window's samples, for the analysis.
     window: simulate::Recorder,
     /// The file's samples (every `decimate`-th step from the start), with `series_in_memory`.
@@ -156,13 +158,11 @@ pub(crate) fn run_all_into(
             .map(|ok| ok.then(|| done.next().expect("one report per run")))
             .collect()
     };
-    let wall_seconds = started.elapsed().as_secs_f64() / runs.len().max(1) as f64;
-    // the simulated runs: time series finished, summaries written
+    // the simulated runs with their time series finished
     let simulated: Vec<Result<(Pending, simulate::RunReport), CliError>> = pending
         .into_iter()
         .zip(reports.iter_mut())
-        .zip(&runs)
-        .map(|((p, report), (case, _, _))| {
+        .map(|(p, report)| {
             let mut p = p?;
             let report = report.take().expect("a report for every created run")?;
             match p.timeseries.take() {
@@ -170,6 +170,17 @@ pub(crate) fn run_all_into(
                 Some(Timeseries::Parquet(t)) => drop(t.finish()?),
                 None => {}
             }
+            Ok((p, report))
+        })
+        .collect();
+    // a run's wall time: its share of the batch's simulation and series
+    let ran = created.iter().filter(|c| **c).count().max(1);
+    let wall_seconds = started.elapsed().as_secs_f64() / ran as f64;
+    let mut simulated: Vec<Result<(Pending, simulate::RunReport), CliError>> = simulated
+        .into_iter()
+        .zip(&runs)
+        .map(|(s, (case, _, _))| {
+            let (mut p, report) = s?;
             let summary = simulate::Summary::new(case, &report, wall_seconds);
             p.out.write("summary.json", summary.to_json().as_bytes())?;
             if let Some(race) = &report.race_profiles {
@@ -199,6 +210,10 @@ pub(crate) fn run_all_into(
             .map(|a| a.then(|| done.next().expect("one analysis per run")))
             .collect()
     };
+    // the steady windows are analysed: released before the batch's files are written
+    for (p, _) in simulated.iter_mut().flatten() {
+        p.window.samples = Vec::new();
+    }
     simulated
         .into_iter()
         .zip(analyses)

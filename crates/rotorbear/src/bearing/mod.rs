@@ -216,6 +216,143 @@ impl PhaseClock {
     }
 }
 
+/// `L` constant-speed [`PhaseClock`]s of different speeds called at the same times, as one:
+/// the SIMD lanes of runs with their own speeds ([`crate::ensemble`]). A clock's decisions
+/// (cached, rotated, re-evaluated) depend only on the call times and the grid, never on the
+/// speeds, so the lanes share them; each lane's phases are then exactly what its own
+/// `PhaseClock` gives (the same rotation products, the same `sin_cos`), computed lane by lane
+/// in loops the compiler vectorises.
+#[derive(Debug, Clone)]
+pub(crate) struct LaneClock<const L: usize> {
+    shaft_speed: [f64; L],
+    cage_speed: [f64; L],
+    grid: Option<LaneGrid<L>>,
+    index: i64,
+    time: f64,
+    /// (cos ωt, sin ωt, cos ω_c t, sin ω_c t) of each lane at `time`.
+    phases: [[f64; L]; 4],
+}
+
+#[derive(Debug, Clone, Copy)]
+struct LaneGrid<const L: usize> {
+    t0: f64,
+    spacing: f64,
+    inv_spacing: f64,
+    /// (cos, sin) of the shaft and cage rotations per spacing, per lane.
+    rotation: [[f64; L]; 4],
+}
+
+// One lane index across the per-lane arrays reads as PhaseClock's formulas it repeats.
+#[allow(clippy::needless_range_loop)]
+impl<const L: usize> LaneClock<L> {
+    /// The lanes of `clocks` as built ([`PhaseClock::new`], before any grid); None if one
+    /// follows a speed ramp.
+    pub(crate) fn new(clocks: &[PhaseClock]) -> Option<Self> {
+        if clocks.len() != L || clocks.iter().any(|c| c.ramp.is_some()) {
+            return None;
+        }
+        Some(LaneClock {
+            shaft_speed: std::array::from_fn(|l| clocks[l].shaft_speed),
+            cage_speed: std::array::from_fn(|l| clocks[l].cage_speed),
+            grid: None,
+            index: i64::MIN,
+            time: f64::NAN,
+            phases: [[1.0; L], [0.0; L], [1.0; L], [0.0; L]],
+        })
+    }
+
+    /// [`PhaseClock::set_grid`] of every lane.
+    pub(crate) fn set_grid(&mut self, t0: f64, spacing: f64) {
+        let mut rotation = [[0.0; L]; 4];
+        for l in 0..L {
+            let (ss, cs) = (self.shaft_speed[l] * spacing).sin_cos();
+            let (sc, cc) = (self.cage_speed[l] * spacing).sin_cos();
+            rotation[0][l] = cs;
+            rotation[1][l] = ss;
+            rotation[2][l] = cc;
+            rotation[3][l] = sc;
+        }
+        self.grid = Some(LaneGrid {
+            t0,
+            spacing,
+            inv_spacing: 1.0 / spacing,
+            rotation,
+        });
+        self.index = i64::MIN;
+        self.time = f64::NAN;
+    }
+
+    /// [`PhaseClock::at`] of every lane.
+    #[inline]
+    pub(crate) fn at(&mut self, t: f64) -> [[f64; L]; 4] {
+        if t == self.time {
+            return self.phases;
+        }
+        if let Some(g) = self.grid {
+            if self.index != i64::MIN {
+                let k = self.index + 1;
+                if (t - (g.t0 + k as f64 * g.spacing)).abs() <= 1e-6 * g.spacing {
+                    if k % PhaseClock::RESYNC != 0 {
+                        self.rotate(&g);
+                        self.index = k;
+                        self.time = t;
+                    } else {
+                        self.exact(t);
+                        self.index = k;
+                    }
+                    return self.phases;
+                }
+            }
+            let k = ((t - g.t0) * g.inv_spacing).round();
+            if (t - (g.t0 + k * g.spacing)).abs() <= 1e-6 * g.spacing {
+                let k = k as i64;
+                if k == self.index {
+                    self.time = t;
+                    return self.phases;
+                }
+                if k == self.index.wrapping_add(1) && k % PhaseClock::RESYNC != 0 {
+                    self.rotate(&g);
+                    self.index = k;
+                    self.time = t;
+                    return self.phases;
+                }
+                self.exact(t);
+                self.index = k;
+                return self.phases;
+            }
+        }
+        self.exact(t);
+        self.index = i64::MIN;
+        self.phases
+    }
+
+    #[inline(always)]
+    fn rotate(&mut self, g: &LaneGrid<L>) {
+        let [cw, sw, cc, sc] = &mut self.phases;
+        let [rw, rsw, rc, rsc] = &g.rotation;
+        for l in 0..L {
+            let (w, s) = (cw[l], sw[l]);
+            cw[l] = w * rw[l] - s * rsw[l];
+            sw[l] = s * rw[l] + w * rsw[l];
+            let (c, s) = (cc[l], sc[l]);
+            cc[l] = c * rc[l] - s * rsc[l];
+            sc[l] = s * rc[l] + c * rsc[l];
+        }
+    }
+
+    fn exact(&mut self, t: f64) {
+        for l in 0..L {
+            let (sw, cw) = (self.shaft_speed[l] * t).sin_cos();
+            let (sc, cc) = (self.cage_speed[l] * t).sin_cos();
+            self.phases[0][l] = cw;
+            self.phases[1][l] = sw;
+            self.phases[2][l] = cc;
+            self.phases[3][l] = sc;
+        }
+        self.time = t;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -259,5 +396,60 @@ mod tests {
         // off-grid times fall back to exact evaluation
         let t = 0.123456789;
         assert_eq!(clock.at(t)[1], (w * t).sin());
+    }
+
+    /// Lane clocks against one `PhaseClock` per lane over a call sequence with every path:
+    /// the grid walked in order (rotations, resyncs every 64), repeated and off-grid times,
+    /// jumps back and forth, a new grid.
+    #[test]
+    fn a_lane_clock_gives_each_lanes_own_clock_bit_for_bit() {
+        let speeds = [
+            (0.0, 0.0),
+            (261.8, 112.3),
+            (2094.4, 898.7),
+            (1.0e-3, 4.0e-4),
+        ];
+        let mut own: Vec<PhaseClock> = speeds.iter().map(|&(w, c)| PhaseClock::new(w, c)).collect();
+        let mut lanes = LaneClock::<4>::new(&own).unwrap();
+        let h = 1.0 / 60000.0;
+        let mut times: Vec<f64> = Vec::new();
+        times.extend((0..300).map(|k| 0.25 + k as f64 * h));
+        times.extend([
+            0.25 + 3.0 * h,
+            0.25 + 3.0 * h,
+            0.3 + 0.4 * h,
+            0.1,
+            0.25 + 299.0 * h,
+        ]);
+        times.extend(
+            (0..200).map(|k| 0.25 + (299 + k) as f64 * h + if k % 7 == 0 { 1e-12 } else { 0.0 }),
+        );
+        let check = |lanes: &mut LaneClock<4>, own: &mut [PhaseClock], t: f64| {
+            let got = lanes.at(t);
+            for (l, c) in own.iter_mut().enumerate() {
+                let want = c.at(t);
+                for i in 0..4 {
+                    assert_eq!(
+                        got[i][l].to_bits(),
+                        want[i].to_bits(),
+                        "t = {t}, lane {l}, {i}"
+                    );
+                }
+            }
+        };
+        for &t in &times {
+            check(&mut lanes, &mut own, t);
+        }
+        lanes.set_grid(0.25, h);
+        own.iter_mut().for_each(|c| c.set_grid(0.25, h));
+        for &t in &times {
+            check(&mut lanes, &mut own, t);
+        }
+        lanes.set_grid(0.5, 0.5 * h);
+        own.iter_mut().for_each(|c| c.set_grid(0.5, 0.5 * h));
+        for &t in times.iter().map(|t| t + 0.25).collect::<Vec<_>>().iter() {
+            check(&mut lanes, &mut own, t);
+        }
+        assert!(LaneClock::<4>::new(&own[..3]).is_none());
     }
 }

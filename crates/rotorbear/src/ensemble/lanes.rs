@@ -19,7 +19,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::LANES;
-use crate::bearing::PhaseClock;
+use crate::bearing::{LaneClock, PhaseClock};
 use crate::contact::{BallContact, ContactFault, Hertz, KomvopoulosYe, Law, Regime};
 use crate::model::{BallState, RotorBearing, RotorFault};
 use crate::solver::SolveError;
@@ -511,6 +511,16 @@ pub(crate) fn lane_law(contacts: &[BallContact; LANES]) -> LaneLaw {
     }
 }
 
+/// The phase clock of a lane group.
+// One per lane group, read at every evaluation: kept inline, not boxed.
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum Clocks {
+    /// Every lane turns at the same speeds.
+    One(PhaseClock),
+    /// Each lane at its own.
+    Lanes(LaneClock<LANES>),
+}
+
 /// The rotor of every lane: parameters, phase clocks, per-ball records and lane faults.
 pub(crate) struct Rotors {
     pub contacts: [BallContact; LANES],
@@ -520,8 +530,8 @@ pub(crate) struct Rotors {
     pub gravity: V,
     pub unbalance_acceleration: V,
     pub offsets: Vec<(f64, f64)>,
-    /// One clock when every lane turns at the same speeds, else one per lane.
-    pub clocks: Vec<PhaseClock>,
+    /// One clock when every lane turns at the same speeds, else the lanes' clocks as one.
+    pub clocks: Clocks,
     /// Ball records of the last recorded right-hand side, ball-major.
     pub interference: Vec<V>,
     pub q: Vec<V>,
@@ -546,9 +556,10 @@ impl Rotors {
                 && m.kinematics.cage_speed.to_bits() == models[0].kinematics.cage_speed.to_bits()
         });
         let clocks = if same_speed {
-            vec![models[0].lane_parts().1]
+            Clocks::One(models[0].lane_parts().1)
         } else {
-            models.iter().map(|m| m.lane_parts().1).collect()
+            let own: Vec<PhaseClock> = models.iter().map(|m| m.lane_parts().1).collect();
+            Clocks::Lanes(LaneClock::new(&own).expect("lane families turn at constant speeds"))
         };
         Rotors {
             contacts: std::array::from_fn(|l| models[l].contact.clone()),
@@ -571,8 +582,9 @@ impl Rotors {
 
     /// Announces the half-step grid to every clock (`OdeSystem::set_time_grid`).
     pub fn set_time_grid(&mut self, t0: f64, half_step: f64) {
-        for c in &mut self.clocks {
-            c.set_grid(t0, half_step);
+        match &mut self.clocks {
+            Clocks::One(c) => c.set_grid(t0, half_step),
+            Clocks::Lanes(c) => c.set_grid(t0, half_step),
         }
     }
 
@@ -649,21 +661,10 @@ impl Rotors {
     /// (cos ωt, sin ωt, cos ω_c t, sin ω_c t) of every lane.
     #[inline(always)]
     pub(super) fn phases(&mut self, t: f64) -> [V; 4] {
-        let mut out = [[0.0; LANES]; 4];
-        if self.clocks.len() == 1 {
-            let p = self.clocks[0].at(t);
-            for (o, v) in out.iter_mut().zip(p) {
-                *o = [v; LANES];
-            }
-        } else {
-            for (l, c) in self.clocks.iter_mut().enumerate() {
-                let p = c.at(t);
-                for i in 0..4 {
-                    out[i][l] = p[i];
-                }
-            }
+        match &mut self.clocks {
+            Clocks::One(c) => c.at(t).map(|v| [v; LANES]),
+            Clocks::Lanes(c) => c.at(t),
         }
-        out
     }
 
     /// [`Rotors::rhs`] in AVX registers (two of four lanes each), the same operations in the

@@ -25,6 +25,8 @@
 
 // One lane index across several per-lane arrays reads as the scalar formula it repeats.
 #![allow(clippy::needless_range_loop)]
+// The lane integration is x86-64 only; elsewhere every run takes the scalar path.
+#![cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 
 use super::lanes::{LaneContact, LaneLaw, Rotors, V};
 use super::{family, Family, LANES};
@@ -261,16 +263,9 @@ impl LaneTangent {
     /// fault, or a ball whose regime changed to or from an elastoplastic one (codes ≥ 2,
     /// eight lanes at a time in one word).
     fn saltation_lanes(&self) -> u64 {
-        const ONES: u64 = u64::from_ne_bytes([1; LANES]);
         let mut lanes = 0u64;
         for (now, before) in self.end.regime.iter().zip(&self.previous_regime) {
-            let (now, before) = (u64::from_ne_bytes(*now), u64::from_ne_bytes(*before));
-            // codes are 0..=4: three bits a byte
-            let changed = now ^ before;
-            let changed = (changed | (changed >> 1) | (changed >> 2)) & ONES;
-            let either = now | before;
-            let plastic = ((either >> 1) | (either >> 2)) & ONES;
-            lanes |= changed & plastic;
+            lanes |= saltation_flags(*now, *before);
         }
         for l in 0..LANES {
             if self.end.saltation_fault[l].is_some() {
@@ -279,6 +274,21 @@ impl LaneTangent {
         }
         lanes & self.rotors.alive
     }
+}
+
+/// Byte l is 1 where lane l's ball went from regime code `before[l]` to `now[l]` with a force
+/// jump (`needs_saltation`: changed, to or from an elastoplastic regime, codes ≥ 2), eight
+/// lanes at a time in one word.
+#[inline(always)]
+fn saltation_flags(now: [u8; LANES], before: [u8; LANES]) -> u64 {
+    const ONES: u64 = u64::from_ne_bytes([1; LANES]);
+    let (now, before) = (u64::from_ne_bytes(now), u64::from_ne_bytes(before));
+    // codes are 0..=4: three bits a byte
+    let changed = now ^ before;
+    let changed = (changed | (changed >> 1) | (changed >> 2)) & ONES;
+    let either = now | before;
+    let plastic = ((either >> 1) | (either >> 2)) & ONES;
+    changed & plastic
 }
 
 /// `TangentRk4`'s matrix–vector product `J·v` in every lane: the full 4 × 4 sum, in order.
@@ -749,9 +759,20 @@ mod tests {
             .collect()
     }
 
-    /// Every field of a result, every bit (Debug prints the shortest round-trip form).
-    fn text(r: &Result<AlignmentIndices>) -> String {
-        format!("{:?}", r.as_ref().map_err(|e| e.to_string()))
+    /// Every field of a result or an error, every bit (Debug prints the shortest round-trip
+    /// form of each number).
+    fn text<T: std::fmt::Debug>(r: &Result<T>) -> String {
+        format!("{r:?}")
+    }
+
+    /// Whether the lanes run on this CPU; the tests comparing them with the scalar path say
+    /// so and stop where they do not (the scalar path would be compared with itself).
+    fn lanes_run() -> bool {
+        let on = super::super::Isa::Avx2.is_available();
+        if !on {
+            eprintln!("no AVX2 on this CPU: the variational lanes do not run, test skipped");
+        }
+        on
     }
 
     /// Lanes against the scalar integration of each run; returns the scalar results.
@@ -769,10 +790,42 @@ mod tests {
     }
 
     #[test]
+    fn the_saltation_flags_are_needs_saltation_of_every_pair_of_regimes() {
+        for now in Regime::ALL {
+            for before in Regime::ALL {
+                let mut n = [0u8; LANES];
+                let mut b = [0u8; LANES];
+                // the pair in lane 5, other pairs elsewhere
+                n[5] = now as u8;
+                b[5] = before as u8;
+                let flags = saltation_flags(n, b);
+                assert_eq!(
+                    (flags >> 40) & 0xff,
+                    needs_saltation(before, now) as u64,
+                    "{before:?} -> {now:?}"
+                );
+                assert_eq!(flags & !(0xff << 40), 0);
+            }
+        }
+        // every lane at once
+        let n = [0, 1, 2, 3, 4, 4, 1, 2];
+        let b = [4, 2, 1, 3, 0, 2, 0, 2];
+        let flags = saltation_flags(n, b).to_ne_bytes();
+        for l in 0..LANES {
+            let expected = needs_saltation(Regime::ALL[b[l] as usize], Regime::ALL[n[l] as usize]);
+            assert_eq!(flags[l], expected as u8, "lane {l}");
+        }
+    }
+
+    #[test]
     fn lane_alignment_indices_through_the_elastoplastic_onset_equal_the_scalar_ones() {
+        if !lanes_run() {
+            return;
+        }
         // undamped masses around the onset: elastic lanes, and lanes whose balls cross the
-        // Q = 1.78 and 21 boundaries (saltations) in the window
-        let cases: Vec<Case> = [1.0, 1.46, 1.8, 2.0, 2.3, 2.6]
+        // Q = 1.78 and 21 boundaries (saltations) in the window; ten runs make a full group
+        // of eight and a second group of two
+        let cases: Vec<Case> = [1.0, 1.2, 1.46, 1.6, 1.8, 2.0, 2.2, 2.3, 2.45, 2.6]
             .iter()
             .map(|m| case(0.3, &[("rotor.mass", &m.to_string())]))
             .collect();
@@ -790,6 +843,9 @@ mod tests {
 
     #[test]
     fn lanes_with_their_own_speed_damping_law_and_geometry_equal_the_scalar_ones() {
+        if !lanes_run() {
+            return;
+        }
         let groups: Vec<Vec<Case>> = vec![
             vec![
                 case(0.2, &[("rotor.damping", "0"), ("speed.rpm", "2500")]),
@@ -838,6 +894,9 @@ mod tests {
 
     #[test]
     fn failing_lanes_two_vector_lanes_and_other_schedules_give_the_scalar_results_in_order() {
+        if !lanes_run() {
+            return;
+        }
         let c = case(0.3, &[("rotor.mass", "1.5")]);
         let (good, _) = plans(std::slice::from_ref(&c))[0];
         let with = |f: &dyn Fn(&mut TangentPlan)| {
@@ -894,8 +953,57 @@ mod tests {
         );
     }
 
+    /// Rotors thrown at the race at speeds and renormalisation intervals chosen so that the
+    /// first fault falls at every kind of evaluation: RK4 stages, step ends inside an interval
+    /// and at its end; each lane's error is the scalar one, its time to the bit.
+    #[test]
+    fn lanes_fault_where_and_when_the_scalar_path_faults() {
+        if !lanes_run() {
+            return;
+        }
+        let c = case(0.3, &[("rotor.mass", "1.5")]);
+        let (good, _) = plans(std::slice::from_ref(&c))[0];
+        let h = good.settings.step;
+        let mut kinds = std::collections::BTreeSet::new();
+        for m in [1, 3] {
+            let plans: Vec<TangentPlan> = (0..16)
+                .map(|i| {
+                    let mut p = good;
+                    let v = 6.0 + 2.3 * i as f64;
+                    p.start_state = [0.0, v * (i as f64).cos(), 0.0, v * (i as f64).sin()];
+                    p.settings.steps_per_renormalisation = m;
+                    p
+                })
+                .collect();
+            let runs: Vec<TangentRun> = plans
+                .iter()
+                .map(|&plan| TangentRun { case: &c, plan })
+                .collect();
+            for r in assert_lanes_match(&runs) {
+                let time = match r {
+                    Err(crate::Error::ContactOutOfRange { time, .. }) => time,
+                    other => panic!("expected a contact fault: {other:?}"),
+                };
+                let steps = (time - good.start_time) / h;
+                kinds.insert(
+                    if steps.fract().abs() > 1e-6 && (1.0 - steps.fract()).abs() > 1e-6 {
+                        "mid-step"
+                    } else if (steps.round() as u64) % m == 0 {
+                        "interval end"
+                    } else {
+                        "step end"
+                    },
+                );
+            }
+        }
+        assert_eq!(kinds.len(), 3, "{kinds:?}");
+    }
+
     #[test]
     fn analyze_all_gives_what_analyze_gives_for_each_run() {
+        if !lanes_run() {
+            return;
+        }
         let cases = [
             case(0.3, &[("rotor.mass", "1.2")]),
             case(0.3, &[("rotor.mass", "2.0"), ("analysis.envelope", "true")]),
@@ -923,9 +1031,6 @@ mod tests {
             .map(|(c, w)| (c, &w[..]))
             .collect();
         let all = analysis::analyze_all(&runs);
-        let text = |r: &Result<analysis::AnalysisReport>| {
-            format!("{:?}", r.as_ref().map_err(|e| e.to_string()))
-        };
         for (i, ((c, w), got)) in runs.iter().zip(&all).enumerate() {
             assert_eq!(text(got), text(&analysis::analyze(c, w)), "run {i}");
         }
