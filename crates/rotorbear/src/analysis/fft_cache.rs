@@ -1,11 +1,16 @@
-//! Per-thread reuse for the amplitude spectra of a sweep: one FFT planner (rustfft plans, and
+//! Per-thread reuse for the amplitude spectra of a sweep: the FFT plans (rustfft plans, and
 //! their twiddles, are built once per length), the Hann window and its gain of the last length,
 //! and the input/output/scratch buffers. A sweep thread analyses point after point of the same
 //! window length, so after the first point a spectrum allocates nothing but its result.
 //!
-//! The cached plan is the plan the planner would build again for that length, and the window
-//! is computed by the same expression, so a spectrum is bit-for-bit what a fresh plan gives
-//! (tested in `analysis::tests`).
+//! **Each plan is a function of its kind and length only**: it is built by a planner of its
+//! own ([`real_forward`], [`real_inverse`], [`complex_forward`]) and kept. A shared planner
+//! would not do: rustfft's planner builds a new length's plan on the largest step it already
+//! has cached (`replan_with_cache`), so the same length planned after others can be a
+//! different factorisation — other rounding — and a spectrum's bits would depend on what the
+//! thread analysed before (other window lengths, the 0–1 test's transforms), hence on the
+//! thread count. The window is computed by the same expression, so a spectrum is bit-for-bit
+//! what a freshly planned one gives, whatever came before (tested below).
 //!
 //! [`with_pair`] keeps the same for the complex FFT of length n that transforms the x and y
 //! records of a [`super::spectrum::Spectrum`] together (z = x + i·y).
@@ -14,10 +19,10 @@ use realfft::num_complex::Complex;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::{Fft, FftPlanner};
 use std::cell::RefCell;
+use std::collections::HashMap;
 use std::sync::Arc;
 
 pub(super) struct FftCache {
-    planner: RealFftPlanner<f64>,
     plan: Option<Arc<dyn RealToComplex<f64>>>,
     /// Hann window of length `plan.len()`.
     pub window: Vec<f64>,
@@ -32,7 +37,6 @@ pub(super) struct FftCache {
 
 thread_local! {
     static CACHE: RefCell<FftCache> = RefCell::new(FftCache {
-        planner: RealFftPlanner::new(),
         plan: None,
         window: Vec::new(),
         gain: 0.0,
@@ -48,7 +52,7 @@ impl FftCache {
         if self.plan.as_ref().is_some_and(|p| p.len() == n) {
             return;
         }
-        let plan = self.planner.plan_fft_forward(n);
+        let plan = real_forward(n);
         (self.window, self.gain) = hann(n);
         self.input = plan.make_input_vec();
         self.output = plan.make_output_vec();
@@ -76,7 +80,6 @@ fn hann(n: usize) -> (Vec<f64>, f64) {
 /// Per-thread reuse for the complex FFT of a pair of real records: the planner, the plan, Hann
 /// window and buffers of the last length.
 pub(super) struct PairCache {
-    planner: FftPlanner<f64>,
     plan: Option<Arc<dyn Fft<f64>>>,
     /// Hann window of length `plan.len()`.
     pub window: Vec<f64>,
@@ -89,7 +92,6 @@ pub(super) struct PairCache {
 
 thread_local! {
     static PAIR: RefCell<PairCache> = RefCell::new(PairCache {
-        planner: FftPlanner::new(),
         plan: None,
         window: Vec::new(),
         gain: 0.0,
@@ -103,7 +105,7 @@ impl PairCache {
         if self.plan.as_ref().is_some_and(|p| p.len() == n) {
             return;
         }
-        let plan = self.planner.plan_fft_forward(n);
+        let plan = complex_forward(n);
         (self.window, self.gain) = hann(n);
         self.buffer = vec![Complex::new(0.0, 0.0); n];
         self.scratch = vec![Complex::new(0.0, 0.0); plan.get_inplace_scratch_len()];
@@ -126,23 +128,61 @@ pub(super) fn with_pair<R>(n: usize, f: impl FnOnce(&mut PairCache) -> R) -> R {
     })
 }
 
-/// The forward and inverse real FFT plans of length `n` from this thread's planner, which
-/// keeps every plan it has built: after the first call for a length nothing is planned again
-/// (the envelope spectrum's band-pass and Hilbert transforms).
-pub(super) fn plans(n: usize) -> (Arc<dyn RealToComplex<f64>>, Arc<dyn ComplexToReal<f64>>) {
-    CACHE.with(|c| {
-        let mut c = c.borrow_mut();
-        (c.planner.plan_fft_forward(n), c.planner.plan_fft_inverse(n))
+/// This thread's plans, each built by a planner of its own (see the module docs).
+#[derive(Default)]
+struct Plans {
+    real_forward: HashMap<usize, Arc<dyn RealToComplex<f64>>>,
+    real_inverse: HashMap<usize, Arc<dyn ComplexToReal<f64>>>,
+    complex_forward: HashMap<usize, Arc<dyn Fft<f64>>>,
+}
+
+thread_local! {
+    static PLANS: RefCell<Plans> = RefCell::new(Plans::default());
+}
+
+/// The forward real FFT of length `n`: what a fresh planner builds.
+fn real_forward(n: usize) -> Arc<dyn RealToComplex<f64>> {
+    PLANS.with(|p| {
+        p.borrow_mut()
+            .real_forward
+            .entry(n)
+            .or_insert_with(|| RealFftPlanner::new().plan_fft_forward(n))
+            .clone()
     })
 }
 
+/// The inverse real FFT of length `n`: what a fresh planner builds.
+fn real_inverse(n: usize) -> Arc<dyn ComplexToReal<f64>> {
+    PLANS.with(|p| {
+        p.borrow_mut()
+            .real_inverse
+            .entry(n)
+            .or_insert_with(|| RealFftPlanner::new().plan_fft_inverse(n))
+            .clone()
+    })
+}
+
+/// The forward complex FFT of length `n`: what a fresh planner builds.
+fn complex_forward(n: usize) -> Arc<dyn Fft<f64>> {
+    PLANS.with(|p| {
+        p.borrow_mut()
+            .complex_forward
+            .entry(n)
+            .or_insert_with(|| FftPlanner::new().plan_fft_forward(n))
+            .clone()
+    })
+}
+
+/// The forward and inverse real FFT plans of length `n` (the envelope spectrum's band-pass
+/// and Hilbert transforms), built once per length and thread.
+pub(super) fn plans(n: usize) -> (Arc<dyn RealToComplex<f64>>, Arc<dyn ComplexToReal<f64>>) {
+    (real_forward(n), real_inverse(n))
+}
+
 /// The forward complex FFT plan of length `n` and the inverse real (complex-to-real) plan of
-/// length `n` from this thread's planners, which keep every plan they have built (the 0–1
-/// test's autocorrelations: one pair of plans per signal length).
+/// length `n` (the 0–1 test's autocorrelations), built once per length and thread.
 pub(super) fn autocorrelation_plans(n: usize) -> (Arc<dyn Fft<f64>>, Arc<dyn ComplexToReal<f64>>) {
-    let forward = PAIR.with(|c| c.borrow_mut().planner.plan_fft_forward(n));
-    let inverse = CACHE.with(|c| c.borrow_mut().planner.plan_fft_inverse(n));
-    (forward, inverse)
+    (complex_forward(n), real_inverse(n))
 }
 
 /// Calls `f` with this thread's cache prepared for length `n`.
@@ -215,6 +255,60 @@ mod tests {
                     .zip(&expected)
                     .all(|(a, b)| a.to_bits() == b.to_bits()),
                 "n = {n}: cached spectrum differs from a fresh plan"
+            );
+        }
+    }
+
+    /// A spectrum's bits do not depend on what its thread transformed before: the same record
+    /// analysed on a fresh thread and on one that first ran spectra, envelopes and 0–1 tests
+    /// of other lengths (whose plans a shared rustfft planner would build the new length on).
+    #[test]
+    fn spectra_do_not_depend_on_what_the_thread_transformed_before() {
+        fn record(n: usize) -> (Vec<f64>, Vec<f64>) {
+            let t = |i: usize| i as f64 / 30000.0;
+            (
+                (0..n)
+                    .map(|i| {
+                        (2.0 * std::f64::consts::PI * 41.6 * t(i)).sin()
+                            + 0.1 * (977.0 * t(i)).cos()
+                    })
+                    .collect(),
+                (0..n)
+                    .map(|i| (2.0 * std::f64::consts::PI * 198.6 * t(i)).cos() + 0.01 * t(i))
+                    .collect(),
+            )
+        }
+        fn bits(n: usize) -> Vec<u64> {
+            let (x, y) = record(n);
+            let s = crate::analysis::spectrum::Spectrum::of(&x, &y, 1.0 / 30000.0).unwrap();
+            let a = amplitude_spectrum(&x, 1.0 / 30000.0).unwrap();
+            s.amplitude_x
+                .iter()
+                .chain(&s.amplitude_y)
+                .chain(&a)
+                .map(|v| v.to_bits())
+                .collect()
+        }
+        let lengths = [180_001, 60_001, 30_001];
+        let fresh: Vec<Vec<u64>> = lengths
+            .iter()
+            .map(|&n| std::thread::spawn(move || bits(n)).join().unwrap())
+            .collect();
+        let after_others = std::thread::spawn(move || {
+            // other lengths first, in the 0–1 test's and the envelope's kinds too
+            for n in [6_000, 12_000, 24_000, 45_000, 90_000, 100_000, 360_000] {
+                let _ = super::autocorrelation_plans(n);
+                let _ = super::plans(n);
+                let _ = bits(n + 1);
+            }
+            lengths.map(bits)
+        })
+        .join()
+        .unwrap();
+        for ((n, a), b) in lengths.iter().zip(&fresh).zip(&after_others) {
+            assert!(
+                a == b,
+                "n = {n}: the spectrum depends on the thread's earlier transforms"
             );
         }
     }
