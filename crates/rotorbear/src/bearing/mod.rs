@@ -143,47 +143,21 @@ impl PhaseClock {
     /// (cos ωt, sin ωt, cos ω_c t, sin ω_c t).
     #[inline]
     pub fn at(&mut self, t: f64) -> [f64; 4] {
-        if t == self.time {
-            return self.phases;
-        }
-        if let Some(g) = self.grid {
-            // Fast path: the next grid point (RK4 walks the grid in order). The test is the one
-            // below with k = index + 1, so the outcome is identical; it skips `round`, a libm
-            // call on baseline x86-64.
-            if self.index != i64::MIN {
-                let k = self.index + 1;
-                if (t - (g.t0 + k as f64 * g.spacing)).abs() <= 1e-6 * g.spacing {
-                    if k % Self::RESYNC != 0 {
-                        self.rotate(&g);
-                        self.index = k;
-                        self.time = t;
-                    } else {
-                        self.exact(t);
-                        self.index = k;
-                    }
-                    return self.phases;
-                }
+        let grid = self.grid.map(|g| (g.t0, g.spacing, g.inv_spacing));
+        match tick(grid, self.index, self.time, t) {
+            Tick::Cached => {}
+            Tick::SameIndex => self.time = t,
+            Tick::Rotate(k) => {
+                let g = self.grid.expect("a rotation is on the grid");
+                self.rotate(&g);
+                self.index = k;
+                self.time = t;
             }
-            let k = ((t - g.t0) * g.inv_spacing).round();
-            if (t - (g.t0 + k * g.spacing)).abs() <= 1e-6 * g.spacing {
-                let k = k as i64;
-                if k == self.index {
-                    self.time = t;
-                    return self.phases;
-                }
-                if k == self.index.wrapping_add(1) && k % Self::RESYNC != 0 {
-                    self.rotate(&g);
-                    self.index = k;
-                    self.time = t;
-                    return self.phases;
-                }
+            Tick::Exact(k) => {
                 self.exact(t);
                 self.index = k;
-                return self.phases;
             }
         }
-        self.exact(t);
-        self.index = i64::MIN;
         self.phases
     }
 
@@ -214,6 +188,55 @@ impl PhaseClock {
         self.phases = [cw, sw, cc, sc];
         self.time = t;
     }
+}
+
+/// What a clock does when called at `t`.
+enum Tick {
+    /// `t` is the time of the phases held.
+    Cached,
+    /// The grid point of the phases held, reached at another `t`: keep them.
+    SameIndex,
+    /// The next grid point (index k): rotate the phases by one spacing.
+    Rotate(i64),
+    /// Evaluate `sin_cos` at `t`; k is its grid index (`i64::MIN` off the grid).
+    Exact(i64),
+}
+
+/// [`PhaseClock::at`]'s decision for a call at `t` with the phases held at grid index `index`
+/// and time `time`, on `grid` = (t0, spacing, 1/spacing): a function of the times and the grid
+/// only, never of the speeds (so [`LaneClock`]'s lanes share it).
+#[inline(always)]
+fn tick(grid: Option<(f64, f64, f64)>, index: i64, time: f64, t: f64) -> Tick {
+    if t == time {
+        return Tick::Cached;
+    }
+    if let Some((t0, spacing, inv_spacing)) = grid {
+        // Fast path: the next grid point (RK4 walks the grid in order). The test is the one
+        // below with k = index + 1, so the outcome is identical; it skips `round`, a libm
+        // call on baseline x86-64.
+        if index != i64::MIN {
+            let k = index + 1;
+            if (t - (t0 + k as f64 * spacing)).abs() <= 1e-6 * spacing {
+                return if k % PhaseClock::RESYNC != 0 {
+                    Tick::Rotate(k)
+                } else {
+                    Tick::Exact(k)
+                };
+            }
+        }
+        let k = ((t - t0) * inv_spacing).round();
+        if (t - (t0 + k * spacing)).abs() <= 1e-6 * spacing {
+            let k = k as i64;
+            if k == index {
+                return Tick::SameIndex;
+            }
+            if k == index.wrapping_add(1) && k % PhaseClock::RESYNC != 0 {
+                return Tick::Rotate(k);
+            }
+            return Tick::Exact(k);
+        }
+    }
+    Tick::Exact(i64::MIN)
 }
 
 /// `L` constant-speed [`PhaseClock`]s of different speeds called at the same times, as one:
@@ -285,44 +308,21 @@ impl<const L: usize> LaneClock<L> {
     /// [`PhaseClock::at`] of every lane.
     #[inline]
     pub(crate) fn at(&mut self, t: f64) -> [[f64; L]; 4] {
-        if t == self.time {
-            return self.phases;
-        }
-        if let Some(g) = self.grid {
-            if self.index != i64::MIN {
-                let k = self.index + 1;
-                if (t - (g.t0 + k as f64 * g.spacing)).abs() <= 1e-6 * g.spacing {
-                    if k % PhaseClock::RESYNC != 0 {
-                        self.rotate(&g);
-                        self.index = k;
-                        self.time = t;
-                    } else {
-                        self.exact(t);
-                        self.index = k;
-                    }
-                    return self.phases;
-                }
+        let grid = self.grid.map(|g| (g.t0, g.spacing, g.inv_spacing));
+        match tick(grid, self.index, self.time, t) {
+            Tick::Cached => {}
+            Tick::SameIndex => self.time = t,
+            Tick::Rotate(k) => {
+                let g = self.grid.expect("a rotation is on the grid");
+                self.rotate(&g);
+                self.index = k;
+                self.time = t;
             }
-            let k = ((t - g.t0) * g.inv_spacing).round();
-            if (t - (g.t0 + k * g.spacing)).abs() <= 1e-6 * g.spacing {
-                let k = k as i64;
-                if k == self.index {
-                    self.time = t;
-                    return self.phases;
-                }
-                if k == self.index.wrapping_add(1) && k % PhaseClock::RESYNC != 0 {
-                    self.rotate(&g);
-                    self.index = k;
-                    self.time = t;
-                    return self.phases;
-                }
+            Tick::Exact(k) => {
                 self.exact(t);
                 self.index = k;
-                return self.phases;
             }
         }
-        self.exact(t);
-        self.index = i64::MIN;
         self.phases
     }
 

@@ -131,6 +131,39 @@ unsafe fn gt_avx(a: __m256d, b: __m256d) -> __m256d {
     _mm256_cmp_pd::<_CMP_GT_OQ>(a, b)
 }
 
+/// (cos θ_j, sin θ_j, δ_j, touching) of one ball with offset (cos, sin) `offset` in the two
+/// halves of the lanes: `θ_j = ω_c t + offset` from the cage phase (cos, sin) `cage`, the
+/// interference `x cos θ + y sin θ − clearance` from the displacements `xy`, and the lanes
+/// where δ > 0 or NaN (not δ ≤ 0) — the scalar right-hand side's expressions in its order.
+///
+/// # Safety
+/// AVX.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(super) unsafe fn ball_geometry_avx(
+    (co, so): (f64, f64),
+    [cc, sc]: [[__m256d; 2]; 2],
+    [x, yy]: [[__m256d; 2]; 2],
+    clearance: [__m256d; 2],
+) -> [[__m256d; 2]; 4] {
+    let (co, so) = (_mm256_set1_pd(co), _mm256_set1_pd(so));
+    let zero = _mm256_setzero_pd();
+    let mut out = [[zero; 2]; 4];
+    for h in 0..2 {
+        let ct = _mm256_sub_pd(_mm256_mul_pd(cc[h], co), _mm256_mul_pd(sc[h], so));
+        let st = _mm256_add_pd(_mm256_mul_pd(sc[h], co), _mm256_mul_pd(cc[h], so));
+        let delta = _mm256_sub_pd(
+            _mm256_add_pd(_mm256_mul_pd(x[h], ct), _mm256_mul_pd(yy[h], st)),
+            clearance[h],
+        );
+        out[0][h] = ct;
+        out[1][h] = st;
+        out[2][h] = delta;
+        out[3][h] = _mm256_cmp_pd::<_CMP_NLE_UQ>(delta, zero);
+    }
+    out
+}
+
 /// No intermediate for [`LaneContact::off_branch`].
 ///
 /// # Safety
@@ -691,22 +724,8 @@ impl Rotors {
         let mut fx = [zero; 2];
         let mut fy = [zero; 2];
         for j in 0..self.offsets.len() {
-            let (co, so) = self.offsets[j];
-            let (co, so) = (_mm256_set1_pd(co), _mm256_set1_pd(so));
-            let mut ct = [zero; 2];
-            let mut st = [zero; 2];
-            let mut delta = [zero; 2];
-            let mut touching = [zero; 2];
-            for h in 0..2 {
-                ct[h] = _mm256_sub_pd(_mm256_mul_pd(cc[h], co), _mm256_mul_pd(sc[h], so));
-                st[h] = _mm256_add_pd(_mm256_mul_pd(sc[h], co), _mm256_mul_pd(cc[h], so));
-                delta[h] = _mm256_sub_pd(
-                    _mm256_add_pd(_mm256_mul_pd(x[h], ct[h]), _mm256_mul_pd(yy[h], st[h])),
-                    clearance[h],
-                );
-                // not (δ ≤ 0), unordered: δ > 0 or NaN
-                touching[h] = _mm256_cmp_pd::<_CMP_NLE_UQ>(delta[h], zero);
-            }
+            let [ct, st, delta, touching] =
+                ball_geometry_avx(self.offsets[j], [cc, sc], [x, yy], clearance);
             let mut force = [zero; 2];
             let mut q = [zero; 2];
             let mut q_raw = [zero; 2];

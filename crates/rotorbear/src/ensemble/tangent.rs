@@ -519,7 +519,7 @@ impl Rotors {
         jac: &mut [[V; 4]; 4],
         mut end: Option<&mut StepEnd>,
     ) {
-        use super::lanes::{load, store, BYTE_MASKS};
+        use super::lanes::{ball_geometry_avx, load, store, BYTE_MASKS};
         let [cw, sw, cc, sc] = self.phases(t);
         if let Some(e) = end.as_deref_mut() {
             e.cage_phase = [cc, sc];
@@ -535,22 +535,8 @@ impl Rotors {
         let (mut fx, mut fy) = ([zero; 2], [zero; 2]);
         let (mut kxx, mut kxy, mut kyy) = ([zero; 2], [zero; 2], [zero; 2]);
         for j in 0..self.offsets.len() {
-            let (co, so) = self.offsets[j];
-            let (co, so) = (_mm256_set1_pd(co), _mm256_set1_pd(so));
-            let mut ct = [zero; 2];
-            let mut st = [zero; 2];
-            let mut delta = [zero; 2];
-            let mut touching = [zero; 2];
-            for h in 0..2 {
-                ct[h] = _mm256_sub_pd(_mm256_mul_pd(cc[h], co), _mm256_mul_pd(sc[h], so));
-                st[h] = _mm256_add_pd(_mm256_mul_pd(sc[h], co), _mm256_mul_pd(cc[h], so));
-                delta[h] = _mm256_sub_pd(
-                    _mm256_add_pd(_mm256_mul_pd(x[h], ct[h]), _mm256_mul_pd(yy[h], st[h])),
-                    clearance[h],
-                );
-                // not (δ ≤ 0), unordered: δ > 0 or NaN
-                touching[h] = _mm256_cmp_pd::<_CMP_NLE_UQ>(delta[h], zero);
-            }
+            let [ct, st, delta, touching] =
+                ball_geometry_avx(self.offsets[j], [cc, sc], [x, yy], clearance);
             let mut force = [zero; 2];
             let mut stiffness = [zero; 2];
             // the forms' unmasked Q and intermediate at δ and δ + h, for `off_branch`
