@@ -140,37 +140,46 @@ thread_local! {
     static PLANS: RefCell<Plans> = RefCell::new(Plans::default());
 }
 
-/// The forward real FFT of length `n`: what a fresh planner builds.
-fn real_forward(n: usize) -> Arc<dyn RealToComplex<f64>> {
+/// The plan of length `n` in the map `pick` chooses, built by `build` (with a fresh planner)
+/// the first time.
+fn cached<T: ?Sized>(
+    n: usize,
+    pick: impl FnOnce(&mut Plans) -> &mut HashMap<usize, Arc<T>>,
+    build: impl FnOnce() -> Arc<T>,
+) -> Arc<T> {
     PLANS.with(|p| {
-        p.borrow_mut()
-            .real_forward
+        pick(&mut p.borrow_mut())
             .entry(n)
-            .or_insert_with(|| RealFftPlanner::new().plan_fft_forward(n))
+            .or_insert_with(build)
             .clone()
     })
+}
+
+/// The forward real FFT of length `n`: what a fresh planner builds.
+fn real_forward(n: usize) -> Arc<dyn RealToComplex<f64>> {
+    cached(
+        n,
+        |p| &mut p.real_forward,
+        || RealFftPlanner::new().plan_fft_forward(n),
+    )
 }
 
 /// The inverse real FFT of length `n`: what a fresh planner builds.
 fn real_inverse(n: usize) -> Arc<dyn ComplexToReal<f64>> {
-    PLANS.with(|p| {
-        p.borrow_mut()
-            .real_inverse
-            .entry(n)
-            .or_insert_with(|| RealFftPlanner::new().plan_fft_inverse(n))
-            .clone()
-    })
+    cached(
+        n,
+        |p| &mut p.real_inverse,
+        || RealFftPlanner::new().plan_fft_inverse(n),
+    )
 }
 
 /// The forward complex FFT of length `n`: what a fresh planner builds.
 fn complex_forward(n: usize) -> Arc<dyn Fft<f64>> {
-    PLANS.with(|p| {
-        p.borrow_mut()
-            .complex_forward
-            .entry(n)
-            .or_insert_with(|| FftPlanner::new().plan_fft_forward(n))
-            .clone()
-    })
+    cached(
+        n,
+        |p| &mut p.complex_forward,
+        || FftPlanner::new().plan_fft_forward(n),
+    )
 }
 
 /// The forward and inverse real FFT plans of length `n` (the envelope spectrum's band-pass

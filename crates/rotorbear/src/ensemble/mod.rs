@@ -93,6 +93,25 @@ pub fn family(case: &Case, model: &RotorBearing) -> Option<Family> {
     })
 }
 
+/// The lane groups of runs with the lane keys `keys` (None: scalar only), in order: maximal
+/// stretches of consecutive equal keys, at most [`LANES`] long; a run without a key, or alone
+/// with its key, is a group of one.
+pub(crate) fn lane_groups<K: PartialEq>(keys: &[Option<K>]) -> Vec<std::ops::Range<usize>> {
+    let mut groups = Vec::new();
+    let mut i = 0;
+    while i < keys.len() {
+        let mut end = i + 1;
+        if keys[i].is_some() {
+            while end < keys.len() && end - i < LANES && keys[end] == keys[i] {
+                end += 1;
+            }
+        }
+        groups.push(i..end);
+        i = end;
+    }
+    groups
+}
+
 /// One run for [`run`]: what [`simulate::run_model`] takes.
 pub struct Run<'a> {
     /// The case (validated by [`run`]).
@@ -137,14 +156,7 @@ pub fn run_on(isa: Isa, runs: &mut [Run<'_>]) -> Vec<Result<RunReport>> {
         })
         .collect();
     let mut out: Vec<Option<Result<RunReport>>> = (0..runs.len()).map(|_| None).collect();
-    let mut i = 0;
-    while i < runs.len() {
-        let mut end = i + 1;
-        if families[i].is_some() {
-            while end < runs.len() && end - i < LANES && families[end] == families[i] {
-                end += 1;
-            }
-        }
+    for std::ops::Range { start: i, end } in lane_groups(&families) {
         if end - i == 1 {
             let r = &mut runs[i];
             out[i] = Some(match models[i].take().expect("each model is taken once") {
@@ -168,7 +180,6 @@ pub fn run_on(isa: Isa, runs: &mut [Run<'_>]) -> Vec<Result<RunReport>> {
                 out[i + k] = Some(r);
             }
         }
-        i = end;
     }
     out.into_iter()
         .map(|r| r.expect("every run has a result"))

@@ -75,37 +75,35 @@ fn key(run: &TangentRun<'_>, model: &RotorBearing) -> Option<Key> {
 /// AVX2; the rest run one by one on the scalar path.
 pub(crate) fn alignment(runs: &[TangentRun<'_>]) -> Vec<Result<AlignmentIndices>> {
     let lanes_available = super::Isa::Avx2.is_available();
-    let models: Vec<Result<RotorBearing>> = runs
+    let mut models: Vec<Option<Result<RotorBearing>>> = runs
         .iter()
-        .map(|r| RotorBearing::from_case(r.case))
+        .map(|r| Some(RotorBearing::from_case(r.case)))
         .collect();
     let keys: Vec<Option<Key>> = runs
         .iter()
         .zip(&models)
         .map(|(r, m)| match m {
-            Ok(m) if lanes_available => key(r, m),
+            Some(Ok(m)) if lanes_available => key(r, m),
             _ => None,
         })
         .collect();
     let mut out: Vec<Result<AlignmentIndices>> = Vec::with_capacity(runs.len());
-    let mut i = 0;
-    while i < runs.len() {
-        let mut end = i + 1;
-        if keys[i].is_some() {
-            while end < runs.len() && end - i < LANES && keys[end] == keys[i] {
-                end += 1;
-            }
-        }
-        if end - i == 1 {
-            out.push(run_tangent_plan(runs[i].case, &runs[i].plan));
+    for group in super::lane_groups(&keys) {
+        if group.len() == 1 {
+            out.push(run_tangent_plan(
+                runs[group.start].case,
+                &runs[group.start].plan,
+            ));
         } else {
-            let group: Vec<RotorBearing> = models[i..end]
-                .iter()
-                .map(|m| m.as_ref().expect("runs with a key have a model").clone())
+            let lane_models: Vec<RotorBearing> = models[group.clone()]
+                .iter_mut()
+                .map(|m| match m.take() {
+                    Some(Ok(m)) => m,
+                    _ => unreachable!("runs with a key have a model"),
+                })
                 .collect();
-            out.extend(run_group(&runs[i..end], group));
+            out.extend(run_group(&runs[group], lane_models));
         }
-        i = end;
     }
     out
 }

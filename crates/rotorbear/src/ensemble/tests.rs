@@ -513,3 +513,17 @@ fn the_avx_right_hand_side_equals_the_portable_one_on_edge_states() {
     }
     assert_eq!(compared, edges.len() * 49);
 }
+
+#[test]
+fn lane_groups_are_stretches_of_equal_keys_at_most_eight_long() {
+    let keys: Vec<Option<u8>> = [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]
+        .map(Some)
+        .into_iter()
+        .chain([None, Some(2), Some(1), Some(1), None, None, Some(3)])
+        .collect();
+    assert_eq!(
+        lane_groups(&keys),
+        vec![0..8, 8..10, 10..11, 11..12, 12..14, 14..15, 15..16, 16..17]
+    );
+    assert!(lane_groups::<u8>(&[]).is_empty());
+}
