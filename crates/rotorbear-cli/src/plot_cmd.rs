@@ -3,6 +3,7 @@
 use crate::args::PlotArgs;
 use crate::CliError;
 use rotorbear::case::Case;
+use rotorbear::sweep::tables::Cell;
 use rotorbear::sweep::Manifest;
 use rotorbear_plot::{
     self as plot, case_title, Axis, Bifurcation, BifurcationPoint, ClassAt, ElastoplasticBalls,
@@ -114,17 +115,23 @@ fn read_csv(path: &Path) -> Option<(Vec<String>, Vec<Vec<String>>)> {
 /// A sweep table `STEM.csv`, or its Parquet copy when there is no CSV (`sweep
 /// --parquet-only`, `reproduce` without `--keep`): the same header and cells either way.
 /// `Ok(None)` when neither exists; a Parquet file that cannot be read is an error naming it.
-type Table = (PathBuf, Vec<String>, Vec<Vec<String>>);
+/// Parquet cells come typed (no float is formatted to be parsed again: that was a fifth of
+/// `reproduce`'s figure stage), CSV cells as text.
+type Table = (PathBuf, Vec<String>, Vec<Vec<Cell>>);
 fn read_table(dir: &Path, stem: &str) -> Result<Option<Table>, CliError> {
     let csv = dir.join(format!("{stem}.csv"));
     if let Some((h, rows)) = read_csv(&csv) {
+        let rows = rows
+            .into_iter()
+            .map(|r| r.into_iter().map(Cell::Text).collect())
+            .collect();
         return Ok(Some((csv, h, rows)));
     }
     let parquet = dir.join(format!("{stem}.parquet"));
     if !parquet.exists() {
         return Ok(None);
     }
-    let (h, rows) = rotorbear::sweep::tables::read_parquet_cells(&parquet)?;
+    let (h, rows) = rotorbear::sweep::tables::read_parquet_rows(&parquet)?;
     Ok(Some((parquet, h, rows)))
 }
 
@@ -544,6 +551,7 @@ fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
     // Rows of one branch: "single" or the upward branch of a continuation.
     let keep = |branch: &str| branch == "single" || branch == "up";
     let mut written = Vec::new();
+    let mut waterfall: Option<Waterfall> = None;
     for f in figures {
         let need_1d = || -> Result<(), CliError> {
             if two_d {
@@ -577,10 +585,10 @@ fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
                 let values = &axes[0].values;
                 let pts = rows
                     .iter()
-                    .filter(|r| keep(&r[cb]))
+                    .filter(|r| keep(&r[cb].text()))
                     .filter_map(|r| {
-                        let i: usize = r[ci].parse().ok()?;
-                        Some(BifurcationPoint { parameter: *values.get(i)?, axis: r[ca].parse::<Axis>().ok()?, value: num(&r[cv]) })
+                        let i = r[ci].index()?;
+                        Some(BifurcationPoint { parameter: *values.get(i)?, axis: r[ca].text().parse::<Axis>().ok()?, value: r[cv].number() })
                     })
                     .collect();
                 let (ph, prow) = points()?;
@@ -595,29 +603,33 @@ fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
             }
             Figure::Waterfall | Figure::WaterfallHeatmap => {
                 need_1d()?;
-                let (p, h, rows) = read_table(dir, "spectra")?
-                    .ok_or_else(|| missing(f, dir, "spectra.csv or spectra.parquet"))?;
-                let c = columns(&h, &["point", "branch", "frequency_hz", "amplitude_x", "amplitude_y"], f, &p)?;
-                let mut by_point: BTreeMap<usize, Spectrum> = BTreeMap::new();
-                for r in rows.iter().filter(|r| keep(&r[c[1]])) {
-                    let Ok(i) = r[c[0]].parse::<usize>() else { continue };
-                    let s = by_point.entry(i).or_default();
-                    s.frequency_hz.push(num(&r[c[2]]));
-                    s.amplitude_x.push(num(&r[c[3]]));
-                    s.amplitude_y.push(num(&r[c[4]]));
+                // the two waterfall figures draw the same spectra: read them once
+                if waterfall.is_none() {
+                    let (p, h, rows) = read_table(dir, "spectra")?
+                        .ok_or_else(|| missing(f, dir, "spectra.csv or spectra.parquet"))?;
+                    let c = columns(&h, &["point", "branch", "frequency_hz", "amplitude_x", "amplitude_y"], f, &p)?;
+                    let mut by_point: BTreeMap<usize, Spectrum> = BTreeMap::new();
+                    for r in rows.iter().filter(|r| keep(&r[c[1]].text())) {
+                        let Some(i) = r[c[0]].index() else { continue };
+                        let s = by_point.entry(i).or_default();
+                        s.frequency_hz.push(r[c[2]].number());
+                        s.amplitude_x.push(r[c[3]].number());
+                        s.amplitude_y.push(r[c[4]].number());
+                    }
+                    let values = &axes[0].values;
+                    waterfall = Some(Waterfall {
+                        parameter: param,
+                        slices: by_point
+                            .into_iter()
+                            .filter_map(|(i, spectrum)| Some(WaterfallSlice { parameter: *values.get(i)?, spectrum }))
+                            .collect(),
+                    });
                 }
-                let values = &axes[0].values;
-                let w = Waterfall {
-                    parameter: param,
-                    slices: by_point
-                        .into_iter()
-                        .filter_map(|(i, spectrum)| Some(WaterfallSlice { parameter: *values.get(i)?, spectrum }))
-                        .collect(),
-                };
+                let w = waterfall.as_ref().expect("read above");
                 if f == Figure::Waterfall {
-                    write(f, dir, req, &title, &|o, p| plot::render_waterfall(&w, o, p))?
+                    write(f, dir, req, &title, &|o, p| plot::render_waterfall(w, o, p))?
                 } else {
-                    write(f, dir, req, &title, &|o, p| plot::render_waterfall_heatmap(&w, o, p))?
+                    write(f, dir, req, &title, &|o, p| plot::render_waterfall_heatmap(w, o, p))?
                 }
             }
             Figure::PeakToPeak => {

@@ -3,8 +3,10 @@
 //! [`png_thumbnail`] shrinks a PNG by the smallest integer factor that brings it within a
 //! width, averaging each factor × factor block of pixels (a box filter: thin lines fade
 //! instead of vanishing, text stays legible down to about a third of the size), and encodes
-//! it with the strongest deflate setting and adaptive row filters. A 2400 × 1250 panel of
-//! 0.8 MB becomes an 800 × 417 one of about 0.1 MB.
+//! it with the default deflate setting and adaptive row filters. A 2400 × 1250 panel of
+//! 0.8 MB becomes an 800 × 417 one of about 0.1 MB. (The strongest setting, used before, made
+//! `reproduce`'s 82 thumbnails no smaller — 5 104 528 bytes against the default's 5 103 271 —
+//! in three times the time: 2.2 s against 0.7 s of one core.)
 
 use std::path::Path;
 
@@ -75,7 +77,7 @@ pub fn png_thumbnail(bytes: &[u8], max_width: u32, path: &Path) -> Result<Vec<u8
     let mut enc = png::Encoder::new(&mut png_out, tw as u32, th as u32);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
-    enc.set_compression(png::Compression::Best);
+    enc.set_compression(png::Compression::Default);
     enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
     let mut wr = enc.write_header().map_err(enc_err)?;
     wr.write_image_data(&out).map_err(enc_err)?;

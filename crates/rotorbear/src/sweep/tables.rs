@@ -173,10 +173,56 @@ pub fn csv_text_to_parquet(
     Ok(())
 }
 
-/// A Parquet table written by [`csv_to_parquet`] as the CSV's header and cells: integers in
-/// decimal, floats in the shortest round-trip form [`float`] writes (empty for a null), text
-/// unquoted — so parsing a cell gives the value the CSV holds, bit for bit.
-pub fn read_parquet_cells(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>)> {
+/// One cell of a table read back from Parquet by [`read_parquet_rows`], as it is stored.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cell {
+    /// A null: an empty CSV cell.
+    Null,
+    /// An integer column's value.
+    Int(i64),
+    /// A float column's value.
+    Float(f64),
+    /// A text column's value.
+    Text(String),
+}
+
+impl Cell {
+    /// The cell as the CSV holds it: integers in decimal, floats in the shortest round-trip
+    /// form [`float`] writes (empty for a null), text unquoted.
+    pub fn text(&self) -> std::borrow::Cow<'_, str> {
+        match self {
+            Cell::Null => "".into(),
+            Cell::Int(v) => v.to_string().into(),
+            Cell::Float(v) => float(*v).into(),
+            Cell::Text(s) => s.as_str().into(),
+        }
+    }
+
+    /// The number [`Cell::text`] parses to, NaN where it does not parse — without formatting
+    /// and parsing: a float is its own value (the shortest round-trip form parses back to
+    /// it), an integer its nearest `f64` (as parsing its decimal gives).
+    pub fn number(&self) -> f64 {
+        match self {
+            Cell::Null => f64::NAN,
+            Cell::Int(v) => *v as f64,
+            Cell::Float(v) => *v,
+            Cell::Text(s) => s.parse().unwrap_or(f64::NAN),
+        }
+    }
+
+    /// The index [`Cell::text`] parses to, if it is one.
+    pub fn index(&self) -> Option<usize> {
+        match self {
+            Cell::Int(v) => usize::try_from(*v).ok(),
+            other => other.text().parse().ok(),
+        }
+    }
+}
+
+/// A Parquet table written by [`csv_to_parquet`]: the CSV's header and its rows of typed
+/// cells ([`Cell::text`] gives a cell as the CSV holds it, [`Cell::number`] its value, bit for
+/// bit).
+pub fn read_parquet_rows(path: &Path) -> Result<(Vec<String>, Vec<Vec<Cell>>)> {
     use parquet::file::reader::FileReader;
     use parquet::record::Field;
     let (reader, header) = open_parquet(path)?;
@@ -184,12 +230,13 @@ pub fn read_parquet_cells(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>)
     for row in reader.get_row_iter(None).map_err(|e| pq(path, e))? {
         let row = row.map_err(|e| pq(path, e))?;
         let cells = row
-            .get_column_iter()
+            .into_columns()
+            .into_iter()
             .map(|(name, field)| match field {
-                Field::Null => Ok(String::new()),
-                Field::Long(v) => Ok(v.to_string()),
-                Field::Double(v) => Ok(float(*v)),
-                Field::Str(v) => Ok(v.clone()),
+                Field::Null => Ok(Cell::Null),
+                Field::Long(v) => Ok(Cell::Int(v)),
+                Field::Double(v) => Ok(Cell::Float(v)),
+                Field::Str(v) => Ok(Cell::Text(v)),
                 other => Err(Error::Io {
                     path: path.display().to_string(),
                     source: std::io::Error::new(
@@ -198,9 +245,21 @@ pub fn read_parquet_cells(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>)
                     ),
                 }),
             })
-            .collect::<Result<Vec<String>>>()?;
+            .collect::<Result<Vec<Cell>>>()?;
         rows.push(cells);
     }
+    Ok((header, rows))
+}
+
+/// A Parquet table written by [`csv_to_parquet`] as the CSV's header and cells: integers in
+/// decimal, floats in the shortest round-trip form [`float`] writes (empty for a null), text
+/// unquoted — so parsing a cell gives the value the CSV holds, bit for bit.
+pub fn read_parquet_cells(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>)> {
+    let (header, rows) = read_parquet_rows(path)?;
+    let rows = rows
+        .iter()
+        .map(|row| row.iter().map(|c| c.text().into_owned()).collect())
+        .collect();
     Ok((header, rows))
 }
 
@@ -298,6 +357,8 @@ mod tests {
             -1.7976931348623157e308,
             f64::NAN,
             1.0 / 3.0,
+            -0.0,
+            f64::INFINITY,
         ];
         let mut csv = schema.header() + "\n";
         let mut expected = Vec::new();
@@ -311,7 +372,20 @@ mod tests {
         let out = dir.join("t.parquet");
         csv_text_to_parquet(&schema, csv.as_bytes(), Path::new("t.csv"), &out).unwrap();
         let (header, rows) = read_parquet_cells(&out).unwrap();
+        let (_, typed) = read_parquet_rows(&out).unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
+        // the typed cells give what parsing their text gives, bit for bit
+        for (row, cells) in rows.iter().zip(&typed) {
+            assert_eq!(row[0].parse::<usize>().ok(), cells[0].index());
+            assert_eq!(row[1], cells[1].text());
+            let parsed: f64 = row[2].parse().unwrap_or(f64::NAN);
+            let number = cells[2].number();
+            assert!(parsed.to_bits() == number.to_bits() || (parsed.is_nan() && number.is_nan()));
+            assert_eq!(
+                row[0].parse::<f64>().unwrap().to_bits(),
+                cells[0].number().to_bits()
+            );
+        }
         assert_eq!(header, ["point", "label", "value"]);
         assert_eq!(rows, expected);
         for (row, v) in rows.iter().zip(values) {
