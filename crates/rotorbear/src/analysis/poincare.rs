@@ -275,39 +275,84 @@ impl FitScratch {
 
 /// Accumulates the upper triangle of the normal matrix BᵀB of the basis rows (m a row) into
 /// `upper` (zeroed, m × m): each entry the same sum, in the same point order, as the full
-/// product. Slices as arguments tell the compiler the buffers do not alias.
+/// product.
 ///
-/// Four points a pass (each entry still adds their products one after the other, in point
-/// order: the same rounding), so `upper` is read and written a quarter as often.
+/// Register-blocked ([`blocked_sums`]): blocks of up to 16 entries of a row summed over all
+/// points in accumulators before they are stored (each entry still adds its products one after
+/// the other, in point order, from zero: the same rounding as adding into `upper` point by
+/// point), so the compiler keeps a block in vector registers and `upper` is written once.
 fn normal_upper(upper: &mut [f64], basis: &[f64], m: usize) {
-    let mut quads = basis.chunks_exact(4 * m);
-    for quad in &mut quads {
-        let (b0, rest) = quad.split_at(m);
-        let (b1, rest) = rest.split_at(m);
-        let (b2, b3) = rest.split_at(m);
-        for r in 0..m {
-            let (x0, x1, x2, x3) = (b0[r], b1[r], b2[r], b3[r]);
-            let dst = &mut upper[r * m + r..(r + 1) * m];
-            for ((((d, c0), c1), c2), c3) in dst
-                .iter_mut()
-                .zip(&b0[r..])
-                .zip(&b1[r..])
-                .zip(&b2[r..])
-                .zip(&b3[r..])
-            {
-                *d = *d + x0 * c0 + x1 * c1 + x2 * c2 + x3 * c3;
+    for r in 0..m {
+        blocked_sums(&mut upper[r * m..(r + 1) * m], r, basis, m, |row, _| row[r]);
+    }
+}
+
+/// `dst[c] = Σ_p weight(row_p, p) · row_p[c]` for the entries c ≥ `lo` of `dst` (length m),
+/// over the basis rows `row_p` (m a row) in point order, each sum added up from zero one
+/// product after the other (the same rounding as a loop over points adding into `dst`).
+/// Entries are taken in blocks of 16, 12, 8 or 4 from the right end, a block that reaches
+/// left of `lo` computing some entries it discards, so only the leftmost few entries of a
+/// short row are summed one at a time.
+fn blocked_sums(
+    dst: &mut [f64],
+    lo: usize,
+    basis: &[f64],
+    m: usize,
+    weight: impl Fn(&[f64], usize) -> f64 + Copy,
+) {
+    let mut hi = m;
+    while hi > lo {
+        let w = hi - lo;
+        let up = w.div_ceil(4) * 4;
+        let width = if w >= 16 {
+            16
+        } else if up <= hi {
+            up
+        } else {
+            w / 4 * 4
+        };
+        let start = hi - width;
+        let from = start.max(lo);
+        match width {
+            16 => block::<16>(&mut dst[from..hi], from - start, start, basis, m, weight),
+            12 => block::<12>(&mut dst[from..hi], from - start, start, basis, m, weight),
+            8 => block::<8>(&mut dst[from..hi], from - start, start, basis, m, weight),
+            4 => block::<4>(&mut dst[from..hi], from - start, start, basis, m, weight),
+            _ => {
+                // fewer than four entries at the left edge
+                for (p, row) in basis.chunks_exact(m).enumerate() {
+                    let x = weight(row, p);
+                    for (d, c) in dst[lo..hi].iter_mut().zip(&row[lo..hi]) {
+                        *d += x * c;
+                    }
+                }
+                break;
             }
         }
+        hi = start;
     }
-    for b in quads.remainder().chunks_exact(m) {
-        for r in 0..m {
-            let br = b[r];
-            let dst = &mut upper[r * m + r..(r + 1) * m];
-            for (d, bc) in dst.iter_mut().zip(&b[r..]) {
-                *d += br * bc;
-            }
+}
+
+/// One block of [`blocked_sums`]: the W entries from `start`, of which those from `skip` on
+/// land in `dst`.
+#[inline(always)]
+fn block<const W: usize>(
+    dst: &mut [f64],
+    skip: usize,
+    start: usize,
+    basis: &[f64],
+    m: usize,
+    weight: impl Fn(&[f64], usize) -> f64,
+) {
+    let mut acc = [0.0; W];
+    for (p, row) in basis.chunks_exact(m).enumerate() {
+        let x = weight(row, p);
+        let src: &[f64; W] = row[start..start + W].try_into().expect("W entries");
+        for (a, c) in acc.iter_mut().zip(src) {
+            *a += x * c;
         }
     }
+    dst.copy_from_slice(&acc[skip..]);
 }
 
 /// Sum of squared residuals of the least-squares fit of series `v` on the basis rows, given the
@@ -315,28 +360,9 @@ fn normal_upper(upper: &mut [f64], basis: &[f64], m: usize) {
 fn series_sum_sq(v: &[f64], basis: &[f64], factor: &[f64], m: usize, work: &mut [f64]) -> f64 {
     let atb = &mut work[..m];
     atb.fill(0.0);
-    // four points a pass, each entry adding their products one after the other (the same
-    // rounding as one point a pass)
-    let mut quads = basis.chunks_exact(4 * m);
-    let mut values = v.chunks_exact(4);
-    for (quad, v4) in (&mut quads).zip(&mut values) {
-        let (b0, rest) = quad.split_at(m);
-        let (b1, rest) = rest.split_at(m);
-        let (b2, b3) = rest.split_at(m);
-        let (v0, v1, v2, v3) = (v4[0], v4[1], v4[2], v4[3]);
-        for ((((a, c0), c1), c2), c3) in atb.iter_mut().zip(b0).zip(b1).zip(b2).zip(b3) {
-            *a = *a + c0 * v0 + c1 * v1 + c2 * v2 + c3 * v3;
-        }
-    }
-    for (&vi, b) in values
-        .remainder()
-        .iter()
-        .zip(quads.remainder().chunks_exact(m))
-    {
-        for (a, b) in atb.iter_mut().zip(b) {
-            *a += b * vi;
-        }
-    }
+    // register blocks of entries summed over all points (each entry adding its products one
+    // after the other in point order, from zero: the same rounding as point by point)
+    blocked_sums(atb, 0, basis, m, |_, p| v[p]);
     cholesky_solve(factor, m, atb);
     let coef = &*atb;
     // the residuals four points a pass: each point's fitted value summed over the basis in
