@@ -28,6 +28,7 @@ pub use point::{evaluate_point, PointOptions, PointResult};
 
 use crate::case::Case;
 use crate::{Error, Result};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::{BufRead, Write};
@@ -525,24 +526,44 @@ pub fn run(
     });
     write_result?;
     // Finish: convert every partial CSV to a partial Parquet first, then rename them all, so a
-    // kill during the (slow) conversion leaves the partial tables for --resume intact.
-    for ((partial, sink), s) in files.into_iter().zip(&schemas) {
-        let tmp = dir.join(format!(".{}.parquet.partial", s.name));
+    // kill during the (slow) conversion leaves the partial tables for --resume intact. The
+    // tables convert in parallel (one a core; the spectra, the largest, take about as long as
+    // the rest together): the first error in table order is the one reported.
+    enum Source {
+        File(PathBuf),
+        Memory(String),
+    }
+    let mut sources = Vec::with_capacity(files.len());
+    for (partial, sink) in files {
         match sink {
             Sink::File(mut w) => {
                 w.flush().map_err(|e| io(&partial, e))?;
                 w.get_ref().sync_all().map_err(|e| io(&partial, e))?;
                 drop(w);
-                tables::csv_to_parquet(s, &partial, &tmp)?;
+                sources.push(Source::File(partial));
             }
-            Sink::Memory(text) => {
-                // no file holds this table: messages name it as what it would have been
-                let source = dir.join(format!("{}.csv (held in memory)", s.name));
-                tables::csv_text_to_parquet(s, text.as_bytes(), &source, &tmp)?;
-            }
+            Sink::Memory(text) => sources.push(Source::Memory(text)),
         }
-        durable::checkpoint();
     }
+    let converted: Vec<Result<()>> = sources
+        .par_iter()
+        .zip(schemas.par_iter())
+        .map(|(source, s)| {
+            let tmp = dir.join(format!(".{}.parquet.partial", s.name));
+            match source {
+                Source::File(partial) => tables::csv_to_parquet(s, partial, &tmp)?,
+                Source::Memory(text) => {
+                    // no file holds this table: messages name it as what it would have been
+                    let source = dir.join(format!("{}.csv (held in memory)", s.name));
+                    tables::csv_text_to_parquet(s, text.as_bytes(), &source, &tmp)?;
+                }
+            }
+            durable::checkpoint();
+            Ok(())
+        })
+        .collect();
+    drop(sources);
+    converted.into_iter().collect::<Result<()>>()?;
     for s in &schemas {
         let (partial, csv, parquet) = table_paths(dir, s.name);
         if !(options.companions_in_memory && COMPANION_TABLES.contains(&s.name)) {
