@@ -1,6 +1,6 @@
 //! One sweep point: simulate, analyse, and reduce to table rows.
 
-use super::tables::{float, quote, ColumnType};
+use super::tables::{float, push_float, quote, ColumnType};
 use crate::analysis;
 use crate::case::Case;
 use crate::simulate::{self, Recorder};
@@ -217,26 +217,27 @@ impl PointResult {
             }
             t[0].push_str(&line);
             t[0].push('\n');
+            // the companion tables' cells appended in place (the same text as `float`)
+            let row = |out: &mut String, label: Option<&str>, values: &[f64]| {
+                out.push_str(&key);
+                if let Some(label) = label {
+                    out.push(',');
+                    out.push_str(label);
+                }
+                for &v in values {
+                    out.push(',');
+                    push_float(out, v);
+                }
+                out.push('\n');
+            };
             for (axis, v) in &r.peaks {
-                t[1].push_str(&format!("{key},{axis},{}\n", float(*v)));
+                row(&mut t[1], Some(axis.encode_utf8(&mut [0; 4])), &[*v]);
             }
             for (clock, time, s) in &r.poincare {
-                t[2].push_str(&format!(
-                    "{key},{clock},{},{},{},{},{}\n",
-                    float(*time),
-                    float(s[0]),
-                    float(s[1]),
-                    float(s[2]),
-                    float(s[3])
-                ));
+                row(&mut t[2], Some(clock), &[*time, s[0], s[1], s[2], s[3]]);
             }
             for (f, ax, ay) in &r.spectrum {
-                t[3].push_str(&format!(
-                    "{key},{},{},{}\n",
-                    float(*f),
-                    float(*ax),
-                    float(*ay)
-                ));
+                row(&mut t[3], None, &[*f, *ax, *ay]);
             }
             t[4].push_str(&format!("{key},{}\n", float(r.wall_seconds)));
         }

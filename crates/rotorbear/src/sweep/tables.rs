@@ -330,6 +330,15 @@ pub fn float(v: f64) -> String {
     }
 }
 
+/// Appends [`float`]`(v)` to `out` without building a string of its own (sweeps write
+/// hundreds of thousands of cells).
+pub fn push_float(out: &mut String, v: f64) {
+    use std::fmt::Write as _;
+    if !v.is_nan() {
+        write!(out, "{v:e}").expect("a String takes every write");
+    }
+}
+
 /// Appends `text` to `w`, mapping errors to the path.
 pub fn append(w: &mut impl Write, text: &str, path: &Path) -> Result<()> {
     w.write_all(text.as_bytes()).map_err(|e| io(path, e))
@@ -338,6 +347,26 @@ pub fn append(w: &mut impl Write, text: &str, path: &Path) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn push_float_appends_what_float_gives() {
+        for v in [
+            0.1 + 0.2,
+            -0.0,
+            0.0,
+            5e-324,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            1.0,
+            -123456.789,
+        ] {
+            let mut out = String::from("a,");
+            push_float(&mut out, v);
+            assert_eq!(out, format!("a,{}", float(v)), "{v:?}");
+        }
+    }
 
     /// Parquet cells read back are the CSV's cells: ints, shortest round-trip floats (awkward
     /// ones included), nulls as empty, quoted text unquoted.
