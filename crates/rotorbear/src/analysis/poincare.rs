@@ -281,6 +281,9 @@ impl FitScratch {
 /// points in accumulators before they are stored (each entry still adds its products one after
 /// the other, in point order, from zero: the same rounding as adding into `upper` point by
 /// point), so the compiler keeps a block in vector registers and `upper` is written once.
+// compiled also for AVX2, chosen at run time: wider vectors of the same independent sums (no
+// "+fma": Rust does not contract `a * b + c`, and no fused instruction may be picked either)
+#[multiversion::multiversion(targets("x86_64+avx2"))]
 fn normal_upper(upper: &mut [f64], basis: &[f64], m: usize) {
     for r in 0..m {
         blocked_sums(&mut upper[r * m..(r + 1) * m], r, basis, m, |row, _| row[r]);
@@ -357,6 +360,7 @@ fn block<const W: usize>(
 
 /// Sum of squared residuals of the least-squares fit of series `v` on the basis rows, given the
 /// Cholesky factor of the normal matrix; `work` (length m) holds Bᵀv, then the coefficients.
+#[multiversion::multiversion(targets("x86_64+avx2"))]
 fn series_sum_sq(v: &[f64], basis: &[f64], factor: &[f64], m: usize, work: &mut [f64]) -> f64 {
     let atb = &mut work[..m];
     atb.fill(0.0);
