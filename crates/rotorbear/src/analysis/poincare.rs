@@ -210,8 +210,10 @@ struct FitScratch {
     upper: Vec<f64>,
     /// The full normal matrix, then its Cholesky factor in the lower triangle.
     factor: Vec<f64>,
-    /// Right-hand side, then the coefficients, of one series.
+    /// Right-hand side, then the coefficients, of each series (m a series).
     coef: Vec<f64>,
+    /// The coefficients of up to four series interleaved for [`residual_sums`].
+    interleaved: Vec<[f64; 4]>,
     /// Sum of squared residuals per series of the last successful fit.
     sum_sq: Vec<f64>,
 }
@@ -262,13 +264,20 @@ impl FitScratch {
         if !cholesky(factor, m) {
             return false;
         }
-        self.sum_sq.clear();
         self.coef.clear();
-        self.coef.resize(m, 0.0);
-        for v in values.chunks_exact(len) {
-            self.sum_sq
-                .push(series_sum_sq(v, basis, factor, m, &mut self.coef));
+        self.coef.resize(values.len() / len * m, 0.0);
+        for (v, coef) in values.chunks_exact(len).zip(self.coef.chunks_exact_mut(m)) {
+            coefficients(v, basis, factor, m, coef);
         }
+        residual_sums(
+            values,
+            len,
+            basis,
+            &self.coef,
+            m,
+            &mut self.interleaved,
+            &mut self.sum_sq,
+        );
         true
     }
 }
@@ -358,46 +367,57 @@ fn block<const W: usize>(
     dst.copy_from_slice(&acc[skip..]);
 }
 
-/// Sum of squared residuals of the least-squares fit of series `v` on the basis rows, given the
-/// Cholesky factor of the normal matrix; `work` (length m) holds Bᵀv, then the coefficients.
+/// Coefficients (into `coef`, length m) of the least-squares fit of series `v` on the basis
+/// rows, given the Cholesky factor of the normal matrix: Bᵀv, then solved in place.
 #[multiversion::multiversion(targets("x86_64+avx2"))]
-fn series_sum_sq(v: &[f64], basis: &[f64], factor: &[f64], m: usize, work: &mut [f64]) -> f64 {
-    let atb = &mut work[..m];
-    atb.fill(0.0);
+fn coefficients(v: &[f64], basis: &[f64], factor: &[f64], m: usize, coef: &mut [f64]) {
+    coef.fill(0.0);
     // register blocks of entries summed over all points (each entry adding its products one
     // after the other in point order, from zero: the same rounding as point by point)
-    blocked_sums(atb, 0, basis, m, |_, p| v[p]);
-    cholesky_solve(factor, m, atb);
-    let coef = &*atb;
-    // the residuals four points a pass: each point's fitted value summed over the basis in
-    // order, the squares added in point order (the sum's starting zero's sign cannot show:
-    // the squares are ≥ +0)
-    let mut total = 0.0;
-    let mut quads = basis.chunks_exact(4 * m);
-    let mut values = v.chunks_exact(4);
-    for (quad, v4) in (&mut quads).zip(&mut values) {
-        let (b0, rest) = quad.split_at(m);
-        let (b1, rest) = rest.split_at(m);
-        let (b2, b3) = rest.split_at(m);
-        let (mut s0, mut s1, mut s2, mut s3) = (-0.0, -0.0, -0.0, -0.0);
-        for ((((c, x0), x1), x2), x3) in coef.iter().zip(b0).zip(b1).zip(b2).zip(b3) {
-            s0 += x0 * c;
-            s1 += x1 * c;
-            s2 += x2 * c;
-            s3 += x3 * c;
+    blocked_sums(coef, 0, basis, m, |_, p| v[p]);
+    cholesky_solve(factor, m, coef);
+}
+
+/// Sums of squared residuals (into `out`, one a series) of the fits with coefficients `coef`
+/// (m a series) of the series in `values` (`len` points a series) on the basis rows: each
+/// point's fitted value summed over the basis in order from −0.0, the squares added in point
+/// order from zero. Up to four series at once, their coefficients interleaved in `work`, so
+/// the four sums of a point are one vector operation a basis entry (each series' sum still
+/// the same operations in the same order as one series alone).
+#[multiversion::multiversion(targets("x86_64+avx2"))]
+fn residual_sums(
+    values: &[f64],
+    len: usize,
+    basis: &[f64],
+    coef: &[f64],
+    m: usize,
+    work: &mut Vec<[f64; 4]>,
+    out: &mut Vec<f64>,
+) {
+    let series = coef.len() / m;
+    out.clear();
+    for g in (0..series).step_by(4) {
+        let w = (series - g).min(4);
+        work.clear();
+        work.extend(
+            (0..m)
+                .map(|k| std::array::from_fn(|j| if j < w { coef[(g + j) * m + k] } else { 0.0 })),
+        );
+        let mut total = [0.0; 4];
+        for (p, row) in basis.chunks_exact(m).enumerate() {
+            let mut fitted = [-0.0; 4];
+            for (b, c) in row.iter().zip(work.iter()) {
+                for (f, c) in fitted.iter_mut().zip(c) {
+                    *f += b * c;
+                }
+            }
+            for j in 0..w {
+                let e = values[(g + j) * len + p] - fitted[j];
+                total[j] += e * e;
+            }
         }
-        let (e0, e1, e2, e3) = (v4[0] - s0, v4[1] - s1, v4[2] - s2, v4[3] - s3);
-        total = total + e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3;
+        out.extend_from_slice(&total[..w]);
     }
-    for (&vi, b) in values
-        .remainder()
-        .iter()
-        .zip(quads.remainder().chunks_exact(m))
-    {
-        let e = vi - b.iter().zip(coef).map(|(b, c)| b * c).sum::<f64>();
-        total += e * e;
-    }
-    total
 }
 
 /// In-place Cholesky factor (lower triangle) of the symmetric positive definite m × m matrix
