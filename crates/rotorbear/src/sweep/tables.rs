@@ -251,18 +251,6 @@ pub fn read_parquet_rows(path: &Path) -> Result<(Vec<String>, Vec<Vec<Cell>>)> {
     Ok((header, rows))
 }
 
-/// A Parquet table written by [`csv_to_parquet`] as the CSV's header and cells: integers in
-/// decimal, floats in the shortest round-trip form [`float`] writes (empty for a null), text
-/// unquoted — so parsing a cell gives the value the CSV holds, bit for bit.
-pub fn read_parquet_cells(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>)> {
-    let (header, rows) = read_parquet_rows(path)?;
-    let rows = rows
-        .iter()
-        .map(|row| row.iter().map(|c| c.text().into_owned()).collect())
-        .collect();
-    Ok((header, rows))
-}
-
 /// A Parquet file opened for reading, and its column names in order.
 pub(crate) fn open_parquet(
     path: &Path,
@@ -400,8 +388,12 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let out = dir.join("t.parquet");
         csv_text_to_parquet(&schema, csv.as_bytes(), Path::new("t.csv"), &out).unwrap();
-        let (header, rows) = read_parquet_cells(&out).unwrap();
-        let (_, typed) = read_parquet_rows(&out).unwrap();
+        let (header, typed) = read_parquet_rows(&out).unwrap();
+        // each cell as the CSV holds it
+        let rows: Vec<Vec<String>> = typed
+            .iter()
+            .map(|row| row.iter().map(|c| c.text().into_owned()).collect())
+            .collect();
         std::fs::remove_dir_all(&dir).unwrap();
         // the typed cells give what parsing their text gives, bit for bit
         for (row, cells) in rows.iter().zip(&typed) {
