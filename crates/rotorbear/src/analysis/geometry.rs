@@ -91,9 +91,12 @@ pub fn section_geometry<const D: usize>(
         return None;
     }
     // Only the order statistics d2[lo], d2[hi] of the sorted distances and the counts below 17
-    // radii are needed: two selections and one counting pass give exactly what a full sort
-    // and binary searches give, in linear instead of n log n time.
-    let (below, &mut d2_hi, _) = d2.select_nth_unstable_by(hi, f64::total_cmp);
+    // radii ≤ about r_hi are needed, and those lie in the smallest few per cent of the
+    // distances: the selections and the counting pass run on the distances up to a cut above
+    // d2[hi] (`SmallDistances`), which give exactly what a full sort and binary searches give.
+    let small = SmallDistances::new(&d2, hi);
+    let mut below_cut = small.values;
+    let (below, &mut d2_hi, _) = below_cut.select_nth_unstable_by(hi, f64::total_cmp);
     let d2_lo = *below.select_nth_unstable_by(lo, f64::total_cmp).1;
     if d2_lo <= 0.0 {
         return None;
@@ -106,7 +109,14 @@ pub fn section_geometry<const D: usize>(
         .map(|k| r_lo + (r_hi - r_lo) * k as f64 / 16.0)
         .collect();
     let radii2: Vec<f64> = log_radii.iter().map(|lr| (2.0 * lr).exp()).collect();
-    let counts = counts_below(&d2, &radii2);
+    let top = radii2.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    // every distance left out is above the cut; where the cut is at or above every radius they
+    // count below none of them
+    let counts = if small.complete || top <= small.cut {
+        counts_below(&below_cut, &radii2)
+    } else {
+        counts_below(&d2, &radii2)
+    };
     let (mut u, mut v) = (Vec::new(), Vec::new());
     for (lr, count) in log_radii.iter().zip(counts) {
         if count > 0 {
@@ -138,6 +148,47 @@ pub fn section_geometry<const D: usize>(
         ordering_ratio: ratio,
         shape,
     })
+}
+
+/// The squared distances up to a cut, in their order, with more than `rank + 1` of them: every
+/// value left out is above the cut, so the k-th smallest of these is the k-th smallest of all
+/// for k ≤ rank. The cut is an order statistic of every 16th value, at about 1.3 × the share
+/// `rank` is of all plus a margin; where that cut keeps too few, all the values.
+struct SmallDistances {
+    values: Vec<f64>,
+    cut: f64,
+    /// All values kept (the cut is then meaningless).
+    complete: bool,
+}
+
+impl SmallDistances {
+    fn new(d2: &[f64], rank: usize) -> Self {
+        let all = || SmallDistances {
+            values: d2.to_vec(),
+            cut: f64::INFINITY,
+            complete: true,
+        };
+        // `total_cmp` puts a NaN of either sign beyond every number: with one, the full set
+        if d2.iter().any(|x| x.is_nan()) {
+            return all();
+        }
+        let mut sample: Vec<f64> = d2.iter().step_by(16).copied().collect();
+        let share = (rank + 1) as f64 / d2.len() as f64;
+        let at = ((1.3 * share * sample.len() as f64) as usize + 32).min(sample.len());
+        if at >= sample.len() {
+            return all();
+        }
+        let cut = *sample.select_nth_unstable_by(at, f64::total_cmp).1;
+        let values: Vec<f64> = d2.iter().copied().filter(|&x| x <= cut).collect();
+        if values.len() <= rank + 1 {
+            return all();
+        }
+        SmallDistances {
+            values,
+            cut,
+            complete: false,
+        }
+    }
 }
 
 /// For each of `thresholds` (non-decreasing in exact arithmetic, not necessarily in floating
@@ -210,8 +261,10 @@ fn ordering_ratio(pts: &[Vec<f64>]) -> f64 {
             (proj(&axes[0]), axes.get(1).map(proj).unwrap_or(0.0))
         })
         .collect();
-    let mut by_angle = plane.clone();
-    by_angle.sort_by(|a, b| a.1.atan2(a.0).total_cmp(&b.1.atan2(b.0)));
+    // a stable sort by the angle, each angle computed once
+    let mut keyed: Vec<(f64, (f64, f64))> = plane.iter().map(|&p| (p.1.atan2(p.0), p)).collect();
+    keyed.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let by_angle: Vec<(f64, f64)> = keyed.into_iter().map(|(_, p)| p).collect();
     let perimeter = |poly: &[(f64, f64)]| -> f64 {
         (0..poly.len())
             .map(|i| {
@@ -292,6 +345,152 @@ mod tests {
         assert_eq!(g.shape, Shape::Cloud, "{g:?}");
         assert!((g.correlation_dimension - 2.0).abs() < 0.3, "{g:?}");
         assert!(g.ordering_ratio > 5.0, "{g:?}");
+    }
+
+    /// D₂ and its fit as the full sort of every squared distance and binary searches on it
+    /// give (how it was computed first).
+    fn sorted_dimension<const D: usize>(points: &[[f64; D]], scale: [f64; D]) -> Option<[u64; 2]> {
+        let pts: Vec<Vec<f64>> = points[points.len().saturating_sub(MAX_POINTS)..]
+            .iter()
+            .map(|p| (0..D).map(|i| p[i] / scale[i]).collect())
+            .collect();
+        let mut d2 = Vec::new();
+        for i in 0..pts.len() {
+            for j in i + 1..pts.len() {
+                d2.push(
+                    (0..D)
+                        .map(|k| (pts[i][k] - pts[j][k]) * (pts[i][k] - pts[j][k]))
+                        .sum::<f64>(),
+                );
+            }
+        }
+        d2.sort_by(f64::total_cmp);
+        let pairs = d2.len();
+        let lo = ((CORRELATION_LOW * pairs as f64) as usize).max(10);
+        let hi = (CORRELATION_HIGH * pairs as f64) as usize;
+        if hi <= lo + 4 || hi >= pairs || d2[lo] <= 0.0 {
+            return None;
+        }
+        let (r_lo, r_hi) = (d2[lo].sqrt().ln(), d2[hi].sqrt().ln());
+        if r_hi <= r_lo {
+            return None;
+        }
+        let (mut u, mut v) = (Vec::new(), Vec::new());
+        for k in 0..=16 {
+            let lr = r_lo + (r_hi - r_lo) * k as f64 / 16.0;
+            let count = d2.partition_point(|x| *x < (2.0 * lr).exp());
+            if count > 0 {
+                u.push(lr);
+                v.push((count as f64 / pairs as f64).ln());
+            }
+        }
+        let (_, slope, rss) = crate::analysis::alignment::fit_line(&u, &v);
+        Some([slope.to_bits(), rss.to_bits()])
+    }
+
+    #[test]
+    fn the_dimension_from_the_smallest_distances_is_the_full_sorts_bit_for_bit() {
+        let mut seed: u64 = 3;
+        let mut uniform = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut sets: Vec<Vec<[f64; 3]>> = Vec::new();
+        // a cloud, a noisy closed curve, period-3 clusters with ties, more points than used
+        sets.push(
+            (0..900)
+                .map(|_| [uniform(), uniform(), uniform()])
+                .collect(),
+        );
+        sets.push(
+            (0..1200)
+                .map(|k| {
+                    let a = 0.01 * k as f64;
+                    [a.cos(), a.sin(), 1e-3 * uniform()]
+                })
+                .collect(),
+        );
+        sets.push(
+            (0..600)
+                .map(|k| {
+                    let c = (k % 3) as f64;
+                    [c + 1e-6 * uniform(), -c, 0.5 * c]
+                })
+                .collect(),
+        );
+        sets.push(
+            (0..2000)
+                .map(|_| [uniform(), uniform().powi(8), 0.0])
+                .collect(),
+        );
+        // a few far outliers: the sample's cut keeps too few, so every distance is kept
+        let mut outliers: Vec<[f64; 3]> = (0..150).map(|_| [uniform(), 0.0, 0.0]).collect();
+        outliers.extend((0..150).map(|k| [1e6 * k as f64, 1.0, 1.0]));
+        sets.push(outliers);
+        for (i, set) in sets.iter().enumerate() {
+            let scale = [1.0, 1.0, 1.0];
+            let fast = section_geometry("test", set, scale);
+            let reference = sorted_dimension(set, scale);
+            match (fast, reference) {
+                (Some(g), Some([slope, _])) => {
+                    assert_eq!(g.correlation_dimension.to_bits(), slope, "set {i}: {g:?}")
+                }
+                (None, None) => {}
+                (g, r) => panic!("set {i}: {g:?} vs {r:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn the_smallest_distances_hold_every_order_statistic_up_to_the_rank() {
+        let mut seed: u64 = 5;
+        let mut uniform = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let random: Vec<f64> = (0..20_000).map(|_| uniform()).collect();
+        // every 16th value (the sample) tiny, the rest large: the sample's cut keeps 1/16 only
+        let adversarial: Vec<f64> = (0..16_000)
+            .map(|i| {
+                if i % 16 == 0 {
+                    1e-9 * i as f64
+                } else {
+                    1.0 + i as f64
+                }
+            })
+            .collect();
+        let mut with_nan = random.clone();
+        with_nan[77] = -f64::NAN;
+        let ties: Vec<f64> = (0..20_000).map(|i| (i % 7) as f64).collect();
+        for (name, values, rank, complete) in [
+            ("random", &random, 1000, false),
+            ("adversarial", &adversarial, 2000, true),
+            ("NaN", &with_nan, 1000, true),
+            ("ties", &ties, 2000, false),
+        ] {
+            let small = SmallDistances::new(values, rank);
+            assert_eq!(small.complete, complete, "{name}");
+            assert!(small.values.len() > rank + 1, "{name}");
+            if !complete {
+                assert!(
+                    small.values.len() < values.len(),
+                    "{name}: nothing left out"
+                );
+                let kept = values.iter().filter(|&&x| x <= small.cut).count();
+                assert_eq!(kept, small.values.len(), "{name}");
+            }
+            let mut all = values.clone();
+            all.sort_by(f64::total_cmp);
+            let mut kept = small.values.clone();
+            kept.sort_by(f64::total_cmp);
+            for k in 0..=rank {
+                assert_eq!(kept[k].to_bits(), all[k].to_bits(), "{name}: rank {k}");
+            }
+        }
     }
 
     #[test]
