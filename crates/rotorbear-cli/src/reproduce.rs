@@ -434,12 +434,10 @@ pub(crate) fn run_variant(
         quiet,
         &format!("[{name}] mass study {} at 2500 rpm", plan.mass_range),
     );
-    // the study (no figures) reads no envelope spectrum: its runs skip it
-    let no_envelope: &[&str] = if figures {
-        &[]
-    } else {
-        &["analysis.envelope=false"]
-    };
+    // neither the report, its claims nor a figure reads an envelope spectrum (the paper's
+    // bearing has no defect for one to find): the runs skip it, and each detail run's
+    // analysis.json says so (`characteristic.envelope_skipped`)
+    let no_envelope: &[&str] = &["analysis.envelope=false"];
     sweep(
         "mass",
         plan.mass_range,
