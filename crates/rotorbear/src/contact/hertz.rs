@@ -41,13 +41,13 @@ impl Hertz {
 }
 
 impl Hertz {
-    /// The forces of [`ContactLaw::evaluate`] at two interferences `d` (the same expression, so
-    /// the same bits; its Q, which a force difference does not need, is not computed); None
-    /// unless both are in 0 < δ ≤ R_eq, for `evaluate` to decide.
+    /// K δ^{3/2} at δ (the bits of [`ContactLaw::evaluate`]) and its derivative
+    /// dF/dδ = (3/2) K δ^{1/2} (N/m) for 0 < δ ≤ R_eq; None elsewhere, for `evaluate` to decide.
+    /// The rotor's variational equations take it for the ball stiffness.
     #[inline]
-    pub(crate) fn elastic_pair(&self, d: [f64; 2]) -> Option<[f64; 2]> {
-        let inside = |x: f64| x > 0.0 && x <= self.equivalent_radius;
-        (inside(d[0]) && inside(d[1])).then(|| d.map(|x| self.force_at(x)))
+    pub(crate) fn elastic_force_stiffness(&self, delta: f64) -> Option<(f64, f64)> {
+        (delta > 0.0 && delta <= self.equivalent_radius)
+            .then(|| (self.force_at(delta), 1.5 * self.stiffness * delta.sqrt()))
     }
 
     /// K δ^{3/2} as `evaluate` computes it.
@@ -97,31 +97,37 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_elastic_pair_is_two_evaluations_bit_for_bit_or_none() {
+    fn the_elastic_force_is_evaluates_and_the_stiffness_its_derivative() {
         let h = Hertz::sphere_on_flat(1.7325e-3, 3.126e9, 100e6);
         let r = h.equivalent_radius;
         let ds: Vec<f64> = (0..300)
             .map(|k| r * (-0.05 + 1.1 * k as f64 / 299.0))
-            .chain([0.0, r, f64::from_bits(r.to_bits() + 1), f64::NAN])
+            .chain([0.0, -0.0, r, f64::from_bits(r.to_bits() + 1), f64::NAN])
             .collect();
         let (mut some, mut none) = (0, 0);
-        for &a in &ds {
-            for b in [a, a * (1.0 + 1e-6), 0.3 * r] {
-                let ok = |d: f64| d > 0.0 && h.evaluate(d).is_ok();
-                match h.elastic_pair([a, b]) {
-                    Some([fa, fb]) => {
-                        assert!(ok(a) && ok(b), "δ = {a:e}, {b:e}");
-                        assert_eq!(fa.to_bits(), h.evaluate(a).unwrap().force.to_bits());
-                        assert_eq!(fb.to_bits(), h.evaluate(b).unwrap().force.to_bits());
-                        some += 1;
-                    }
-                    None => {
-                        assert!(!(ok(a) && ok(b)), "δ = {a:e}, {b:e}");
-                        none += 1;
-                    }
+        for &d in &ds {
+            let ok = d > 0.0 && h.evaluate(d).is_ok();
+            match h.elastic_force_stiffness(d) {
+                Some((f, k)) => {
+                    assert!(ok, "δ = {d:e}");
+                    assert_eq!(f.to_bits(), h.evaluate(d).unwrap().force.to_bits());
+                    // the central difference of K δ^{3/2}, Richardson-extrapolated
+                    let force = |x: f64| h.stiffness * x.powf(1.5);
+                    let cd = |s: f64| (force(d + s) - force(d - s)) / (2.0 * s);
+                    let s = 1e-3 * d;
+                    let richardson = (4.0 * cd(s / 2.0) - cd(s)) / 3.0;
+                    assert!(
+                        (k / richardson - 1.0).abs() < 1e-9,
+                        "δ = {d:e}: {k} vs {richardson}"
+                    );
+                    some += 1;
+                }
+                None => {
+                    assert!(!ok, "δ = {d:e}");
+                    none += 1;
                 }
             }
         }
-        assert!(some > 500 && none > 50, "{some} pairs, {none} refused");
+        assert!(some > 250 && none > 15, "{some} elastic, {none} refused");
     }
 }

@@ -7,6 +7,9 @@ use std::f64::consts::{PI, SQRT_2};
 pub const Q_ELASTIC_LIMIT: f64 = 1.78;
 /// Eq. 4's factor 4√2/(3π) (force = A · factor · Q · S_y on the elastic branch).
 pub(crate) const ELASTIC_FORCE_FACTOR: f64 = 4.0 * SQRT_2 / (3.0 * PI);
+/// (π/2) × [`ELASTIC_FORCE_FACTOR`] = 2√2/3: the factor of the elastic branch's dF/dδ
+/// ([`KomvopoulosYe::elastic_force_stiffness`]).
+pub(crate) const ELASTIC_STIFFNESS_FACTOR: f64 = 2.0 * SQRT_2 / 3.0;
 /// Upper bound of the small elastic–plastic range of Q (Eqs. 7–8).
 pub const Q_SMALL_LIMIT: f64 = 21.0;
 /// Upper bound of the medium elastic–plastic range of Q (Eq. 9).
@@ -141,47 +144,27 @@ impl KomvopoulosYe {
         self.area_force_at(truncated_area, q)
     }
 
-    /// The forces of [`ContactLaw::evaluate`] at two interferences `d` at once, where both are
-    /// on the elastic branch (0 < δ ≤ R, Q ≤ 1.78, Eqs. 1, 2, 4–6): the same operations on
-    /// each, in one SSE2 register of two (x86-64; elsewhere one after the other), so the same
-    /// bits. None when either is not, for `evaluate` to decide. The rotor's finite-difference
-    /// stiffness evaluates the law at δ and δ + h, nearly always both elastic.
+    /// Eq. 4's force at δ (the bits of [`ContactLaw::evaluate`]) and its derivative dF/dδ (N/m)
+    /// where δ is on the elastic branch (0 < δ ≤ R, Q ≤ 1.78); None elsewhere, for `evaluate`
+    /// to decide. With Eqs. 1, 2, 5, F = (2√2/3) S_y (E'/S_y) δ^{3/2} (2R − δ)^{1/2}, so
+    ///
+    /// ```text
+    /// dF/dδ = (2√2/3) S_y Q (3R − 2δ)
+    /// ```
+    ///
+    /// from the Q the force itself uses: no root or division beyond the force's own. The
+    /// rotor's variational equations take it for the ball stiffness.
     #[inline]
-    pub(crate) fn elastic_pair(&self, d: [f64; 2]) -> Option<[f64; 2]> {
+    pub(crate) fn elastic_force_stiffness(&self, delta: f64) -> Option<(f64, f64)> {
         let r = self.radius;
-        let m = self.modulus / self.yield_stress;
-        let sy = self.yield_stress;
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: SSE2 is enabled on every x86-64 target; the stores write two f64 each
-        let (force, q) = unsafe {
-            use std::arch::x86_64::*;
-            let dv = _mm_set_pd(d[1], d[0]);
-            let two_r_minus_d = _mm_sub_pd(_mm_set1_pd(2.0 * r), dv);
-            let a_prime_sq = _mm_mul_pd(dv, two_r_minus_d); // Eq. 2
-            let truncated_area = _mm_mul_pd(_mm_set1_pd(PI), a_prime_sq); // Eq. 6
-            let q = _mm_mul_pd(_mm_set1_pd(m), _mm_sqrt_pd(_mm_div_pd(dv, two_r_minus_d))); // Eq. 1
-                                                                                            // x/2 and x·½ are the same correctly rounded value
-            let area = _mm_mul_pd(truncated_area, _mm_set1_pd(0.5)); // Eq. 5
-            let force = _mm_mul_pd(
-                _mm_mul_pd(_mm_mul_pd(area, _mm_set1_pd(ELASTIC_FORCE_FACTOR)), q),
-                _mm_set1_pd(sy),
-            ); // Eq. 4
-            let (mut f, mut qq) = ([0.0; 2], [0.0; 2]);
-            _mm_storeu_pd(f.as_mut_ptr(), force);
-            _mm_storeu_pd(qq.as_mut_ptr(), q);
-            (f, qq)
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        let (force, q) = {
-            let f = |d: f64| {
-                let (_, force, _, q) = self.area_force(d);
-                (force, q)
-            };
-            let (a, b) = (f(d[0]), f(d[1]));
-            ([a.0, b.0], [a.1, b.1])
-        };
-        let elastic = |k: usize| d[k] > 0.0 && d[k] <= r && q[k] <= Q_ELASTIC_LIMIT;
-        (elastic(0) && elastic(1)).then_some(force)
+        if !(delta > 0.0 && delta <= r) {
+            return None;
+        }
+        let (_, force, regime, q) = self.area_force(delta);
+        (regime == Regime::Elastic).then_some((
+            force,
+            ELASTIC_STIFFNESS_FACTOR * self.yield_stress * q * (3.0 * r - 2.0 * delta),
+        ))
     }
 
     /// [`KomvopoulosYe::area_force`] from its truncated area A' (Eq. 6) and Q (Eq. 1): the
@@ -233,7 +216,7 @@ mod tests {
     }
 
     #[test]
-    fn the_elastic_pair_is_two_evaluations_bit_for_bit_or_none() {
+    fn the_elastic_force_is_evaluates_bit_for_bit_exactly_where_it_is_elastic() {
         let ky = paper_law();
         let limit = ky.interference_at_q(Q_ELASTIC_LIMIT);
         // δ from below zero to past R, dense around the elastic limit (both sides of Q = 1.78)
@@ -247,33 +230,60 @@ mod tests {
         }
         ds.extend([0.0, -0.0, 1e-300, ky.radius, ky.radius * 1.0001, f64::NAN]);
         let (mut some, mut none) = (0, 0);
-        for &a in &ds {
-            for b in [a, a * (1.0 + 1e-6), a * 1.3, 0.5 * limit] {
-                let e = |d: f64| ky.evaluate(d);
-                let both_elastic = [a, b]
-                    .iter()
-                    .all(|&d| matches!(e(d), Ok(v) if v.regime == Regime::Elastic));
-                match ky.elastic_pair([a, b]) {
-                    Some([fa, fb]) => {
-                        assert!(
-                            both_elastic,
-                            "δ = {a:e}, {b:e}: pair where evaluate is not elastic"
-                        );
-                        assert_eq!(fa.to_bits(), e(a).unwrap().force.to_bits(), "δ = {a:e}");
-                        assert_eq!(fb.to_bits(), e(b).unwrap().force.to_bits(), "δ = {b:e}");
-                        some += 1;
-                    }
-                    None => {
-                        assert!(
-                            !both_elastic,
-                            "δ = {a:e}, {b:e}: no pair where both are elastic"
-                        );
-                        none += 1;
-                    }
+        for &d in &ds {
+            let e = ky.evaluate(d);
+            let elastic = matches!(e, Ok(v) if v.regime == Regime::Elastic && d > 0.0);
+            match ky.elastic_force_stiffness(d) {
+                Some((f, k)) => {
+                    assert!(
+                        elastic,
+                        "δ = {d:e}: elastic force where evaluate is not elastic"
+                    );
+                    assert_eq!(f.to_bits(), e.unwrap().force.to_bits(), "δ = {d:e}");
+                    assert!(k > 0.0 && k.is_finite(), "δ = {d:e}: stiffness {k}");
+                    some += 1;
+                }
+                None => {
+                    assert!(!elastic, "δ = {d:e}: none where evaluate is elastic");
+                    none += 1;
                 }
             }
         }
-        assert!(some > 500 && none > 500, "{some} pairs, {none} refused");
+        assert!(some > 300 && none > 50, "{some} elastic, {none} refused");
+    }
+
+    #[test]
+    fn the_elastic_stiffness_is_the_derivative_of_hertz_times_the_truncation_factor() {
+        // F = F_H √(1 − δ/2R), F_H = (4/3) E' √R δ^{3/2} (Eq. 2's a' = √(2Rδ) √(1 − δ/2R)):
+        // dF/dδ = 2 E' √R √δ √(1 − δ/2R) − F_H / (4R √(1 − δ/2R)), a closed form of its own
+        let ky = paper_law();
+        let (r, e) = (ky.radius, ky.modulus);
+        let limit = ky.interference_at_q(Q_ELASTIC_LIMIT);
+        let (mut worst, mut worst_fd) = (0.0f64, 0.0f64);
+        for k in 1..=200 {
+            let d = limit * k as f64 / 200.0;
+            let (_, stiffness) = ky.elastic_force_stiffness(d).expect("elastic");
+            let c = (1.0 - d / (2.0 * r)).sqrt();
+            let hertz = 4.0 / 3.0 * e * r.sqrt() * d.powf(1.5);
+            let expected = 2.0 * e * r.sqrt() * d.sqrt() * c - hertz / (4.0 * r * c);
+            worst = worst.max((stiffness / expected - 1.0).abs());
+            // and the central difference of the force evaluate gives, Richardson-extrapolated
+            if k < 200 {
+                let f = |x: f64| ky.evaluate(x).unwrap().force;
+                let cd = |h: f64| (f(d + h) - f(d - h)) / (2.0 * h);
+                let h = 1e-3 * d;
+                let richardson = (4.0 * cd(h / 2.0) - cd(h)) / 3.0;
+                worst_fd = worst_fd.max((stiffness / richardson - 1.0).abs());
+            }
+        }
+        assert!(
+            worst < 1e-13,
+            "closed form: worst relative difference {worst:e}"
+        );
+        assert!(
+            worst_fd < 1e-9,
+            "central difference: worst relative difference {worst_fd:e}"
+        );
     }
 
     #[test]

@@ -69,18 +69,22 @@ impl BallContact {
         }
     }
 
-    /// The forces at total interferences `a` and `b` when a Komvopoulos–Ye or Hertz contact has
-    /// both on its elastic branch (the laws' `elastic_pair`: the same bits as
-    /// [`Self::evaluate_summary`] on each, regime `Elastic`); None otherwise.
+    /// (force, dF/dδ) at total interference `delta` when a Komvopoulos–Ye or Hertz contact of
+    /// one law has it on its elastic branch (the laws' `elastic_force_stiffness`: the force the
+    /// bits of [`Self::evaluate_summary`], regime `Elastic`; the symmetric contact's law sees
+    /// δ/2, so its dF/dδ is half the law's); None otherwise.
     #[inline]
-    pub(crate) fn elastic_pair(&self, a: f64, b: f64) -> Option<[f64; 2]> {
+    pub(crate) fn elastic_force_stiffness(&self, delta: f64) -> Option<(f64, f64)> {
+        let half = |(f, k): (f64, f64)| (f, 0.5 * k);
         match self {
             BallContact::Symmetric(super::Law::KomvopoulosYe(k)) => {
-                k.elastic_pair([0.5 * a, 0.5 * b])
+                k.elastic_force_stiffness(0.5 * delta).map(half)
             }
-            BallContact::Whole(super::Law::KomvopoulosYe(k)) => k.elastic_pair([a, b]),
-            BallContact::Symmetric(super::Law::Hertz(h)) => h.elastic_pair([0.5 * a, 0.5 * b]),
-            BallContact::Whole(super::Law::Hertz(h)) => h.elastic_pair([a, b]),
+            BallContact::Whole(super::Law::KomvopoulosYe(k)) => k.elastic_force_stiffness(delta),
+            BallContact::Symmetric(super::Law::Hertz(h)) => {
+                h.elastic_force_stiffness(0.5 * delta).map(half)
+            }
+            BallContact::Whole(super::Law::Hertz(h)) => h.elastic_force_stiffness(delta),
             _ => None,
         }
     }

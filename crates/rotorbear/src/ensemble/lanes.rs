@@ -27,6 +27,7 @@ use crate::solver::SolveError;
 use std::arch::x86_64::*;
 use std::f64::consts::PI;
 
+use crate::contact::ELASTIC_STIFFNESS_FACTOR as KY_STIFFNESS_FACTOR;
 /// Eq. 4's factor and the upper bound of the elastic range of Q: the law's own constants.
 pub(crate) use crate::contact::{ELASTIC_FORCE_FACTOR as KY_ELASTIC_FACTOR, Q_ELASTIC_LIMIT};
 
@@ -53,6 +54,37 @@ pub(crate) trait LaneContact {
     /// `half` is 0 or 1.
     #[cfg(target_arch = "x86_64")]
     unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 6];
+
+    /// [`LaneContact::fast_avx`] at δ with the ball stiffness dF/dδ the scalar
+    /// `force_and_stiffness` gives there: (its six values, the stiffness, the mask of the lanes
+    /// where both are the elastic branch's). This default takes the one-sided difference
+    /// between δ and δ + h, h = 10⁻⁶ δ, and masks the lanes with both on the elastic branch
+    /// (`force_and_stiffness` for a contact without a closed-form elastic stiffness); the
+    /// Komvopoulos–Ye and Hertz forms give the closed form (`elastic_force_stiffness`).
+    ///
+    /// # Safety
+    /// As [`LaneContact::fast_avx`].
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn fast_stiffness_avx(
+        &self,
+        half: usize,
+        delta: __m256d,
+    ) -> ([__m256d; 6], __m256d, __m256d) {
+        let dh = _mm256_mul_pd(_mm256_set1_pd(crate::model::STIFFNESS_STEP), delta);
+        let at = self.fast_avx(half, delta);
+        let above = self.fast_avx(half, _mm256_add_pd(delta, dh));
+        let both = _mm256_and_pd(at[3], above[3]);
+        let stiffness = _mm256_div_pd(_mm256_sub_pd(above[0], at[0]), dh);
+        (at, stiffness, both)
+    }
+
+    /// Lane `l`'s unmasked Q and intermediate at δ, as [`LaneContact::fast_avx`] computes them,
+    /// for [`LaneContact::off_branch`] (forms without it: unused).
+    #[inline(always)]
+    fn raw_at(&self, _l: usize, _delta: f64) -> (f64, f64) {
+        (f64::NAN, f64::NAN)
+    }
 
     /// (force, regime, Q) of lane `l`'s contact at δ off the fast branch, where this form can
     /// evaluate it straight with the scalar law's own arithmetic, given the lane's unmasked Q
@@ -257,6 +289,46 @@ impl LaneContact for KyLanes {
         })
     }
 
+    /// Q (Eq. 1) and the truncated area A' (Eq. 6) at `scale · δ`: [`Self::fast_avx`]'s
+    /// operations on one lane.
+    #[inline(always)]
+    fn raw_at(&self, l: usize, delta: f64) -> (f64, f64) {
+        let d = self.scale * delta;
+        let r = self.radius[l];
+        let two_r_minus_d = (r + r) - d;
+        let truncated_area = PI * (d * two_r_minus_d);
+        let q = self.modulus_over_yield[l] * (d / two_r_minus_d).sqrt();
+        (q, truncated_area)
+    }
+
+    /// `KomvopoulosYe::elastic_force_stiffness` at `scale · δ`, times `scale`
+    /// (`BallContact::elastic_force_stiffness`): dF/dδ = scale · (2√2/3) S_y Q (3R − 2d) from the
+    /// Q of the force.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn fast_stiffness_avx(
+        &self,
+        half: usize,
+        delta: __m256d,
+    ) -> ([__m256d; 6], __m256d, __m256d) {
+        let at = self.fast_avx(half, delta);
+        let d = _mm256_mul_pd(_mm256_set1_pd(self.scale), delta);
+        let r = load(&self.radius, half);
+        // 2·d is exact, so this is the scalar `3.0 * r - 2.0 * d`
+        let lever = _mm256_sub_pd(_mm256_mul_pd(_mm256_set1_pd(3.0), r), _mm256_add_pd(d, d));
+        let law = _mm256_mul_pd(
+            _mm256_mul_pd(
+                _mm256_mul_pd(
+                    _mm256_set1_pd(KY_STIFFNESS_FACTOR),
+                    load(&self.yield_stress, half),
+                ),
+                at[4],
+            ),
+            lever,
+        );
+        (at, _mm256_mul_pd(_mm256_set1_pd(self.scale), law), at[3])
+    }
+
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 6] {
@@ -330,6 +402,23 @@ impl LaneContact for HertzLanes {
             ql,
             zero_aux(),
         )
+    }
+
+    /// `Hertz::elastic_force_stiffness` at `scale · δ`, times `scale`: (3/2) K √d.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn fast_stiffness_avx(
+        &self,
+        half: usize,
+        delta: __m256d,
+    ) -> ([__m256d; 6], __m256d, __m256d) {
+        let at = self.fast_avx(half, delta);
+        let d = _mm256_mul_pd(_mm256_set1_pd(self.scale), delta);
+        let law = _mm256_mul_pd(
+            _mm256_mul_pd(_mm256_set1_pd(1.5), load(&self.stiffness, half)),
+            _mm256_sqrt_pd(d),
+        );
+        (at, _mm256_mul_pd(_mm256_set1_pd(self.scale), law), at[3])
     }
 }
 

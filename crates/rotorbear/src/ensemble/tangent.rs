@@ -529,7 +529,6 @@ impl Rotors {
         let yy = [load(&y[2], 0), load(&y[2], 1)];
         let clearance = [load(&self.clearance, 0), load(&self.clearance, 1)];
         let zero = _mm256_setzero_pd();
-        let step = _mm256_set1_pd(crate::model::STIFFNESS_STEP);
         let (mut fx, mut fy) = ([zero; 2], [zero; 2]);
         let (mut kxx, mut kxy, mut kyy) = ([zero; 2], [zero; 2], [zero; 2]);
         for j in 0..self.offsets.len() {
@@ -537,26 +536,21 @@ impl Rotors {
                 ball_geometry_avx(self.offsets[j], [cc, sc], [x, yy], clearance);
             let mut force = [zero; 2];
             let mut stiffness = [zero; 2];
-            // the forms' unmasked Q and intermediate at δ and δ + h, for `off_branch`
-            let mut raw = [[zero; 2]; 4];
+            // the form's unmasked Q and intermediate at δ, for `off_branch`
+            let mut raw = [[zero; 2]; 2];
             let (mut slow_bits, mut elastic_bits) = (0, 0);
             for h in 0..2 {
                 // a half no lane of which touches has no force: its divisions are skipped
                 if _mm256_movemask_pd(touching[h]) != 0 {
-                    // `force_and_stiffness`: h = 10⁻⁶ δ, F(δ) and F(δ + h) on the elastic branch
-                    let dh = _mm256_mul_pd(step, delta[h]);
-                    let at = law.fast_avx(h, delta[h]);
-                    let above = law.fast_avx(h, _mm256_add_pd(delta[h], dh));
-                    let both = _mm256_and_pd(at[3], above[3]);
+                    // `force_and_stiffness` on the elastic branch
+                    let (at, k, elastic) = law.fast_stiffness_avx(h, delta[h]);
                     raw[0][h] = at[4];
                     raw[1][h] = at[5];
-                    raw[2][h] = above[4];
-                    raw[3][h] = above[5];
-                    force[h] = _mm256_and_pd(both, at[0]);
-                    stiffness[h] =
-                        _mm256_and_pd(both, _mm256_div_pd(_mm256_sub_pd(above[0], at[0]), dh));
-                    slow_bits |= _mm256_movemask_pd(_mm256_andnot_pd(both, touching[h])) << (4 * h);
-                    elastic_bits |= _mm256_movemask_pd(both) << (4 * h);
+                    force[h] = _mm256_and_pd(elastic, at[0]);
+                    stiffness[h] = _mm256_and_pd(elastic, k);
+                    slow_bits |=
+                        _mm256_movemask_pd(_mm256_andnot_pd(elastic, touching[h])) << (4 * h);
+                    elastic_bits |= _mm256_movemask_pd(elastic) << (4 * h);
                 }
             }
             let slow = BYTE_MASKS[slow_bits as usize] & self.alive;
@@ -569,7 +563,7 @@ impl Rotors {
             }
             if slow != 0 {
                 let (mut fa, mut ka, mut da) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-                let mut ra = [[0.0; LANES]; 4];
+                let mut ra = [[0.0; LANES]; 2];
                 for h in 0..2 {
                     store(&mut fa, h, force[h]);
                     store(&mut ka, h, stiffness[h]);
@@ -579,7 +573,7 @@ impl Rotors {
                     }
                 }
                 for l in Self::lanes_of(slow) {
-                    let raw = [ra[0][l], ra[1][l], ra[2][l], ra[3][l]];
+                    let raw = [ra[0][l], ra[1][l]];
                     let (f, regime, k) =
                         self.slow_stiffness(law, (j, l), t, da[l], raw, end.as_deref_mut());
                     (fa[l], ka[l]) = (f, k);
@@ -645,10 +639,11 @@ impl Rotors {
         }
     }
 
-    /// (force, regime, stiffness) of ball `j` of lane `l` at `delta` off the elastic pair:
-    /// `force_and_stiffness`'s second branch straight from the lane form's values at δ and
-    /// δ + h (`raw`: unmasked Q and intermediate at each, [`LaneContact::off_branch`]) when
-    /// both lie in one regime the form evaluates itself, else the scalar `force_and_stiffness`
+    /// (force, regime, stiffness) of ball `j` of lane `l` at `delta` off the elastic branch:
+    /// `force_and_stiffness`'s difference straight from the lane form's values at δ and
+    /// δ + h (`raw`: unmasked Q and intermediate at δ, [`LaneContact::off_branch`]; those at
+    /// δ + h from [`LaneContact::raw_at`]) when both lie in one regime the form evaluates
+    /// itself, else the scalar `force_and_stiffness`
     /// (a NaN interference is a non-finite fault). At a step end the regime's fault and the
     /// stiffness's are recorded in `end` (the first of each); else a fault stops the lane. A
     /// faulting ball contributes nothing.
@@ -659,18 +654,18 @@ impl Rotors {
         (j, l): (usize, usize),
         t: f64,
         delta: f64,
-        raw: [f64; 4],
+        raw: [f64; 2],
         end: Option<&mut StepEnd>,
     ) -> (f64, Regime, f64) {
         let h = crate::model::STIFFNESS_STEP * delta;
-        if let (Some((f, regime, _)), Some((fu, regime_above, _))) = (
-            law.off_branch(l, delta, raw[0], raw[1]),
-            law.off_branch(l, delta + h, raw[2], raw[3]),
-        ) {
-            // not both elastic (else the lane were not here), so `elastic_pair` is None and
-            // `force_and_stiffness` compares the two regimes
-            if regime == regime_above {
-                return (f, regime, (fu - f) / h);
+        if let Some((f, regime, _)) = law.off_branch(l, delta, raw[0], raw[1]) {
+            let (q_above, aux_above) = law.raw_at(l, delta + h);
+            // δ is not elastic (else the lane were not here), so `elastic_force_stiffness` is
+            // None and `force_and_stiffness` compares the two regimes
+            if let Some((fu, regime_above, _)) = law.off_branch(l, delta + h, q_above, aux_above) {
+                if regime == regime_above {
+                    return (f, regime, (fu - f) / h);
+                }
             }
         }
         let contact = &self.contacts[l];

@@ -446,21 +446,22 @@ impl RotorBearing {
 }
 
 /// Relative interference step of the one-sided difference that gives a contact's stiffness
-/// dF/dδ inside its regime (truncation error ≈ step/4 for F ∝ δ^{3/2}).
+/// dF/dδ inside an elastoplastic regime (truncation error ≈ step/4 for F ∝ δ^{3/2}).
 pub(crate) const STIFFNESS_STEP: f64 = 1e-6;
 
 /// Contact force F(δ) and stiffness dF/dδ of one ball of `contact` at total interference
-/// `delta > 0`, the derivative taken inside the regime of δ (one-sided where the neighbour lies
-/// in another regime), so it is the stiffness of the smooth branch the ball is on.
+/// `delta > 0`, the derivative of the smooth branch the ball is on: on the elastic branch of
+/// a Komvopoulos–Ye or Hertz contact the closed form (`elastic_force_stiffness`), elsewhere a
+/// difference inside the regime of δ (one-sided where the neighbour lies in another regime).
 pub(crate) fn force_and_stiffness(
     contact: &BallContact,
     delta: f64,
 ) -> std::result::Result<(f64, Regime, f64), ContactFault> {
-    let h = STIFFNESS_STEP * delta;
-    // both ends on the elastic branch (nearly always): one pass, the same bits
-    if let Some([f, fu]) = contact.elastic_pair(delta, delta + h) {
-        return Ok((f, Regime::Elastic, (fu - f) / h));
+    // on the elastic branch (nearly always): the law's own derivative
+    if let Some((f, k)) = contact.elastic_force_stiffness(delta) {
+        return Ok((f, Regime::Elastic, k));
     }
+    let h = STIFFNESS_STEP * delta;
     let (f, regime, _) = contact.evaluate_summary(delta)?;
     let (fu, ru, _) = contact.evaluate_summary(delta + h)?;
     if ru == regime {
@@ -654,5 +655,83 @@ impl RotorBearing {
     /// memory move the contact's zero, bearing faults change the interference.
     pub(crate) fn modifies_interference(&self) -> bool {
         self.memory.is_some() || self.race.is_some() || self.faults.is_some()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::Case;
+    use crate::solver::OdeSystem;
+
+    /// ∂f/∂y of `rhs` by Richardson-extrapolated central differences in each state component.
+    fn difference_jacobian(model: &mut RotorBearing, t: f64, y: [f64; 4]) -> [[f64; 4]; 4] {
+        let mut jac = [[0.0; 4]; 4];
+        for k in 0..4 {
+            let step = 1e-4 * [1e-6, 1e-3, 1e-6, 1e-3][k];
+            let mut f = |s: f64| {
+                let mut z = y;
+                z[k] += s;
+                let mut d = [0.0; 4];
+                model.rhs(t, &z, &mut d).unwrap();
+                d
+            };
+            let cd = |f: &mut dyn FnMut(f64) -> [f64; 4], s: f64| {
+                let (a, b) = (f(s), f(-s));
+                std::array::from_fn::<f64, 4, _>(|i| (a[i] - b[i]) / (2.0 * s))
+            };
+            let (c1, c2) = (cd(&mut f, step), cd(&mut f, 0.5 * step));
+            for i in 0..4 {
+                jac[i][k] = (4.0 * c2[i] - c1[i]) / 3.0;
+            }
+        }
+        jac
+    }
+
+    #[test]
+    fn the_jacobian_on_the_elastic_branch_is_the_derivative_of_the_right_hand_side() {
+        // states with several balls loaded, all on the elastic branch (a few µm into the race,
+        // Q ≤ 1.78), for the paper's split Komvopoulos–Ye contact and a whole-δ Hertz one
+        for sets in [
+            vec![],
+            vec![
+                ("contact.law", "hertz"),
+                ("contact.deflection_sharing", "whole"),
+            ],
+        ] {
+            let mut case = Case::builtin("paper-6804").unwrap();
+            for (k, v) in &sets {
+                case.set(k, v).unwrap();
+            }
+            let mut model = RotorBearing::from_case(&case).unwrap();
+            for (t, y) in [
+                (0.0, [1.0e-6, 1e-3, 2.0e-7, -2e-3]),
+                (1.3e-3, [-4.0e-7, 0.0, 1.1e-6, 5e-3]),
+                (7.7e-3, [6.0e-7, -1e-2, -8.0e-7, 0.0]),
+            ] {
+                let (mut dydt, mut jac) = ([0.0; 4], [[0.0; 4]; 4]);
+                model.rhs(t, &y, &mut dydt).unwrap();
+                model.rhs_jacobian(t, &y, &mut dydt, &mut jac).unwrap();
+                let loaded = model.balls.iter().filter(|b| b.force > 0.0).count();
+                assert!(loaded >= 2, "{sets:?} t = {t}: {loaded} balls loaded");
+                assert!(
+                    model.balls.iter().all(|b| b.regime <= Regime::Elastic),
+                    "{sets:?} t = {t}: a ball past the elastic range"
+                );
+                let reference = difference_jacobian(&mut model, t, y);
+                let scale = reference[1][0].abs().max(reference[3][2].abs());
+                for i in 0..4 {
+                    for k in 0..4 {
+                        let err = (jac[i][k] - reference[i][k]).abs();
+                        assert!(
+                            err <= 1e-7 * scale,
+                            "{sets:?} t = {t}: J[{i}][{k}] = {:e} vs {:e}",
+                            jac[i][k],
+                            reference[i][k]
+                        );
+                    }
+                }
+            }
+        }
     }
 }
