@@ -581,6 +581,7 @@ fn draw_into(
     let drawn = draw(&req)?;
     std::fs::rename(&drawn[0], target)
         .map_err(|e| CliError::Other(format!("{}: {e}", target.display())))?;
+    rotorbear_plot::move_thumbnail(&drawn[0], target);
     if let Some(d) = drawn[0].parent() {
         let _ = std::fs::remove_dir(d);
     }
@@ -742,12 +743,22 @@ fn html_escape(s: &str) -> String {
 }
 
 pub fn reproduce(a: ReproduceArgs) -> Result<(), CliError> {
-    let plan = if a.quick { &QUICK } else { &FULL };
     crate::assumptions::check_variant_names(&a.assumption_variants)?;
     let out = a.out.clone();
     std::fs::create_dir_all(out.join("figures"))
         .map_err(|e| CliError::Other(format!("{}: {e}", out.display())))?;
     let started = std::time::Instant::now();
+    // the report embeds a thumbnail of every figure this run draws: made from the rendered
+    // pixels as it draws them (figures left from an earlier run are decoded)
+    rotorbear_plot::keep_thumbnails(Some(THUMBNAIL_WIDTH));
+    let result = reproduce_in(a, started);
+    rotorbear_plot::keep_thumbnails(None);
+    result
+}
+
+fn reproduce_in(a: ReproduceArgs, started: std::time::Instant) -> Result<(), CliError> {
+    let plan = if a.quick { &QUICK } else { &FULL };
+    let out = a.out.clone();
     let mut base = rotorbear::case::Case::builtin("paper-6804")?;
     for kv in &a.set {
         let (k, v) = kv
@@ -971,6 +982,10 @@ pub fn reproduce(a: ReproduceArgs) -> Result<(), CliError> {
         .par_iter()
         .map(|src| {
             let path = out.join(src);
+            // the one kept when this run drew the figure, else made from the file
+            if let Some(thumb) = rotorbear_plot::take_thumbnail(&path, THUMBNAIL_WIDTH) {
+                return Ok(base64(&thumb));
+            }
             let bytes = std::fs::read(&path).map_err(|e| CliError::Other(format!("{src}: {e}")))?;
             let thumb = rotorbear_plot::png_thumbnail(&bytes, THUMBNAIL_WIDTH, &path)
                 .map_err(CliError::Plot)?;

@@ -81,5 +81,5 @@ pub use style::class_color;
 pub use sweep::{
     render_bifurcation, render_elastoplastic_balls, render_peak_to_peak, render_regime_map,
 };
-pub use thumbnail::png_thumbnail;
+pub use thumbnail::{keep_thumbnails, move_thumbnail, png_thumbnail, take_thumbnail};
 pub use waterfall::{render_waterfall, render_waterfall_heatmap};

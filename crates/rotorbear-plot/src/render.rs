@@ -64,6 +64,7 @@ pub(crate) fn render<D: Draw>(
         }
         e
     };
+    let mut pixels = None;
     let bytes = match opts.format {
         Format::Png => {
             let mut buf = vec![255u8; w as usize * h as usize * 3];
@@ -73,7 +74,9 @@ pub(crate) fn render<D: Draw>(
                 fig.draw(&root, &ctx).map_err(name_error)?;
                 root.present().map_err(de).map_err(name_error)?;
             }
-            encode_png(&buf, w, h, path)?
+            let png = encode_png(&buf, w, h, path)?;
+            pixels = Some(buf);
+            png
         }
         Format::Svg => {
             let mut s = String::new();
@@ -86,7 +89,11 @@ pub(crate) fn render<D: Draw>(
             s.into_bytes()
         }
     };
-    write_atomic(path, &bytes)
+    write_atomic(path, &bytes)?;
+    if let Some(rgb) = pixels {
+        crate::thumbnail::keep_rendered(&rgb, w, h, path);
+    }
+    Ok(())
 }
 
 fn encode_png(rgb: &[u8], w: u32, h: u32, path: &Path) -> Result<Vec<u8>, PlotError> {

@@ -8,9 +8,66 @@
 //! `reproduce`'s 82 thumbnails no smaller — 5 104 528 bytes against the default's 5 103 271 —
 //! in three times the time: 2.2 s against 0.7 s of one core.)
 
-use std::path::Path;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use crate::PlotError;
+
+/// The thumbnails kept while figures are drawn ([`keep_thumbnails`]): their width and, by
+/// the path each figure was written to, the thumbnail.
+static KEPT: Mutex<Option<Kept>> = Mutex::new(None);
+
+/// (thumbnail width, thumbnail by figure path).
+type Kept = (u32, HashMap<PathBuf, Vec<u8>>);
+
+/// From now on every PNG figure this process draws also leaves its thumbnail at most
+/// `max_width` wide in memory, made from the rendered pixels (the same bytes [`png_thumbnail`]
+/// makes of the written file, without decoding it), until [`take_thumbnail`] takes it; `None`
+/// stops that and drops the ones not taken. A report that embeds many figures it has just
+/// drawn saves their decoding.
+pub fn keep_thumbnails(max_width: Option<u32>) {
+    let mut kept = KEPT.lock().unwrap_or_else(|e| e.into_inner());
+    *kept = max_width.filter(|&w| w > 0).map(|w| (w, HashMap::new()));
+}
+
+/// The thumbnail kept for the figure written to `path` (see [`keep_thumbnails`]), if its
+/// width is `max_width`; None when none was kept (then [`png_thumbnail`] of the file).
+pub fn take_thumbnail(path: &Path, max_width: u32) -> Option<Vec<u8>> {
+    let mut kept = KEPT.lock().unwrap_or_else(|e| e.into_inner());
+    match kept.as_mut() {
+        Some((w, map)) if *w == max_width => map.remove(path),
+        _ => None,
+    }
+}
+
+/// Files the thumbnail kept for `from` under `to` (the figure was moved there).
+pub fn move_thumbnail(from: &Path, to: &Path) {
+    let mut kept = KEPT.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, map)) = kept.as_mut() {
+        if let Some(t) = map.remove(from) {
+            map.insert(to.to_path_buf(), t);
+        }
+    }
+}
+
+/// Keeps the thumbnail of the `w` × `h` RGB pixels just written to `path`, when thumbnails are
+/// kept. A thumbnail that cannot be made is not kept (the report then decodes the file and
+/// meets the error there).
+pub(crate) fn keep_rendered(rgb: &[u8], w: u32, h: u32, path: &Path) {
+    let width = match KEPT.lock().unwrap_or_else(|e| e.into_inner()).as_ref() {
+        Some((width, _)) => *width,
+        None => return,
+    };
+    if let Ok(t) = shrink(rgb, w as usize, h as usize, 3, width, path) {
+        let mut kept = KEPT.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((kw, map)) = kept.as_mut() {
+            if *kw == width {
+                map.insert(path.to_path_buf(), t);
+            }
+        }
+    }
+}
 
 /// A thumbnail of the PNG `bytes` (8-bit RGB or RGBA, as this crate writes them; other PNGs
 /// are converted) at most `max_width` pixels wide; `path` names the source in errors. The
@@ -43,6 +100,23 @@ pub fn png_thumbnail(bytes: &[u8], max_width: u32, path: &Path) -> Result<Vec<u8
         png::ColorType::Rgb => 3,
         png::ColorType::Rgba => 4,
         png::ColorType::Indexed => return Err(bad("indexed PNG after expansion".into())),
+    };
+    shrink(&buf, w, h, channels, max_width, path)
+}
+
+/// The thumbnail of an image of `w` × `h` pixels of `channels` bytes each (1, 2: grey,
+/// 3, 4: RGB, alpha ignored) at most `max_width` wide, as [`png_thumbnail`] makes it.
+fn shrink(
+    buf: &[u8],
+    w: usize,
+    h: usize,
+    channels: usize,
+    max_width: u32,
+    path: &Path,
+) -> Result<Vec<u8>, PlotError> {
+    let bad = |message: String| PlotError::Encode {
+        path: path.to_path_buf(),
+        message,
     };
     let rgb = |x: usize, y: usize| -> [u32; 3] {
         let p = &buf[(y * w + x) * channels..][..channels];

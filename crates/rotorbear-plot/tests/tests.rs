@@ -824,3 +824,29 @@ fn thumbnails_average_pixel_blocks_by_the_smallest_fitting_factor() {
     let e = png_thumbnail(b"GIF89a", 100, src).unwrap_err().to_string();
     assert!(e.contains("test.png"), "{e}");
 }
+
+#[test]
+fn kept_thumbnails_are_what_the_written_file_gives() {
+    let f = fixture();
+    let dir = out_dir("kept_thumbnails");
+    let (a, b, moved) = (dir.join("a.png"), dir.join("b.png"), dir.join("moved.png"));
+    let opts = FigureOptions::default();
+    rotorbear_plot::keep_thumbnails(Some(300));
+    draw(&f, Figure::Orbit, &opts, &a).unwrap();
+    draw(&f, Figure::Spectrum, &opts, &b).unwrap();
+    rotorbear_plot::move_thumbnail(&b, &moved);
+    let from_file = |p: &Path| png_thumbnail(&std::fs::read(p).unwrap(), 300, p).unwrap();
+    // another width is not the one kept; the kept one is taken once
+    assert_eq!(rotorbear_plot::take_thumbnail(&a, 299), None);
+    let kept = rotorbear_plot::take_thumbnail(&a, 300).expect("kept while drawing");
+    assert_eq!(kept, from_file(&a));
+    assert_eq!(rotorbear_plot::take_thumbnail(&a, 300), None);
+    assert_eq!(rotorbear_plot::take_thumbnail(&b, 300), None, "moved");
+    assert_eq!(
+        rotorbear_plot::take_thumbnail(&moved, 300).expect("kept under its new path"),
+        from_file(&b)
+    );
+    rotorbear_plot::keep_thumbnails(None);
+    draw(&f, Figure::Orbit, &opts, &a).unwrap();
+    assert_eq!(rotorbear_plot::take_thumbnail(&a, 300), None, "no longer kept");
+}

@@ -3,14 +3,16 @@
 //!
 //! [`crate::analysis::alignment::flow_indices`] integrates a rotor's state with K deviation
 //! vectors by [`crate::solver::TangentRk4`]: four right-hand sides with the bearing stiffness
-//! matrix per step (each ball's stiffness a one-sided difference of its force,
-//! `model::force_and_stiffness`), the Komvopoulos–Ye saltations after each step
+//! matrix per step (each ball's stiffness dF/dδ from `model::force_and_stiffness`: the closed
+//! form on the elastic branch, a one-sided difference of the force off it), the
+//! Komvopoulos–Ye saltations after each step
 //! (`Variational::saltation`), a renormalisation every `steps_per_renormalisation` steps. Here
 //! the lanes of one [`super::Family`] do the same together, and **each lane computes exactly
 //! what the scalar path computes**: the ball loop is written out in AVX intrinsics with the
-//! lane contact forms of [`super::lanes`] at δ and at δ + 10⁻⁶ δ, both on the elastic branch
-//! (nearly always) — the same bits as the scalar law's `elastic_pair`; a lane off it takes the
-//! scalar `force_and_stiffness` itself. The Jacobian–vector products and RK4 stages repeat
+//! lane contact forms of [`super::lanes`] and their closed-form stiffness on the elastic
+//! branch (nearly always; [`super::lanes::LaneContact::fast_stiffness_avx`]) — the same bits
+//! as the scalar law's `elastic_force_stiffness`; a lane off it takes the law's own
+//! elastoplastic branch at δ and δ + 10⁻⁶ δ or the scalar `force_and_stiffness` itself. The Jacobian–vector products and RK4 stages repeat
 //! `TangentRk4`'s arithmetic operation for operation (plain lane loops the compiler vectorises);
 //! the saltations and the renormalisations (rare, and per lane) are the scalar code's.
 //!
@@ -499,8 +501,8 @@ unsafe fn masked_add(sum: __m256d, term: __m256d, mask: __m256d) -> __m256d {
 impl Rotors {
     /// `Variational::rhs_jacobian` of [`RotorBearing`] in every lane: `f(t, y)` into `dydt`,
     /// `∂f/∂y` into `jac` (its constant entries too). The ball loop in AVX registers (two of
-    /// four lanes per quantity) with the lane contact at δ and δ + 10⁻⁶ δ; lanes with a ball
-    /// off the elastic branch at either take `force_and_stiffness` for that ball. With `end`
+    /// four lanes per quantity) with the lane contact's force and stiffness at δ; lanes with a
+    /// ball off the elastic branch take [`Rotors::slow_stiffness`] for that ball. With `end`
     /// (a step end), the balls' interference and regime are recorded and faults are kept
     /// there (see [`StepEnd`]); otherwise a fault stops its lane.
     ///
