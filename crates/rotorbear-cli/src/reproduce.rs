@@ -561,13 +561,17 @@ pub(crate) fn run_variant(
                 })?;
             }
         }
-        Ok(())
-    })
+        Ok::<(), CliError>(())
+    })?;
+    remove_empty_figure_dirs(todo.iter().map(|(dir, _)| dir.as_path()));
+    Ok(())
 }
 
 /// Draws `figure` as PNG with `draw` (into its run's or sweep's `figures/`) and moves it to
-/// `target` — moved, not copied: one full-resolution file per figure — then removes that
-/// `figures/` once empty.
+/// `target` — moved, not copied: one full-resolution file per figure. The `figures/` it leaves
+/// empty is removed by [`remove_empty_figure_dirs`] once every figure drawing into it is done
+/// (figures of one sweep are drawn in parallel: removing it here could pull it from under
+/// another one's write).
 fn draw_into(
     figure: Figure,
     target: &Path,
@@ -582,10 +586,15 @@ fn draw_into(
     std::fs::rename(&drawn[0], target)
         .map_err(|e| CliError::Other(format!("{}: {e}", target.display())))?;
     rotorbear_plot::move_thumbnail(&drawn[0], target);
-    if let Some(d) = drawn[0].parent() {
-        let _ = std::fs::remove_dir(d);
-    }
     Ok(())
+}
+
+/// Removes the `figures/` of each of `dirs` where [`draw_into`] left it empty.
+fn remove_empty_figure_dirs<'a>(dirs: impl IntoIterator<Item = &'a Path>) {
+    for d in dirs {
+        // not empty (a figure the user drew there) or absent: left as it is
+        let _ = std::fs::remove_dir(d.join("figures"));
+    }
 }
 
 /// (figure file in the report, source directory, figure) for one variant.
@@ -822,6 +831,11 @@ fn reproduce_in(a: ReproduceArgs, started: std::time::Instant) -> Result<(), Cli
             draw_into(*fig, &out.join("figures").join(file), |r| plot_dir(dir, r))
         })
         .collect();
+    remove_empty_figure_dirs(
+        jobs.iter()
+            .filter(|(_, _, fig)| !is_detail_figure(*fig))
+            .map(|(_, dir, _)| dir.as_path()),
+    );
     let mut figures: Vec<String> = Vec::new();
     for (r, (file, _, _)) in drawn.into_iter().zip(&jobs) {
         r?;
