@@ -223,30 +223,81 @@ impl Cell {
 /// cells ([`Cell::text`] gives a cell as the CSV holds it, [`Cell::number`] its value, bit for
 /// bit).
 pub fn read_parquet_rows(path: &Path) -> Result<(Vec<String>, Vec<Vec<Cell>>)> {
+    use parquet::column::reader::ColumnReader;
     use parquet::file::reader::FileReader;
-    use parquet::record::Field;
     let (reader, header) = open_parquet(path)?;
-    let mut rows = Vec::new();
-    for row in reader.get_row_iter(None).map_err(|e| pq(path, e))? {
-        let row = row.map_err(|e| pq(path, e))?;
-        let cells = row
-            .into_columns()
-            .into_iter()
-            .map(|(name, field)| match field {
-                Field::Null => Ok(Cell::Null),
-                Field::Long(v) => Ok(Cell::Int(v)),
-                Field::Double(v) => Ok(Cell::Float(v)),
-                Field::Str(v) => Ok(Cell::Text(v)),
-                other => Err(Error::Io {
-                    path: path.display().to_string(),
-                    source: std::io::Error::new(
-                        std::io::ErrorKind::InvalidData,
-                        format!("column `{name}` holds {other:?}, not a rotorbear sweep table's int, float or text"),
-                    ),
-                }),
-            })
-            .collect::<Result<Vec<Cell>>>()?;
-        rows.push(cells);
+    let bad = |name: &str, what: &str| Error::Io {
+        path: path.display().to_string(),
+        source: std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("column `{name}` {what}, not a rotorbear sweep table's int, float or text"),
+        ),
+    };
+    let mut rows: Vec<Vec<Cell>> = Vec::new();
+    // column by column (the typed column readers: a fraction of the record API's cost), each
+    // row group's cells then dealt into its rows
+    for g in 0..reader.num_row_groups() {
+        let group = reader.get_row_group(g).map_err(|e| pq(path, e))?;
+        let n = group.metadata().num_rows() as usize;
+        let first = rows.len();
+        rows.extend((0..n).map(|_| Vec::with_capacity(header.len())));
+        for (c, name) in header.iter().enumerate() {
+            let descr = group.metadata().column(c).column_descr_ptr();
+            if descr.max_rep_level() != 0 {
+                return Err(bad(name, "is repeated"));
+            }
+            let max_def = descr.max_def_level();
+            let mut defs: Vec<i16> = Vec::with_capacity(n);
+            // non-null values in order, then spread over the rows by their definition levels
+            let mut cells: Vec<Cell> = Vec::with_capacity(n);
+            macro_rules! read {
+                ($r:expr, $cell:expr) => {{
+                    let mut r = $r;
+                    let mut values = Vec::with_capacity(n);
+                    let mut total = 0;
+                    while total < n {
+                        let (records, _, _) = r
+                            .read_records(n - total, Some(&mut defs), None, &mut values)
+                            .map_err(|e| pq(path, e))?;
+                        if records == 0 {
+                            return Err(bad(name, "ends before its row group"));
+                        }
+                        total += records;
+                    }
+                    let mut values = values.into_iter();
+                    for k in 0..n {
+                        let present = max_def == 0 || defs[k] == max_def;
+                        cells.push(if present {
+                            let v = values
+                                .next()
+                                .ok_or_else(|| bad(name, "has fewer values than rows"))?;
+                            $cell(v)?
+                        } else {
+                            Cell::Null
+                        });
+                    }
+                }};
+            }
+            match group.get_column_reader(c).map_err(|e| pq(path, e))? {
+                ColumnReader::Int64ColumnReader(r) => {
+                    read!(r, |v: i64| Ok::<_, Error>(Cell::Int(v)))
+                }
+                ColumnReader::DoubleColumnReader(r) => {
+                    read!(r, |v: f64| Ok::<_, Error>(Cell::Float(v)))
+                }
+                ColumnReader::ByteArrayColumnReader(r) => {
+                    read!(r, |v: parquet::data_type::ByteArray| {
+                        String::from_utf8(v.data().to_vec())
+                            .map(Cell::Text)
+                            .map_err(|_| bad(name, "holds text that is not UTF-8"))
+                    })
+                }
+                _ => return Err(bad(name, "holds another physical type")),
+            }
+            for (row, cell) in rows[first..].iter_mut().zip(cells) {
+                row.push(cell);
+            }
+        }
     }
     Ok((header, rows))
 }
@@ -358,6 +409,88 @@ mod tests {
 
     /// Parquet cells read back are the CSV's cells: ints, shortest round-trip floats (awkward
     /// ones included), nulls as empty, quoted text unquoted.
+    #[test]
+    fn the_column_readers_give_the_record_apis_cells_over_row_groups_and_nulls() {
+        // the reference: parquet's row-by-row record API, as the tables were first read
+        fn record_rows(path: &Path) -> Vec<Vec<Cell>> {
+            use parquet::file::reader::FileReader;
+            use parquet::record::Field;
+            let (reader, _) = open_parquet(path).unwrap();
+            reader
+                .get_row_iter(None)
+                .unwrap()
+                .map(|row| {
+                    row.unwrap()
+                        .into_columns()
+                        .into_iter()
+                        .map(|(_, field)| match field {
+                            Field::Null => Cell::Null,
+                            Field::Long(v) => Cell::Int(v),
+                            Field::Double(v) => Cell::Float(v),
+                            Field::Str(v) => Cell::Text(v),
+                            other => panic!("{other:?}"),
+                        })
+                        .collect()
+                })
+                .collect()
+        }
+        let schema = TableSchema {
+            name: "t",
+            columns: vec![
+                ("point".into(), ColumnType::Int),
+                ("x".into(), ColumnType::Float),
+                ("label".into(), ColumnType::Text),
+                ("y".into(), ColumnType::Float),
+            ],
+        };
+        // 70 000 rows: two row groups (65 536 rows each at most); empty floats are nulls
+        let mut csv = schema.header() + "\n";
+        for i in 0..70_000u64 {
+            let x = if i % 7 == 3 {
+                String::new()
+            } else {
+                float(i as f64 / 3.0)
+            };
+            let y = if i % 11 == 0 {
+                String::new()
+            } else {
+                float(-(i as f64).sqrt())
+            };
+            let label = if i % 5 == 0 {
+                quote("a, \"b\"")
+            } else {
+                format!("p{i}")
+            };
+            csv.push_str(&format!("{i},{x},{label},{y}\n"));
+        }
+        let dir = std::env::temp_dir().join(format!("rotorbear-columns-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("t.parquet");
+        csv_text_to_parquet(&schema, csv.as_bytes(), Path::new("t.csv"), &out).unwrap();
+        let (header, rows) = read_parquet_rows(&out).unwrap();
+        let reference = record_rows(&out);
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(header, ["point", "x", "label", "y"]);
+        assert_eq!(rows.len(), 70_000);
+        assert_eq!(reference.len(), rows.len());
+        let mut nulls = 0;
+        for (i, (a, b)) in rows.iter().zip(&reference).enumerate() {
+            assert_eq!(a.len(), 4, "row {i}");
+            for (x, y) in a.iter().zip(b) {
+                let same = match (x, y) {
+                    (Cell::Float(p), Cell::Float(q)) => p.to_bits() == q.to_bits(),
+                    (Cell::Null, Cell::Null) => {
+                        nulls += 1;
+                        true
+                    }
+                    _ => x == y,
+                };
+                assert!(same, "row {i}: {x:?} vs {y:?}");
+            }
+        }
+        assert_eq!(nulls, 10_000 + 6_364, "the empty cells");
+    }
+
     #[test]
     fn parquet_cells_are_the_csv_cells() {
         let schema = TableSchema {
