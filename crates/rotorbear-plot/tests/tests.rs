@@ -848,5 +848,9 @@ fn kept_thumbnails_are_what_the_written_file_gives() {
     );
     rotorbear_plot::keep_thumbnails(None);
     draw(&f, Figure::Orbit, &opts, &a).unwrap();
-    assert_eq!(rotorbear_plot::take_thumbnail(&a, 300), None, "no longer kept");
+    assert_eq!(
+        rotorbear_plot::take_thumbnail(&a, 300),
+        None,
+        "no longer kept"
+    );
 }
