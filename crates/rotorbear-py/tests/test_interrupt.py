@@ -6,10 +6,21 @@ import os
 import signal
 import threading
 import time
+from typing import Iterator
 
 import pytest
 
 import rotorbear as rb
+
+
+@pytest.fixture(autouse=True)
+def sigint_raises_keyboard_interrupt() -> Iterator[None]:
+    # A process started in the background by a non-interactive shell inherits SIGINT ignored,
+    # and Python then installs no handler of its own: these tests would see no interrupt.
+    # Python's own handler for their duration, whatever the process inherited.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
 
 
 def interrupt_after(seconds: float) -> threading.Timer:
