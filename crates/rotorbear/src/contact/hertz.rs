@@ -97,7 +97,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_elastic_force_is_evaluates_and_the_stiffness_its_derivative() {
+    fn the_elastic_force_is_what_evaluate_gives_and_the_stiffness_its_derivative() {
         let h = Hertz::sphere_on_flat(1.7325e-3, 3.126e9, 100e6);
         let r = h.equivalent_radius;
         let ds: Vec<f64> = (0..300)

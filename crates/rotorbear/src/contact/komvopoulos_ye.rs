@@ -216,7 +216,7 @@ mod tests {
     }
 
     #[test]
-    fn the_elastic_force_is_evaluates_bit_for_bit_exactly_where_it_is_elastic() {
+    fn the_elastic_force_is_what_evaluate_gives_exactly_where_it_is_elastic() {
         let ky = paper_law();
         let limit = ky.interference_at_q(Q_ELASTIC_LIMIT);
         // δ from below zero to past R, dense around the elastic limit (both sides of Q = 1.78)

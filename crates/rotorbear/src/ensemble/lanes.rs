@@ -27,6 +27,7 @@ use crate::solver::SolveError;
 use std::arch::x86_64::*;
 use std::f64::consts::PI;
 
+/// The elastic branch's dF/dδ factor 2√2/3 (`KomvopoulosYe::elastic_force_stiffness`).
 use crate::contact::ELASTIC_STIFFNESS_FACTOR as KY_STIFFNESS_FACTOR;
 /// Eq. 4's factor and the upper bound of the elastic range of Q: the law's own constants.
 pub(crate) use crate::contact::{ELASTIC_FORCE_FACTOR as KY_ELASTIC_FACTOR, Q_ELASTIC_LIMIT};

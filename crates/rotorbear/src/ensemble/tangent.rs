@@ -12,7 +12,8 @@
 //! lane contact forms of [`super::lanes`] and their closed-form stiffness on the elastic
 //! branch (nearly always; [`super::lanes::LaneContact::fast_stiffness_avx`]) — the same bits
 //! as the scalar law's `elastic_force_stiffness`; a lane off it takes the law's own
-//! elastoplastic branch at δ and δ + 10⁻⁶ δ or the scalar `force_and_stiffness` itself. The Jacobian–vector products and RK4 stages repeat
+//! elastoplastic branch at δ and δ + 10⁻⁶ δ or the scalar `force_and_stiffness` itself. The
+//! Jacobian–vector products and RK4 stages repeat
 //! `TangentRk4`'s arithmetic operation for operation (plain lane loops the compiler vectorises);
 //! the saltations and the renormalisations (rare, and per lane) are the scalar code's.
 //!
