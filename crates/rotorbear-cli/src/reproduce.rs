@@ -1084,3 +1084,59 @@ fn reproduce_in(a: ReproduceArgs, started: std::time::Instant) -> Result<(), Cli
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A stand-in for a figure drawing: writes `name` into `dir/figures/` (creating it, as
+    /// the plot writer does) and returns its path.
+    fn draw_file(dir: &Path, name: &str) -> Result<Vec<PathBuf>, CliError> {
+        let figures = dir.join("figures");
+        std::fs::create_dir_all(&figures).unwrap();
+        let f = figures.join(name);
+        std::fs::write(&f, name).unwrap();
+        Ok(vec![f])
+    }
+
+    /// The regression of a race seen once: `draw_into` used to remove the `figures/` it had
+    /// emptied, while another figure of the same sweep, drawn in parallel, could be writing
+    /// there. It must leave the directory to [`remove_empty_figure_dirs`], which runs after
+    /// all drawing and removes only what is empty.
+    #[test]
+    fn moving_a_figure_out_leaves_its_directory_until_all_drawing_is_done() {
+        let tmp = tempfile::tempdir().unwrap();
+        let (sweep, other, report) = (
+            tmp.path().join("sweep"),
+            tmp.path().join("other"),
+            tmp.path().join("report"),
+        );
+        std::fs::create_dir_all(&report).unwrap();
+        draw_into(Figure::Bifurcation, &report.join("a.png"), |_| {
+            draw_file(&sweep, "a.png")
+        })
+        .unwrap();
+        assert_eq!(std::fs::read(report.join("a.png")).unwrap(), b"a.png");
+        // emptied, still there: a figure of the same sweep drawn now writes into it
+        assert!(sweep.join("figures").is_dir());
+        assert_eq!(std::fs::read_dir(sweep.join("figures")).unwrap().count(), 0);
+        // a directory holding a user's own figure is not emptied, nor removed
+        draw_file(&other, "mine.png").unwrap();
+        remove_empty_figure_dirs([sweep.as_path(), other.as_path(), report.as_path()]);
+        assert!(!sweep.join("figures").exists());
+        assert!(other.join("figures").join("mine.png").is_file());
+        assert!(report.join("a.png").is_file());
+    }
+
+    #[test]
+    fn a_failed_drawing_moves_nothing() {
+        let tmp = tempfile::tempdir().unwrap();
+        let target = tmp.path().join("b.png");
+        let e = draw_into(Figure::Waterfall, &target, |_| {
+            Err(CliError::Other("no data".into()))
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("no data"), "{e}");
+        assert!(!target.exists());
+    }
+}
