@@ -94,8 +94,8 @@ pub fn section_geometry<const D: usize>(
     // radii ≤ about r_hi are needed, and those lie in the smallest few per cent of the
     // distances: the selections and the counting pass run on the distances up to a cut above
     // d2[hi] (`SmallDistances`), which give exactly what a full sort and binary searches give.
-    let small = SmallDistances::new(&d2, hi);
-    let mut below_cut = small.values;
+    let mut small = SmallDistances::new(&d2, hi);
+    let mut below_cut = std::mem::take(&mut small.values);
     let (below, &mut d2_hi, _) = below_cut.select_nth_unstable_by(hi, f64::total_cmp);
     let d2_lo = *below.select_nth_unstable_by(lo, f64::total_cmp).1;
     if d2_lo <= 0.0 {
@@ -109,14 +109,7 @@ pub fn section_geometry<const D: usize>(
         .map(|k| r_lo + (r_hi - r_lo) * k as f64 / 16.0)
         .collect();
     let radii2: Vec<f64> = log_radii.iter().map(|lr| (2.0 * lr).exp()).collect();
-    let top = radii2.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    // every distance left out is above the cut; where the cut is at or above every radius they
-    // count below none of them
-    let counts = if small.complete || top <= small.cut {
-        counts_below(&below_cut, &radii2)
-    } else {
-        counts_below(&d2, &radii2)
-    };
+    let counts = small.counts_below(&below_cut, &d2, &radii2);
     let (mut u, mut v) = (Vec::new(), Vec::new());
     for (lr, count) in log_radii.iter().zip(counts) {
         if count > 0 {
@@ -187,6 +180,22 @@ impl SmallDistances {
             values,
             cut,
             complete: false,
+        }
+    }
+}
+
+impl SmallDistances {
+    /// [`counts_below`] over all the distances `d2` for `thresholds`, from `kept` (these
+    /// distances' values, in any order) where that gives the same: every distance left out is
+    /// above the cut, so where the cut is at or above every threshold they count below none
+    /// of them; a threshold above the cut (the largest radius² can round an ulp above the
+    /// d2[hi] it came from) counts all of `d2`.
+    fn counts_below(&self, kept: &[f64], d2: &[f64], thresholds: &[f64]) -> Vec<usize> {
+        let top = thresholds.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if self.complete || top <= self.cut {
+            counts_below(kept, thresholds)
+        } else {
+            counts_below(d2, thresholds)
         }
     }
 }
@@ -491,6 +500,44 @@ mod tests {
                 assert_eq!(kept[k].to_bits(), all[k].to_bits(), "{name}: rank {k}");
             }
         }
+    }
+
+    #[test]
+    fn counts_from_the_smallest_distances_are_counts_over_all_of_them() {
+        let mut seed: u64 = 3;
+        let values: Vec<f64> = (0..20_000)
+            .map(|_| {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (seed >> 11) as f64 / (1u64 << 53) as f64
+            })
+            .collect();
+        let small = SmallDistances::new(&values, 1000);
+        assert!(!small.complete);
+        let mut sorted = values.clone();
+        sorted.sort_by(f64::total_cmp);
+        let reference = |t: &[f64]| -> Vec<usize> {
+            t.iter()
+                .map(|t| sorted.partition_point(|x| x < t))
+                .collect()
+        };
+        let cut = small.cut;
+        // thresholds at and below the cut: counted on the kept distances alone
+        let inside = [0.1 * cut, 0.5 * cut, cut];
+        assert_eq!(
+            small.counts_below(&small.values, &values, &inside),
+            reference(&inside)
+        );
+        // one threshold above the cut (distances between the cut and it exist): the kept
+        // distances alone would miss those, the fallback counts them
+        let above = [0.5 * cut, 1.5 * cut];
+        assert!(values.iter().any(|&x| x > cut && x < 1.5 * cut));
+        assert_ne!(counts_below(&small.values, &above), reference(&above));
+        assert_eq!(
+            small.counts_below(&small.values, &values, &above),
+            reference(&above)
+        );
     }
 
     #[test]
