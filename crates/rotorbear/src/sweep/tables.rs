@@ -102,35 +102,63 @@ pub fn csv_text_to_parquet(
     );
     let file = std::fs::File::create(out).map_err(|e| io(out, e))?;
     let mut writer = SerializedFileWriter::new(file, message, props).map_err(|e| pq(out, e))?;
-    let mut lines = reader.lines();
-    lines.next();
+    /// One row group's cells of a column, parsed as they are read.
+    enum Column {
+        Int(Vec<i64>),
+        /// Values of the non-null cells and the definition level of every cell.
+        Float(Vec<f64>, Vec<i16>),
+        Text(Vec<ByteArray>),
+    }
+    let mut reader = reader;
+    let mut line = String::new();
+    // the header
+    reader.read_line(&mut line).map_err(|e| io(csv, e))?;
     let ncol = schema.columns.len();
     let mut done = false;
     while !done {
-        let mut cells: Vec<Vec<String>> = vec![Vec::new(); ncol];
+        let mut columns: Vec<Column> = schema
+            .columns
+            .iter()
+            .map(|(_, t)| match t {
+                ColumnType::Int => Column::Int(Vec::new()),
+                ColumnType::Float => Column::Float(Vec::new(), Vec::new()),
+                ColumnType::Text => Column::Text(Vec::new()),
+            })
+            .collect();
         let mut rows = 0;
         while rows < 65_536 {
-            match lines.next() {
-                Some(line) => {
-                    let line = line.map_err(|e| io(csv, e))?;
-                    let parts: Vec<&str> = split_csv(&line);
-                    if parts.len() != ncol {
-                        return Err(Error::Analysis(format!(
-                            "{}: a row has {} cells, the header {ncol}",
-                            csv.display(),
-                            parts.len()
-                        )));
-                    }
-                    for (c, p) in cells.iter_mut().zip(parts) {
-                        c.push(p.to_string());
-                    }
-                    rows += 1;
-                }
-                None => {
-                    done = true;
-                    break;
+            line.clear();
+            if reader.read_line(&mut line).map_err(|e| io(csv, e))? == 0 {
+                done = true;
+                break;
+            }
+            // what `BufRead::lines` strips: the "\n" or "\r\n" ending the line
+            let text = match line.strip_suffix('\n') {
+                Some(t) => t.strip_suffix('\r').unwrap_or(t),
+                None => &line,
+            };
+            let parts: Vec<&str> = split_csv(text);
+            if parts.len() != ncol {
+                return Err(Error::Analysis(format!(
+                    "{}: a row has {} cells, the header {ncol}",
+                    csv.display(),
+                    parts.len()
+                )));
+            }
+            for (c, p) in columns.iter_mut().zip(parts) {
+                match c {
+                    Column::Int(v) => v.push(p.parse().unwrap_or(0)),
+                    Column::Float(v, def) => match p.parse() {
+                        Ok(x) => {
+                            v.push(x);
+                            def.push(1);
+                        }
+                        Err(_) => def.push(0),
+                    },
+                    Column::Text(v) => v.push(ByteArray::from(unquote(p).as_str())),
                 }
             }
+            rows += 1;
         }
         if rows == 0 {
             break;
@@ -138,29 +166,20 @@ pub fn csv_text_to_parquet(
         let mut rg = writer.next_row_group().map_err(|e| pq(out, e))?;
         let mut index = 0;
         while let Some(mut col) = rg.next_column().map_err(|e| pq(out, e))? {
-            let values = &cells[index];
-            match schema.columns[index].1 {
-                ColumnType::Int => {
-                    let v: Vec<i64> = values.iter().map(|s| s.parse().unwrap_or(0)).collect();
+            match &columns[index] {
+                Column::Int(v) => {
                     col.typed::<Int64Type>()
-                        .write_batch(&v, None, None)
+                        .write_batch(v, None, None)
                         .map_err(|e| pq(out, e))?;
                 }
-                ColumnType::Float => {
-                    let parsed: Vec<Option<f64>> = values.iter().map(|s| s.parse().ok()).collect();
-                    let def: Vec<i16> = parsed.iter().map(|p| p.is_some() as i16).collect();
-                    let v: Vec<f64> = parsed.into_iter().flatten().collect();
+                Column::Float(v, def) => {
                     col.typed::<DoubleType>()
-                        .write_batch(&v, Some(&def), None)
+                        .write_batch(v, Some(def), None)
                         .map_err(|e| pq(out, e))?;
                 }
-                ColumnType::Text => {
-                    let v: Vec<ByteArray> = values
-                        .iter()
-                        .map(|s| ByteArray::from(unquote(s).as_str()))
-                        .collect();
+                Column::Text(v) => {
                     col.typed::<ByteArrayType>()
-                        .write_batch(&v, None, None)
+                        .write_batch(v, None, None)
                         .map_err(|e| pq(out, e))?;
                 }
             }
@@ -489,6 +508,45 @@ mod tests {
             }
         }
         assert_eq!(nulls, 10_000 + 6_364, "the empty cells");
+    }
+
+    /// Lines end as `BufRead::lines` ends them: "\n" or "\r\n", the last one possibly
+    /// without either; a row with the wrong number of cells is an error naming the table.
+    #[test]
+    fn rows_end_at_lf_or_crlf_and_the_last_needs_neither() {
+        let schema = TableSchema {
+            name: "t",
+            columns: vec![
+                ("point".into(), ColumnType::Int),
+                ("x".into(), ColumnType::Float),
+                ("label".into(), ColumnType::Text),
+            ],
+        };
+        let dir = std::env::temp_dir().join(format!("rotorbear-ends-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("t.parquet");
+        let csv = "point,x,label\r\n0,1.5,a\r\n1,,b\n2,-0.25,c";
+        csv_text_to_parquet(&schema, csv.as_bytes(), Path::new("t.csv"), &out).unwrap();
+        let (header, rows) = read_parquet_rows(&out).unwrap();
+        assert_eq!(header, ["point", "x", "label"]);
+        let t = |s: &str| Cell::Text(s.into());
+        assert_eq!(
+            rows,
+            vec![
+                vec![Cell::Int(0), Cell::Float(1.5), t("a")],
+                vec![Cell::Int(1), Cell::Null, t("b")],
+                vec![Cell::Int(2), Cell::Float(-0.25), t("c")],
+            ]
+        );
+        let bad = "point,x,label\n0,1.5\n";
+        let e = csv_text_to_parquet(&schema, bad.as_bytes(), Path::new("t.csv"), &out)
+            .unwrap_err()
+            .to_string();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(
+            e.contains("t.csv") && e.contains("2 cells, the header 3"),
+            "{e}"
+        );
     }
 
     #[test]
