@@ -72,18 +72,7 @@ pub fn section_geometry<const D: usize>(
         })
         .collect();
     let n = pts.len();
-    // flat copy of the scaled coordinates: the pair loop reads contiguous memory
-    let k = pts[0].len();
-    let flat: Vec<f64> = pts.iter().flatten().copied().collect();
-    let mut d2: Vec<f64> = Vec::with_capacity(n * (n - 1) / 2);
-    for i in 0..n {
-        let a = &flat[i * k..(i + 1) * k];
-        for j in i + 1..n {
-            let b = &flat[j * k..(j + 1) * k];
-            let s: f64 = a.iter().zip(b).map(|(a, b)| (a - b) * (a - b)).sum();
-            d2.push(s);
-        }
-    }
+    let d2 = pair_distances(&pts);
     let pairs = d2.len();
     let lo = ((CORRELATION_LOW * pairs as f64) as usize).max(10);
     let hi = (CORRELATION_HIGH * pairs as f64) as usize;
@@ -141,6 +130,39 @@ pub fn section_geometry<const D: usize>(
         ordering_ratio: ratio,
         shape,
     })
+}
+
+/// The squared distances of every pair `(i, j > i)` of `pts` (all of one dimension), in that
+/// order: `((Δ₀² + Δ₁²) + Δ₂²) + …`, the sum `Iterator::sum` forms over the coordinates (its
+/// `-0.0` start adds nothing to a square). Formed a coordinate at a time for a point against
+/// all later ones (contiguous columns, vectorised), the same operations in the same order.
+fn pair_distances(pts: &[Vec<f64>]) -> Vec<f64> {
+    let n = pts.len();
+    let k = pts.first().map_or(0, |p| p.len());
+    let columns: Vec<Vec<f64>> = (0..k).map(|c| pts.iter().map(|p| p[c]).collect()).collect();
+    let mut d2: Vec<f64> = Vec::with_capacity(n * n.saturating_sub(1) / 2);
+    let mut row = vec![0.0; n];
+    for i in 0..n {
+        let row = &mut row[..n - i - 1];
+        if k == 0 {
+            row.fill(std::iter::empty::<f64>().sum());
+        }
+        for (c, column) in columns.iter().enumerate() {
+            let a = column[i];
+            let later = &column[i + 1..];
+            if c == 0 {
+                for (s, b) in row.iter_mut().zip(later) {
+                    *s = (a - b) * (a - b);
+                }
+            } else {
+                for (s, b) in row.iter_mut().zip(later) {
+                    *s += (a - b) * (a - b);
+                }
+            }
+        }
+        d2.extend_from_slice(row);
+    }
+    d2
 }
 
 /// The squared distances up to a cut, in their order, with more than `rank + 1` of them: every
@@ -538,6 +560,39 @@ mod tests {
             small.counts_below(&small.values, &values, &above),
             reference(&above)
         );
+    }
+
+    #[test]
+    fn pair_distances_are_the_coordinate_sums_pair_by_pair() {
+        let mut seed: u64 = 9;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for (n, k) in [(0, 3), (1, 2), (2, 1), (5, 0), (37, 2), (150, 3), (211, 4)] {
+            let pts: Vec<Vec<f64>> = (0..n)
+                .map(|_| (0..k).map(|_| next() * 1e3).collect())
+                .collect();
+            // the reference: the pair loop as first written
+            let mut expected = Vec::new();
+            for i in 0..n {
+                for j in i + 1..n {
+                    let s: f64 = pts[i]
+                        .iter()
+                        .zip(&pts[j])
+                        .map(|(a, b)| (a - b) * (a - b))
+                        .sum();
+                    expected.push(s);
+                }
+            }
+            let got = pair_distances(&pts);
+            assert_eq!(got.len(), expected.len(), "{n} points");
+            for (g, e) in got.iter().zip(&expected) {
+                assert_eq!(g.to_bits(), e.to_bits(), "{n} points in {k} dimensions");
+            }
+        }
     }
 
     #[test]
