@@ -753,9 +753,6 @@ fn html_escape(s: &str) -> String {
 
 pub fn reproduce(a: ReproduceArgs) -> Result<(), CliError> {
     crate::assumptions::check_variant_names(&a.assumption_variants)?;
-    let out = a.out.clone();
-    std::fs::create_dir_all(out.join("figures"))
-        .map_err(|e| CliError::Other(format!("{}: {e}", out.display())))?;
     let started = std::time::Instant::now();
     // the report embeds a thumbnail of every figure this run draws: made from the rendered
     // pixels as it draws them (figures left from an earlier run are decoded)
@@ -780,7 +777,10 @@ fn reproduce_in(a: ReproduceArgs, started: std::time::Instant) -> Result<(), Cli
     damped.set("rotor.damping", &format!("{:?}", a.damping))?;
     damped.validate()?;
     let variants = [("paper", base.clone()), ("damped", damped)];
+    // nothing is written before the cases are known to be valid
     let figure_dir = out.join("figures");
+    std::fs::create_dir_all(&figure_dir)
+        .map_err(|e| CliError::Other(format!("{}: {e}", out.display())))?;
     let outputs = RunOutputs {
         timeseries: if a.csv {
             TimeseriesArg::Csv

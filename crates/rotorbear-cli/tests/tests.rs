@@ -184,6 +184,15 @@ fn bad_input_is_a_clear_error_with_exit_code_2_and_no_output() {
     assert_input_error(&s("contact.law=plastic"), "plastic");
     assert_input_error(&s("rotor.mass"), "KEY=VALUE");
     assert_input_error(&["simulate", "--case", "paper-6805"], "no built-in case");
+    // the whole study too: an invalid override stops it before it writes anything
+    assert_input_error(
+        &["reproduce", "--quick", "--quiet", "--set", "rotor.mass=-1"],
+        "must be > 0",
+    );
+    assert_input_error(
+        &["reproduce", "--quick", "--quiet", "--damping=-5"],
+        "rotor.damping",
+    );
     // RK4 far beyond its stability limit: the interference outgrows the ball radius.
     assert_input_error(
         &[
