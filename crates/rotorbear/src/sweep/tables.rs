@@ -406,6 +406,14 @@ pub fn append(w: &mut impl Write, text: &str, path: &Path) -> Result<()> {
 mod tests {
     use super::*;
 
+    /// A table `t` of these columns.
+    fn schema(columns: &[(&str, ColumnType)]) -> TableSchema {
+        TableSchema {
+            name: "t",
+            columns: columns.iter().map(|(n, t)| (n.to_string(), *t)).collect(),
+        }
+    }
+
     #[test]
     fn push_float_appends_what_float_gives() {
         for v in [
@@ -453,15 +461,12 @@ mod tests {
                 })
                 .collect()
         }
-        let schema = TableSchema {
-            name: "t",
-            columns: vec![
-                ("point".into(), ColumnType::Int),
-                ("x".into(), ColumnType::Float),
-                ("label".into(), ColumnType::Text),
-                ("y".into(), ColumnType::Float),
-            ],
-        };
+        let schema = schema(&[
+            ("point", ColumnType::Int),
+            ("x", ColumnType::Float),
+            ("label", ColumnType::Text),
+            ("y", ColumnType::Float),
+        ]);
         // 70 000 rows: two row groups (65 536 rows each at most); empty floats are nulls
         let mut csv = schema.header() + "\n";
         for i in 0..70_000u64 {
@@ -514,14 +519,11 @@ mod tests {
     /// without either; a row with the wrong number of cells is an error naming the table.
     #[test]
     fn rows_end_at_lf_or_crlf_and_the_last_needs_neither() {
-        let schema = TableSchema {
-            name: "t",
-            columns: vec![
-                ("point".into(), ColumnType::Int),
-                ("x".into(), ColumnType::Float),
-                ("label".into(), ColumnType::Text),
-            ],
-        };
+        let schema = schema(&[
+            ("point", ColumnType::Int),
+            ("x", ColumnType::Float),
+            ("label", ColumnType::Text),
+        ]);
         let dir = std::env::temp_dir().join(format!("rotorbear-ends-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let out = dir.join("t.parquet");
@@ -551,14 +553,11 @@ mod tests {
 
     #[test]
     fn parquet_cells_are_the_csv_cells() {
-        let schema = TableSchema {
-            name: "t",
-            columns: vec![
-                ("point".into(), ColumnType::Int),
-                ("label".into(), ColumnType::Text),
-                ("value".into(), ColumnType::Float),
-            ],
-        };
+        let schema = schema(&[
+            ("point", ColumnType::Int),
+            ("label", ColumnType::Text),
+            ("value", ColumnType::Float),
+        ]);
         let values = [
             0.1 + 0.2,
             5e-324,
