@@ -72,7 +72,11 @@ pub fn section_geometry<const D: usize>(
         })
         .collect();
     let n = pts.len();
-    let d2 = pair_distances(&pts);
+    let PairDistances {
+        d2,
+        has_nan,
+        every_16th,
+    } = pair_distances(&pts);
     let pairs = d2.len();
     let lo = ((CORRELATION_LOW * pairs as f64) as usize).max(10);
     let hi = (CORRELATION_HIGH * pairs as f64) as usize;
@@ -83,7 +87,7 @@ pub fn section_geometry<const D: usize>(
     // radii ≤ about r_hi are needed, and those lie in the smallest few per cent of the
     // distances: the selections and the counting pass run on the distances up to a cut above
     // d2[hi] (`SmallDistances`), which give exactly what a full sort and binary searches give.
-    let mut small = SmallDistances::new(&d2, hi);
+    let mut small = SmallDistances::from_scan(&d2, hi, has_nan, every_16th);
     let mut below_cut = std::mem::take(&mut small.values);
     let (below, &mut d2_hi, _) = below_cut.select_nth_unstable_by(hi, f64::total_cmp);
     let d2_lo = *below.select_nth_unstable_by(lo, f64::total_cmp).1;
@@ -132,15 +136,28 @@ pub fn section_geometry<const D: usize>(
     })
 }
 
+/// The squared pair distances with what [`SmallDistances`] reads of them, gathered while each
+/// row is in cache (they were two more passes over the ~10⁶ distances).
+struct PairDistances {
+    d2: Vec<f64>,
+    /// Some distance is NaN.
+    has_nan: bool,
+    /// `d2[0], d2[16], d2[32], …`
+    every_16th: Vec<f64>,
+}
+
 /// The squared distances of every pair `(i, j > i)` of `pts` (all of one dimension), in that
 /// order: `((Δ₀² + Δ₁²) + Δ₂²) + …`, the sum `Iterator::sum` forms over the coordinates (its
 /// `-0.0` start adds nothing to a square). Formed a coordinate at a time for a point against
 /// all later ones (contiguous columns, vectorised), the same operations in the same order.
-fn pair_distances(pts: &[Vec<f64>]) -> Vec<f64> {
+fn pair_distances(pts: &[Vec<f64>]) -> PairDistances {
     let n = pts.len();
     let k = pts.first().map_or(0, |p| p.len());
     let columns: Vec<Vec<f64>> = (0..k).map(|c| pts.iter().map(|p| p[c]).collect()).collect();
-    let mut d2: Vec<f64> = Vec::with_capacity(n * n.saturating_sub(1) / 2);
+    let pairs = n * n.saturating_sub(1) / 2;
+    let mut d2: Vec<f64> = Vec::with_capacity(pairs);
+    let mut every_16th: Vec<f64> = Vec::with_capacity(pairs.div_ceil(16));
+    let mut has_nan = false;
     let mut row = vec![0.0; n];
     for i in 0..n {
         let row = &mut row[..n - i - 1];
@@ -160,9 +177,17 @@ fn pair_distances(pts: &[Vec<f64>]) -> Vec<f64> {
                 }
             }
         }
+        has_nan |= row.iter().fold(false, |nan, x| nan | x.is_nan());
+        // the row's values whose index in d2 is a multiple of 16
+        let first = d2.len().next_multiple_of(16) - d2.len();
+        every_16th.extend(row.iter().skip(first).step_by(16));
         d2.extend_from_slice(row);
     }
-    d2
+    PairDistances {
+        d2,
+        has_nan,
+        every_16th,
+    }
 }
 
 /// The squared distances up to a cut, in their order, with more than `rank + 1` of them: every
@@ -177,17 +202,26 @@ struct SmallDistances {
 }
 
 impl SmallDistances {
+    /// [`SmallDistances::from_scan`] with the scan done here (tests).
+    #[cfg(test)]
     fn new(d2: &[f64], rank: usize) -> Self {
+        let has_nan = d2.iter().any(|x| x.is_nan());
+        let every_16th = d2.iter().step_by(16).copied().collect();
+        SmallDistances::from_scan(d2, rank, has_nan, every_16th)
+    }
+
+    /// The smallest distances of `d2` (see the type), given whether `d2` holds a NaN and its
+    /// every 16th value (`d2[0], d2[16], …`: the sample the cut is taken from).
+    fn from_scan(d2: &[f64], rank: usize, has_nan: bool, mut sample: Vec<f64>) -> Self {
         let all = || SmallDistances {
             values: d2.to_vec(),
             cut: f64::INFINITY,
             complete: true,
         };
         // `total_cmp` puts a NaN of either sign beyond every number: with one, the full set
-        if d2.iter().any(|x| x.is_nan()) {
+        if has_nan {
             return all();
         }
-        let mut sample: Vec<f64> = d2.iter().step_by(16).copied().collect();
         let share = (rank + 1) as f64 / d2.len() as f64;
         let at = ((1.3 * share * sample.len() as f64) as usize + 32).min(sample.len());
         if at >= sample.len() {
@@ -571,10 +605,22 @@ mod tests {
                 .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
-        for (n, k) in [(0, 3), (1, 2), (2, 1), (5, 0), (37, 2), (150, 3), (211, 4)] {
-            let pts: Vec<Vec<f64>> = (0..n)
+        for (n, k, nan) in [
+            (0, 3, false),
+            (1, 2, false),
+            (2, 1, false),
+            (5, 0, false),
+            (37, 2, false),
+            (150, 3, false),
+            (211, 4, false),
+            (90, 2, true),
+        ] {
+            let mut pts: Vec<Vec<f64>> = (0..n)
                 .map(|_| (0..k).map(|_| next() * 1e3).collect())
                 .collect();
+            if nan {
+                pts[n / 2][1] = f64::NAN;
+            }
             // the reference: the pair loop as first written
             let mut expected = Vec::new();
             for i in 0..n {
@@ -588,10 +634,15 @@ mod tests {
                 }
             }
             let got = pair_distances(&pts);
-            assert_eq!(got.len(), expected.len(), "{n} points");
-            for (g, e) in got.iter().zip(&expected) {
+            assert_eq!(got.d2.len(), expected.len(), "{n} points");
+            for (g, e) in got.d2.iter().zip(&expected) {
                 assert_eq!(g.to_bits(), e.to_bits(), "{n} points in {k} dimensions");
             }
+            assert_eq!(got.has_nan, nan, "{n} points");
+            assert_eq!(got.has_nan, expected.iter().any(|x| x.is_nan()));
+            let sample: Vec<u64> = expected.iter().step_by(16).map(|x| x.to_bits()).collect();
+            let every_16th: Vec<u64> = got.every_16th.iter().map(|x| x.to_bits()).collect();
+            assert_eq!(every_16th, sample, "{n} points: the sample");
         }
     }
 
