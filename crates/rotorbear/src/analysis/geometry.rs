@@ -379,6 +379,22 @@ fn convex_hull(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
 mod tests {
     use super::*;
 
+    /// Fixed-seed 64-bit linear congruential states (Knuth's MMIX constants).
+    fn lcg(mut seed: u64) -> impl FnMut() -> u64 {
+        move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            seed
+        }
+    }
+
+    /// Uniform draws in [0, 1) from the top 53 bits of [`lcg`]'s states.
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = lcg(seed);
+        move || (state() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
     #[test]
     fn circle_is_a_closed_curve_and_a_filled_disc_is_a_cloud() {
         let golden = 0.5 * (5f64.sqrt() - 1.0);
@@ -392,17 +408,11 @@ mod tests {
         assert_eq!(g.shape, Shape::ClosedCurve, "{g:?}");
         assert!((g.correlation_dimension - 1.0).abs() < 0.15, "{g:?}");
         // a disc filled uniformly at random (fixed seed): dimension 2
-        let mut seed: u64 = 7;
-        let mut uniform = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut draw = uniform(7);
         let disc: Vec<[f64; 2]> = (0..800)
             .map(|_| {
-                let a = std::f64::consts::TAU * uniform();
-                let r = uniform().sqrt();
+                let a = std::f64::consts::TAU * draw();
+                let r = draw().sqrt();
                 [r * a.cos(), r * a.sin()]
             })
             .collect();
@@ -455,25 +465,15 @@ mod tests {
 
     #[test]
     fn the_dimension_from_the_smallest_distances_is_the_full_sorts_bit_for_bit() {
-        let mut seed: u64 = 3;
-        let mut uniform = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut draw = uniform(3);
         let mut sets: Vec<Vec<[f64; 3]>> = Vec::new();
         // a cloud, a noisy closed curve, period-3 clusters with ties, more points than used
-        sets.push(
-            (0..900)
-                .map(|_| [uniform(), uniform(), uniform()])
-                .collect(),
-        );
+        sets.push((0..900).map(|_| [draw(), draw(), draw()]).collect());
         sets.push(
             (0..1200)
                 .map(|k| {
                     let a = 0.01 * k as f64;
-                    [a.cos(), a.sin(), 1e-3 * uniform()]
+                    [a.cos(), a.sin(), 1e-3 * draw()]
                 })
                 .collect(),
         );
@@ -481,17 +481,13 @@ mod tests {
             (0..600)
                 .map(|k| {
                     let c = (k % 3) as f64;
-                    [c + 1e-6 * uniform(), -c, 0.5 * c]
+                    [c + 1e-6 * draw(), -c, 0.5 * c]
                 })
                 .collect(),
         );
-        sets.push(
-            (0..2000)
-                .map(|_| [uniform(), uniform().powi(8), 0.0])
-                .collect(),
-        );
+        sets.push((0..2000).map(|_| [draw(), draw().powi(8), 0.0]).collect());
         // a few far outliers: the sample's cut keeps too few, so every distance is kept
-        let mut outliers: Vec<[f64; 3]> = (0..150).map(|_| [uniform(), 0.0, 0.0]).collect();
+        let mut outliers: Vec<[f64; 3]> = (0..150).map(|_| [draw(), 0.0, 0.0]).collect();
         outliers.extend((0..150).map(|k| [1e6 * k as f64, 1.0, 1.0]));
         sets.push(outliers);
         for (i, set) in sets.iter().enumerate() {
@@ -510,14 +506,8 @@ mod tests {
 
     #[test]
     fn the_smallest_distances_hold_every_order_statistic_up_to_the_rank() {
-        let mut seed: u64 = 5;
-        let mut uniform = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let random: Vec<f64> = (0..20_000).map(|_| uniform()).collect();
+        let mut draw = uniform(5);
+        let random: Vec<f64> = (0..20_000).map(|_| draw()).collect();
         // every 16th value (the sample) tiny, the rest large: the sample's cut keeps 1/16 only
         let adversarial: Vec<f64> = (0..16_000)
             .map(|i| {
@@ -560,15 +550,8 @@ mod tests {
 
     #[test]
     fn counts_from_the_smallest_distances_are_counts_over_all_of_them() {
-        let mut seed: u64 = 3;
-        let values: Vec<f64> = (0..20_000)
-            .map(|_| {
-                seed = seed
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (seed >> 11) as f64 / (1u64 << 53) as f64
-            })
-            .collect();
+        let mut draw = uniform(3);
+        let values: Vec<f64> = (0..20_000).map(|_| draw()).collect();
         let small = SmallDistances::new(&values, 1000);
         assert!(!small.complete);
         let mut sorted = values.clone();
@@ -598,13 +581,8 @@ mod tests {
 
     #[test]
     fn pair_distances_are_the_coordinate_sums_pair_by_pair() {
-        let mut seed: u64 = 9;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut draw = uniform(9);
+        let mut next = || draw() - 0.5;
         for (n, k, nan) in [
             (0, 3, false),
             (1, 2, false),
@@ -650,13 +628,8 @@ mod tests {
     fn counts_below_equals_binary_search_on_the_sorted_values() {
         // the reference: a full sort and `partition_point`, as the correlation sum was computed
         // before; values with many ties and thresholds out of order and repeated
-        let mut seed: u64 = 11;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 40) % 97) as f64 * 0.25
-        };
+        let mut state = lcg(11);
+        let mut next = || ((state() >> 40) % 97) as f64 * 0.25;
         let values: Vec<f64> = (0..5000).map(|_| next()).collect();
         let thresholds = [3.0, 0.0, 7.25, 7.25, 24.25, 30.0, 11.1, -1.0, 0.25];
         let mut sorted = values.clone();
