@@ -382,10 +382,30 @@ pub fn flow_indices<const N: usize, S: Variational<N>>(
     metric: [f64; N],
     settings: FlowIndexSettings,
 ) -> std::result::Result<AlignmentIndices, SolveError<S::Fault>> {
+    flow_indices_from_step(system, t0, 0, y0, metric, settings)
+}
+
+/// [`flow_indices`] from step `first` of the grid `origin + n·settings.step` (time
+/// `origin + first·step`), one walk of that grid for all renormalisation intervals
+/// ([`TangentRk4::integrate_on_grid`], the system's grid state brought to step `first` by
+/// [`OdeSystem::set_time_grid_walked`]). From an RK4 run's state at its step `first`
+/// (`origin` its start time, `step` its own), the state integrated with the deviation vectors
+/// is the run's own trajectory, bit for bit.
+///
+/// [`OdeSystem::set_time_grid_walked`]: crate::solver::OdeSystem::set_time_grid_walked
+pub fn flow_indices_from_step<const N: usize, S: Variational<N>>(
+    system: &mut S,
+    origin: f64,
+    first: u64,
+    y0: [f64; N],
+    metric: [f64; N],
+    settings: FlowIndexSettings,
+) -> std::result::Result<AlignmentIndices, SolveError<S::Fault>> {
+    system.set_time_grid_walked(origin, 0.5 * settings.step, 2 * first);
     if vector_count(&metric) == 3 {
-        flow_indices_k::<N, 3, S>(system, t0, y0, metric, settings)
+        flow_indices_k::<N, 3, S>(system, origin, first, y0, metric, settings)
     } else {
-        flow_indices_k::<N, 2, S>(system, t0, y0, metric, settings)
+        flow_indices_k::<N, 2, S>(system, origin, first, y0, metric, settings)
     }
 }
 
@@ -417,7 +437,8 @@ pub(crate) fn initial_deviations<const N: usize, const K: usize>(
 
 fn flow_indices_k<const N: usize, const K: usize, S: Variational<N>>(
     system: &mut S,
-    t0: f64,
+    origin: f64,
+    first: u64,
     y0: [f64; N],
     metric: [f64; N],
     settings: FlowIndexSettings,
@@ -431,8 +452,7 @@ fn flow_indices_k<const N: usize, const K: usize, S: Variational<N>>(
     let mut y = y0;
     let total = settings.transient_renormalisations + settings.renormalisations;
     for k in 0..total {
-        let ta = t0 + (k as u64 * m) as f64 * h;
-        y = rk.integrate(system, ta, y, &mut w, m)?;
+        y = rk.integrate_on_grid(system, origin, first + k as u64 * m, y, &mut w, m)?;
         let averaging = k >= settings.transient_renormalisations;
         let j = (k + 1).saturating_sub(settings.transient_renormalisations);
         if !tracker.record(
@@ -442,7 +462,7 @@ fn flow_indices_k<const N: usize, const K: usize, S: Variational<N>>(
             j as f64 * interval,
         ) {
             return Err(SolveError::NonFinite {
-                time: t0 + ((k as u64 + 1) * m) as f64 * h,
+                time: origin + (first + (k as u64 + 1) * m) as f64 * h,
             });
         }
     }

@@ -334,8 +334,13 @@ fn effective_lyapunov_method(case: &Case) -> crate::case::LyapunovMethod {
 /// the start of the steady window, the metric and the renormalisation schedule.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct TangentPlan {
-    /// Time of the first window sample (s).
+    /// Time of the first window sample (s): `grid_origin + first_step·settings.step`.
     pub start_time: f64,
+    /// Start of the step grid the window lies on (s): 0, the start of every simulation, when
+    /// the first window sample is one of its steps; else `start_time`.
+    pub grid_origin: f64,
+    /// Steps of `settings.step` from `grid_origin` to `start_time`.
+    pub first_step: u64,
     /// State there.
     pub start_state: [f64; 4],
     /// Size of the motion per state component ([`isotropic_metric`]).
@@ -417,8 +422,11 @@ fn plan_alignment(
             "alignment indices: the motion has zero size (an equilibrium)".into(),
         ));
     }
+    let (grid_origin, first_step) = step_grid_of(start_time, dt);
     Ok(TangentPlan {
         start_time,
+        grid_origin,
+        first_step,
         start_state,
         metric,
         settings: alignment::FlowIndexSettings {
@@ -430,12 +438,27 @@ fn plan_alignment(
     })
 }
 
+/// Where `start_time` lies on a simulation's step grid `n·dt` (every run starts at t = 0, and
+/// RK4 steps, and the samples of either method, fall at `0 + n·dt`): `(0, n)` when it is step
+/// n exactly, so the variational equations walk the run's own grid (its step times and its
+/// phase clock, [`alignment::flow_indices_from_step`]) and follow the sampled trajectory; else
+/// a grid of its own from `start_time`, `(start_time, 0)`.
+fn step_grid_of(start_time: f64, dt: f64) -> (f64, u64) {
+    let n = (start_time / dt).round();
+    if n >= 0.0 && n < u64::MAX as f64 && 0.0 + (n as u64) as f64 * dt == start_time {
+        (0.0, n as u64)
+    } else {
+        (start_time, 0)
+    }
+}
+
 /// Integrates `plan` with the rotor model of `case` on the scalar path.
 pub(crate) fn run_tangent_plan(case: &Case, plan: &TangentPlan) -> Result<AlignmentIndices> {
     let mut model = crate::model::RotorBearing::from_case(case)?;
-    alignment::flow_indices(
+    alignment::flow_indices_from_step(
         &mut model,
-        plan.start_time,
+        plan.grid_origin,
+        plan.first_step,
         plan.start_state,
         plan.metric,
         plan.settings,

@@ -780,3 +780,108 @@ fn too_short_lyapunov_window_names_the_interval_key() {
         }
     }
 }
+
+/// The rotor model, recording the time and state of every right-hand side with Jacobian the
+/// variational equations ask for (a step's first stage is every fourth call).
+struct RecordingRotor {
+    model: crate::model::RotorBearing,
+    calls: Vec<(f64, [f64; 4])>,
+}
+
+impl crate::solver::OdeSystem<4> for RecordingRotor {
+    type Fault = crate::model::RotorFault;
+    fn rhs(
+        &mut self,
+        t: f64,
+        y: &[f64; 4],
+        d: &mut [f64; 4],
+    ) -> std::result::Result<(), Self::Fault> {
+        self.model.rhs(t, y, d)
+    }
+    fn set_time_grid(&mut self, t0: f64, half_step: f64) {
+        self.model.set_time_grid(t0, half_step)
+    }
+    fn set_time_grid_walked(&mut self, t0: f64, half_step: f64, index: u64) {
+        self.model.set_time_grid_walked(t0, half_step, index)
+    }
+    fn commit_step(&mut self) -> std::result::Result<(), Self::Fault> {
+        self.model.commit_step()
+    }
+}
+
+impl crate::solver::Variational<4> for RecordingRotor {
+    fn rhs_jacobian(
+        &mut self,
+        t: f64,
+        y: &[f64; 4],
+        d: &mut [f64; 4],
+        j: &mut [[f64; 4]; 4],
+    ) -> std::result::Result<(), Self::Fault> {
+        self.calls.push((t, *y));
+        self.model.rhs_jacobian(t, y, d, j)
+    }
+    fn saltation(
+        &mut self,
+        t: f64,
+        y: &[f64; 4],
+        w: &mut [[f64; 4]],
+    ) -> std::result::Result<(), Self::Fault> {
+        self.model.saltation(t, y, w)
+    }
+}
+
+/// The variational equations of a run's alignment indices and tangent exponent integrate the
+/// run's own steady-window trajectory: every step they take starts at the time and state of
+/// the simulation's sample there, bit for bit (the run's step times `n·dt` and its phase
+/// clock, walked to the window's first step, which is not a resync point), so the exponent
+/// belongs to the motion the other analyses see. An undamped, elastoplastic run: a neighbour
+/// trajectory would have left it.
+#[test]
+fn the_variational_equations_follow_the_sampled_trajectory_bit_for_bit() {
+    let mut case = Case::builtin("paper-6804").unwrap();
+    case.set("simulation.duration", "0.6").unwrap();
+    case.set("rotor.mass", "1.6").unwrap();
+    let mut rec = Recorder::new(window_start(&case), 1);
+    let report = run(&case, &mut rec).unwrap();
+    assert!(report.steady.max_elastoplastic_balls > 0);
+    let plan = tangent_plan(&case, &rec.samples).unwrap().unwrap();
+    assert_eq!((plan.grid_origin, plan.first_step), (0.0, 9000));
+    assert_ne!(
+        2 * plan.first_step % crate::bearing::PhaseClock::RESYNC as u64,
+        0
+    );
+    let mut system = RecordingRotor {
+        model: crate::model::RotorBearing::from_case(&case).unwrap(),
+        calls: Vec::new(),
+    };
+    let indices = alignment::flow_indices_from_step(
+        &mut system,
+        plan.grid_origin,
+        plan.first_step,
+        plan.start_state,
+        plan.metric,
+        plan.settings,
+    )
+    .unwrap();
+    let s = plan.settings;
+    let steps =
+        (s.transient_renormalisations + s.renormalisations) * s.steps_per_renormalisation as usize;
+    assert!(steps >= 8900, "{steps} steps");
+    assert_eq!(system.calls.len(), 4 * steps);
+    let window = &rec.samples[rec.samples.len() - 9001..];
+    assert_eq!(window[0].t, plan.start_time);
+    for (n, (call, sample)) in system.calls.iter().step_by(4).zip(window).enumerate() {
+        assert_eq!(call.0.to_bits(), sample.t.to_bits(), "time of step {n}");
+        assert_eq!(
+            call.1.map(f64::to_bits),
+            sample.state.map(f64::to_bits),
+            "state at step {n} (t = {} s)",
+            sample.t
+        );
+    }
+    // what `analyze` computes is this integration
+    assert_eq!(
+        format!("{:?}", run_tangent_plan(&case, &plan).unwrap()),
+        format!("{indices:?}")
+    );
+}

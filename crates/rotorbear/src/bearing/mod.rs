@@ -140,6 +140,19 @@ impl PhaseClock {
         self.time = f64::NAN;
     }
 
+    /// [`PhaseClock::set_grid`]`(t0, half_step)`, then the phases where a classical RK4 walk
+    /// from `t0` with step `2·half_step` leaves them at grid point `index` (the walk's calls:
+    /// `t0 + n·h` at index 2n, `(t0 + n·h) + h/2` at index 2n + 1): exact at the last multiple
+    /// of [`PhaseClock::RESYNC`] at or before `index`, rotated from there, the same calls in
+    /// the same order. A run's variational equations from step n of its simulation then see
+    /// the simulation's phases bit for bit (`index` = 2n).
+    pub fn set_grid_walked(&mut self, t0: f64, half_step: f64, index: u64) {
+        self.set_grid(t0, half_step);
+        for t in rk4_walk_times(t0, half_step, index) {
+            self.at(t);
+        }
+    }
+
     /// (cos ωt, sin ωt, cos ω_c t, sin ω_c t).
     #[inline]
     pub fn at(&mut self, t: f64) -> [f64; 4] {
@@ -188,6 +201,23 @@ impl PhaseClock {
         self.phases = [cw, sw, cc, sc];
         self.time = t;
     }
+}
+
+/// The times at which a classical RK4 walk of step `2·half_step` from `t0` calls a clock on the
+/// grid `t0 + k·half_step`, from the last multiple of [`PhaseClock::RESYNC`] at or before
+/// grid point `index` to it (see [`PhaseClock::set_grid_walked`]).
+pub(crate) fn rk4_walk_times(t0: f64, half_step: f64, index: u64) -> impl Iterator<Item = f64> {
+    let h = 2.0 * half_step;
+    let first = index - index % PhaseClock::RESYNC as u64;
+    (first..=index).map(move |k| {
+        // the integrators' stage times: t = t0 + n·h, t_mid = t + h/2 (0.5·h = half_step)
+        let t = t0 + (k / 2) as f64 * h;
+        if k % 2 == 0 {
+            t
+        } else {
+            t + half_step
+        }
+    })
 }
 
 /// What a clock does when called at `t`.
@@ -303,6 +333,14 @@ impl<const L: usize> LaneClock<L> {
         });
         self.index = i64::MIN;
         self.time = f64::NAN;
+    }
+
+    /// [`PhaseClock::set_grid_walked`] of every lane.
+    pub(crate) fn set_grid_walked(&mut self, t0: f64, half_step: f64, index: u64) {
+        self.set_grid(t0, half_step);
+        for t in rk4_walk_times(t0, half_step, index) {
+            self.at(t);
+        }
     }
 
     /// [`PhaseClock::at`] of every lane.

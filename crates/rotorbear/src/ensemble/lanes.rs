@@ -711,6 +711,15 @@ impl Rotors {
         }
     }
 
+    /// [`crate::solver::OdeSystem::set_time_grid_walked`] of every lane's model
+    /// ([`crate::bearing::PhaseClock::set_grid_walked`]).
+    pub fn set_time_grid_walked(&mut self, t0: f64, half_step: f64, index: u64) {
+        match &mut self.clocks {
+            Clocks::One(c) => c.set_grid_walked(t0, half_step, index),
+            Clocks::Lanes(c) => c.set_grid_walked(t0, half_step, index),
+        }
+    }
+
     /// Stops lane `l` with `error`.
     pub fn fail(&mut self, l: usize, error: SolveError<RotorFault>) {
         if self.is_alive(l) {

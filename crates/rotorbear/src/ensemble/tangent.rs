@@ -21,8 +21,13 @@
 //! — the saltation's regimes, then the next step's first stage at the same time and state —
 //! and the lanes once, keeping the saltation's faults (which come first) apart from the
 //! stage's (which the scalar path meets only if a next step in the same interval follows; the
-//! next interval restarts its clock grid and evaluates its first stage afresh, as the scalar
-//! path does).
+//! next interval evaluates its first stage afresh, as the scalar path does).
+//!
+//! Like [`crate::analysis::alignment::flow_indices_from_step`], the lanes walk their runs'
+//! step grid from the window's first step ([`TangentPlan`]'s `grid_origin` and `first_step`:
+//! the step times `n·dt` and the phase clocks as the simulation left them,
+//! [`Rotors::set_time_grid_walked`]), one walk for all renormalisation intervals, so each lane
+//! integrates its run's sampled trajectory bit for bit.
 //!
 //! Lanes run where the CPU has AVX2; elsewhere every run takes the scalar path.
 
@@ -344,7 +349,7 @@ unsafe fn integrate_avx2(_: &mut LaneTangent, _: &LaneLaw, _: &TangentPlan) {
 #[inline(always)]
 unsafe fn integrate<C: LaneContact>(lanes: &mut LaneTangent, law: &C, plan: &TangentPlan) {
     let s = plan.settings;
-    let (t0, h) = (plan.start_time, s.step);
+    let (origin, first, h) = (plan.grid_origin, plan.first_step, s.step);
     let m = s.steps_per_renormalisation.max(1);
     let interval = m as f64 * h;
     let total = s.transient_renormalisations + s.renormalisations;
@@ -353,20 +358,24 @@ unsafe fn integrate<C: LaneContact>(lanes: &mut LaneTangent, law: &C, plan: &Tan
     let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (zero, zero, zero, zero, zero);
     let mut w1 = [zero; 3];
     let (mut w2, mut w3, mut w4, mut wtmp) = (w1, w1, w1, w1);
-    let mut first = true;
+    let mut first_end = true;
+    // one walk of the run's step grid, from its step `first` (`flow_indices_from_step`)
+    lanes
+        .rotors
+        .set_time_grid_walked(origin, 0.5 * h, 2 * first);
     for k in 0..total {
         if lanes.rotors.alive == 0 {
             return;
         }
-        let ta = t0 + (k as u64 * m) as f64 * h;
-        lanes.rotors.set_time_grid(ta, 0.5 * h);
+        let start = first + k as u64 * m;
+        let ta = origin + start as f64 * h;
         lanes
             .rotors
             .rhs_jacobian_avx(law, ta, &lanes.y, &mut k1, &mut jac, None);
         for step in 0..m {
-            let t = ta + step as f64 * h;
+            let t = origin + (start + step) as f64 * h;
             let t_mid = t + 0.5 * h;
-            let t_next = ta + (step + 1) as f64 * h;
+            let t_next = origin + (start + step + 1) as f64 * h;
             for v in 0..3 {
                 mat_vec(&jac, &lanes.w[v], &mut w1[v]);
             }
@@ -435,9 +444,9 @@ unsafe fn integrate<C: LaneContact>(lanes: &mut LaneTangent, law: &C, plan: &Tan
             let LaneTangent { rotors, y, end, .. } = &mut *lanes;
             rotors.rhs_jacobian_avx(law, t_next, y, &mut k1, &mut jac, Some(end));
             for l in Rotors::lanes_of(lanes.saltation_lanes()) {
-                lanes.saltation(l, t_next, first);
+                lanes.saltation(l, t_next, first_end);
             }
-            first = false;
+            first_end = false;
             std::mem::swap(&mut lanes.previous_delta, &mut lanes.end.delta);
             std::mem::swap(&mut lanes.previous_regime, &mut lanes.end.regime);
             if step + 1 < m {
@@ -478,7 +487,7 @@ unsafe fn integrate<C: LaneContact>(lanes: &mut LaneTangent, law: &C, plan: &Tan
                 lanes.rotors.fail(
                     l,
                     SolveError::NonFinite {
-                        time: t0 + ((k as u64 + 1) * m) as f64 * h,
+                        time: origin + (start + m) as f64 * h,
                     },
                 );
             }

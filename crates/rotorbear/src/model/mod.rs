@@ -397,6 +397,19 @@ impl OdeSystem<4> for RotorBearing {
         }
     }
 
+    fn set_time_grid_walked(&mut self, t0: f64, half_step: f64, index: u64) {
+        self.clock.set_grid_walked(t0, half_step, index);
+        if let Some(faults) = &mut self.faults {
+            // the waves' phasors advance as the clock's phases do (`Faults::prepare`, called
+            // by `rhs` at each new time)
+            faults.set_time_grid(t0, half_step);
+            let k = &self.kinematics;
+            for t in crate::bearing::rk4_walk_times(t0, half_step, index) {
+                faults.prepare(t, (k.shaft_speed * t, k.cage_speed * t));
+            }
+        }
+    }
+
     /// One switching function per ball, its interference (see `model/events.rs`).
     fn switch_count(&self) -> usize {
         self.switching_count()

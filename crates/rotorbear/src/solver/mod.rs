@@ -31,6 +31,15 @@ pub trait OdeSystem<const N: usize> {
     /// evaluating trigonometric functions. The default ignores it.
     fn set_time_grid(&mut self, _t0: f64, _half_step: f64) {}
 
+    /// [`OdeSystem::set_time_grid`], then whatever the system keeps of the grid (rotated
+    /// phases) where a classical RK4 walk of step `2·half_step` from `t0` leaves it at grid
+    /// point `index` (time `t0 + (index/2)·h`), so an integration resumed there from a walk's
+    /// state repeats the walk's evaluations bit for bit. The default (a system that keeps
+    /// nothing of the grid) only declares it.
+    fn set_time_grid_walked(&mut self, t0: f64, half_step: f64, _index: u64) {
+        self.set_time_grid(t0, half_step);
+    }
+
     /// Called once per accepted step, right after the right-hand side was evaluated at the
     /// step's end, so a system with history (contact unloading) advances it only on accepted
     /// states and every stage of a step sees the same history. The default does nothing.

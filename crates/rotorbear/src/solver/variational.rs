@@ -72,7 +72,6 @@ impl TangentRk4 {
 
     /// Advances `y` and `deviations` by `steps` steps from `t0` (times `t0 + k·step`), applying
     /// the system's saltation after each step. Returns the final state.
-    #[allow(clippy::needless_range_loop)] // one index across several arrays reads as the formula
     pub fn integrate<const N: usize, const K: usize, S: Variational<N>>(
         &self,
         sys: &mut S,
@@ -81,8 +80,26 @@ impl TangentRk4 {
         deviations: &mut [[f64; N]; K],
         steps: u64,
     ) -> Result<[f64; N], SolveError<S::Fault>> {
+        sys.set_time_grid(t0, 0.5 * self.step);
+        self.integrate_on_grid(sys, t0, 0, y0, deviations, steps)
+    }
+
+    /// [`TangentRk4::integrate`] of `steps` steps from step `first` of the grid `t0 + n·step`
+    /// (times `t0 + (first + k)·step`, as [`super::Rk4`] computes them on a run from `t0`), on
+    /// the time grid the system was given before ([`OdeSystem::set_time_grid`] or
+    /// [`OdeSystem::set_time_grid_walked`]): integrations resumed interval by interval walk
+    /// one grid, and from a run's state at its step `first` they follow the run bit for bit.
+    #[allow(clippy::needless_range_loop)] // one index across several arrays reads as the formula
+    pub fn integrate_on_grid<const N: usize, const K: usize, S: Variational<N>>(
+        &self,
+        sys: &mut S,
+        t0: f64,
+        first: u64,
+        y0: [f64; N],
+        deviations: &mut [[f64; N]; K],
+        steps: u64,
+    ) -> Result<[f64; N], SolveError<S::Fault>> {
         let h = self.step;
-        sys.set_time_grid(t0, 0.5 * h);
         let mut y = y0;
         let mut jac = [[0.0; N]; N];
         let (mut k1, mut k2, mut k3, mut k4) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N]);
@@ -90,7 +107,7 @@ impl TangentRk4 {
         let mut wtmp = [[0.0; N]; K];
         let (mut w1, mut w2, mut w3, mut w4) =
             ([[0.0; N]; K], [[0.0; N]; K], [[0.0; N]; K], [[0.0; N]; K]);
-        for k in 0..steps {
+        for k in first..first + steps {
             let t = t0 + k as f64 * h;
             let t_mid = t + 0.5 * h;
             let t_next = t0 + (k + 1) as f64 * h;
