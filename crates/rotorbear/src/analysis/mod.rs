@@ -228,6 +228,16 @@ pub fn analyze_all(runs: &[(&Case, &[StoredSample])]) -> Vec<Result<AnalysisRepo
 pub(crate) fn alignment_all(
     runs: &[(&Case, &[StoredSample])],
 ) -> Vec<Option<Result<AlignmentIndices>>> {
+    alignment_all_kept(runs, &vec![None; runs.len()])
+}
+
+/// [`alignment_all`] of runs whose lane simulation kept what their variational equations need
+/// (`kept[i]` for run i, [`crate::ensemble::run_keeping`]): those integrate only the deviation
+/// vectors, from the kept window; the same results, bit for bit.
+pub(crate) fn alignment_all_kept(
+    runs: &[(&Case, &[StoredSample])],
+    kept: &[Option<crate::ensemble::Kept>],
+) -> Vec<Option<Result<AlignmentIndices>>> {
     let plans: Vec<Option<TangentPlan>> = runs
         .iter()
         .map(|(case, samples)| tangent_plan(case, samples).and_then(|p| p.ok()))
@@ -235,7 +245,14 @@ pub(crate) fn alignment_all(
     let tangent_runs: Vec<crate::ensemble::TangentRun> = runs
         .iter()
         .zip(&plans)
-        .filter_map(|((case, _), plan)| plan.map(|plan| crate::ensemble::TangentRun { case, plan }))
+        .zip(kept)
+        .filter_map(|(((case, _), plan), kept)| {
+            plan.map(|plan| crate::ensemble::TangentRun {
+                case,
+                plan,
+                kept: kept.clone(),
+            })
+        })
         .collect();
     let mut computed = crate::ensemble::alignment(&tangent_runs).into_iter();
     plans
@@ -370,6 +387,32 @@ pub(crate) fn tangent_plan(case: &Case, samples: &[StoredSample]) -> Option<Resu
         state_ranges(samples),
         span,
     ))
+}
+
+/// The step of the first sample that a `Recorder::new(window_start(case), 1)` of a run of
+/// `case` keeps (the first step at or after the window start), when [`analyze`] of that
+/// run's samples would integrate the variational equations from it; None when it integrates
+/// none. A simulation in lanes keeps what they need from there on
+/// ([`crate::ensemble::run_keeping`]); the plan made from the samples decides whether it is
+/// used ([`TangentPlan`]'s `first_step` must be this step).
+pub(crate) fn tangent_first_step(case: &Case) -> Option<u64> {
+    if !(case.analysis.lyapunov
+        && effective_lyapunov_method(case) == crate::case::LyapunovMethod::Tangent)
+    {
+        return None;
+    }
+    let (start, dt) = (window_start(case), case.solver.dt);
+    if !(start.is_finite() && dt > 0.0) {
+        return None;
+    }
+    let mut n = (start / dt).floor().max(0.0) as u64;
+    while n > 0 && (n - 1) as f64 * dt >= start {
+        n -= 1;
+    }
+    while (n as f64 * dt) < start {
+        n += 1;
+    }
+    Some(n)
 }
 
 /// Metric of the deviation vectors: one scale for both displacements and one for both

@@ -85,7 +85,7 @@ fn emit(rotors: &mut Rotors, sink: &mut dyn LaneSink, index: u64, t: f64, y: &[V
 }
 
 /// How a kernel evaluates the lanes' right-hand side.
-trait Eval {
+pub(super) trait Eval {
     /// [`Rotors::rhs`].
     ///
     /// # Safety
@@ -98,6 +98,50 @@ trait Eval {
         dydt: &mut [V; 4],
         record: bool,
     );
+}
+
+/// What the RK4 lanes evaluate at each stage: the right-hand side ([`Plain`]), or the
+/// right-hand side with what the variational equations need of it kept for later
+/// ([`super::tangent::Keeper`]).
+pub(super) trait Evaluator {
+    /// The right-hand side at `(t, y)` into `dydt` (with `record`, the ball states for the
+    /// samples): evaluation `stage` (1–4) of step `step`; stage 1 of step k + 1 is the end of
+    /// step k, and of step 0 the start.
+    ///
+    /// # Safety
+    /// The CPU has what `E` and the evaluator are written for.
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn rhs<E: Eval, C: LaneContact>(
+        &mut self,
+        rotors: &mut Rotors,
+        law: &C,
+        t: f64,
+        y: &[V; 4],
+        dydt: &mut [V; 4],
+        record: bool,
+        step: u64,
+        stage: u8,
+    );
+}
+
+/// The right-hand side and nothing else.
+pub(super) struct Plain;
+
+impl Evaluator for Plain {
+    #[inline(always)]
+    unsafe fn rhs<E: Eval, C: LaneContact>(
+        &mut self,
+        rotors: &mut Rotors,
+        law: &C,
+        t: f64,
+        y: &[V; 4],
+        dydt: &mut [V; 4],
+        record: bool,
+        _: u64,
+        _: u8,
+    ) {
+        E::rhs(rotors, law, t, y, dydt, record)
+    }
 }
 
 /// Plain loops over the lanes, vectorised by the compiler for the target of the function they
@@ -120,7 +164,7 @@ impl Eval for Portable {
 
 /// Written out in AVX intrinsics ([`Rotors::rhs_avx`]).
 #[cfg(target_arch = "x86_64")]
-struct Avx;
+pub(super) struct Avx;
 
 #[cfg(target_arch = "x86_64")]
 impl Eval for Avx {
@@ -155,7 +199,8 @@ fn stage(out: &mut [V; 4], y: &[V; 4], a: f64, k: &[V; 4]) {
 /// # Safety
 /// The CPU has what `E` is written for.
 #[inline(always)]
-unsafe fn rk4_body<E: Eval, C: LaneContact>(
+#[allow(clippy::too_many_arguments)]
+unsafe fn rk4_body<E: Eval, C: LaneContact, H: Evaluator>(
     rotors: &mut Rotors,
     law: &C,
     t0: f64,
@@ -163,11 +208,12 @@ unsafe fn rk4_body<E: Eval, C: LaneContact>(
     h: f64,
     steps: u64,
     sink: &mut dyn LaneSink,
+    evaluator: &mut H,
 ) -> [V; 4] {
     rotors.set_time_grid(t0, 0.5 * h);
     let mut y = y0;
     let mut k1 = [[0.0; LANES]; 4];
-    E::rhs(rotors, law, t0, &y, &mut k1, true);
+    evaluator.rhs::<E, C>(rotors, law, t0, &y, &mut k1, true, 0, 1);
     emit(rotors, sink, 0, t0, &y, &k1);
     let (mut k2, mut k3, mut k4, mut tmp) = (k1, k1, k1, k1);
     for k in 0..steps {
@@ -178,11 +224,11 @@ unsafe fn rk4_body<E: Eval, C: LaneContact>(
         let t_mid = t + 0.5 * h;
         let t_next = t0 + (k + 1) as f64 * h;
         stage(&mut tmp, &y, 0.5 * h, &k1);
-        E::rhs(rotors, law, t_mid, &tmp, &mut k2, false);
+        evaluator.rhs::<E, C>(rotors, law, t_mid, &tmp, &mut k2, false, k, 2);
         stage(&mut tmp, &y, 0.5 * h, &k2);
-        E::rhs(rotors, law, t_mid, &tmp, &mut k3, false);
+        evaluator.rhs::<E, C>(rotors, law, t_mid, &tmp, &mut k3, false, k, 3);
         stage(&mut tmp, &y, h, &k3);
-        E::rhs(rotors, law, t_next, &tmp, &mut k4, false);
+        evaluator.rhs::<E, C>(rotors, law, t_next, &tmp, &mut k4, false, k, 4);
         let mut y1 = [[0.0; LANES]; 4];
         let sixth = h / 6.0;
         for ((o, y), (((k1, k2), k3), k4)) in
@@ -206,7 +252,7 @@ unsafe fn rk4_body<E: Eval, C: LaneContact>(
             rotors.fail(l, SolveError::NonFinite { time: t_next });
         }
         let mut f1 = [[0.0; LANES]; 4];
-        E::rhs(rotors, law, t_next, &y1, &mut f1, true);
+        evaluator.rhs::<E, C>(rotors, law, t_next, &y1, &mut f1, true, k + 1, 1);
         emit(rotors, sink, k + 1, t_next, &y1, &f1);
         y = y1;
         k1 = f1;
@@ -226,10 +272,31 @@ unsafe fn rk4_law<E: Eval>(
     steps: u64,
     sink: &mut dyn LaneSink,
 ) -> [V; 4] {
+    rk4_law_with::<E, _>(rotors, law, t0, y0, h, steps, sink, &mut Plain)
+}
+
+/// [`rk4_law`] with `evaluator`.
+///
+/// # Safety
+/// The CPU has what `E` and the evaluator are written for.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(super) unsafe fn rk4_law_with<E: Eval, H: Evaluator>(
+    rotors: &mut Rotors,
+    law: &LaneLaw,
+    t0: f64,
+    y0: [V; 4],
+    h: f64,
+    steps: u64,
+    sink: &mut dyn LaneSink,
+    evaluator: &mut H,
+) -> [V; 4] {
     match law {
-        LaneLaw::Ky(c) => rk4_body::<E, _>(rotors, c, t0, y0, h, steps, sink),
-        LaneLaw::Hertz(c) => rk4_body::<E, _>(rotors, c, t0, y0, h, steps, sink),
-        LaneLaw::HertzSeries(c) => rk4_body::<E, _>(rotors, c, t0, y0, h, steps, sink),
+        LaneLaw::Ky(c) => rk4_body::<E, _, _>(rotors, c, t0, y0, h, steps, sink, evaluator),
+        LaneLaw::Hertz(c) => rk4_body::<E, _, _>(rotors, c, t0, y0, h, steps, sink, evaluator),
+        LaneLaw::HertzSeries(c) => {
+            rk4_body::<E, _, _>(rotors, c, t0, y0, h, steps, sink, evaluator)
+        }
     }
 }
 

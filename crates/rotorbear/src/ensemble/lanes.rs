@@ -56,28 +56,30 @@ pub(crate) trait LaneContact {
     #[cfg(target_arch = "x86_64")]
     unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 6];
 
-    /// [`LaneContact::fast_avx`] at δ with the ball stiffness dF/dδ the scalar
-    /// `force_and_stiffness` gives there: (its six values, the stiffness, the mask of the lanes
-    /// where both are the elastic branch's). This default takes the one-sided difference
-    /// between δ and δ + h, h = 10⁻⁶ δ, and masks the lanes with both on the elastic branch
-    /// (`force_and_stiffness` for a contact without a closed-form elastic stiffness); the
-    /// Komvopoulos–Ye and Hertz forms give the closed form (`elastic_force_stiffness`).
+    /// The ball stiffness dF/dδ the scalar `force_and_stiffness` gives at δ, from `at`, the
+    /// [`LaneContact::fast_avx`] values there (so an evaluation of the right-hand side adds
+    /// the stiffness without evaluating the force again): (the stiffness, the mask of the
+    /// lanes where both are the elastic branch's). This default takes the one-sided
+    /// difference between δ and δ + h, h = 10⁻⁶ δ, and masks the lanes with both on the
+    /// elastic branch (`force_and_stiffness` for a contact without a closed-form elastic
+    /// stiffness); the Komvopoulos–Ye and Hertz forms give the closed form
+    /// (`elastic_force_stiffness`).
     ///
     /// # Safety
     /// As [`LaneContact::fast_avx`].
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    unsafe fn fast_stiffness_avx(
+    unsafe fn stiffness_at_avx(
         &self,
         half: usize,
         delta: __m256d,
-    ) -> ([__m256d; 6], __m256d, __m256d) {
+        at: &[__m256d; 6],
+    ) -> (__m256d, __m256d) {
         let dh = _mm256_mul_pd(_mm256_set1_pd(crate::model::STIFFNESS_STEP), delta);
-        let at = self.fast_avx(half, delta);
         let above = self.fast_avx(half, _mm256_add_pd(delta, dh));
         let both = _mm256_and_pd(at[3], above[3]);
         let stiffness = _mm256_div_pd(_mm256_sub_pd(above[0], at[0]), dh);
-        (at, stiffness, both)
+        (stiffness, both)
     }
 
     /// Lane `l`'s unmasked Q and intermediate at δ, as [`LaneContact::fast_avx`] computes them,
@@ -94,6 +96,59 @@ pub(crate) trait LaneContact {
     #[inline(always)]
     fn off_branch(&self, _l: usize, _delta: f64, _q: f64, _aux: f64) -> Option<(f64, Regime, f64)> {
         None
+    }
+}
+
+/// What an AVX evaluation of the right-hand side ([`Rotors::rhs_avx_with`]) hands on per
+/// ball besides its forces: the variational equations' stiffness
+/// ([`super::tangent`]), or nothing ([`NoHook`]).
+#[cfg(target_arch = "x86_64")]
+pub(super) trait BallHook {
+    /// Whether the evaluation calls the hook at all (false: the plain right-hand side).
+    const ON: bool;
+
+    /// The evaluation begins: (cos, sin) of each lane's cage angle.
+    fn begin(&mut self, cage_phase: [V; 2]);
+
+    /// Ball `j` at time `t`: its [cos θ, sin θ, δ, touching mask] and the lane form's
+    /// [`LaneContact::fast_avx`] values at δ of the halves where a lane touches (`touched`;
+    /// the others' values are zeros, never read).
+    ///
+    /// # Safety
+    /// AVX.
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn ball<C: LaneContact>(
+        &mut self,
+        rotors: &Rotors,
+        law: &C,
+        t: f64,
+        j: usize,
+        geometry: &[[__m256d; 2]; 4],
+        values: &[[__m256d; 6]; 2],
+        touched: [bool; 2],
+    );
+}
+
+/// The plain right-hand side: no hook.
+#[cfg(target_arch = "x86_64")]
+pub(super) struct NoHook;
+
+#[cfg(target_arch = "x86_64")]
+impl BallHook for NoHook {
+    const ON: bool = false;
+    #[inline(always)]
+    fn begin(&mut self, _: [V; 2]) {}
+    #[inline(always)]
+    unsafe fn ball<C: LaneContact>(
+        &mut self,
+        _: &Rotors,
+        _: &C,
+        _: f64,
+        _: usize,
+        _: &[[__m256d; 2]; 4],
+        _: &[[__m256d; 6]; 2],
+        _: [bool; 2],
+    ) {
     }
 }
 
@@ -307,12 +362,12 @@ impl LaneContact for KyLanes {
     /// Q of the force.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    unsafe fn fast_stiffness_avx(
+    unsafe fn stiffness_at_avx(
         &self,
         half: usize,
         delta: __m256d,
-    ) -> ([__m256d; 6], __m256d, __m256d) {
-        let at = self.fast_avx(half, delta);
+        at: &[__m256d; 6],
+    ) -> (__m256d, __m256d) {
         let d = _mm256_mul_pd(_mm256_set1_pd(self.scale), delta);
         let r = load(&self.radius, half);
         // 2·d is exact, so this is the scalar `3.0 * r - 2.0 * d`
@@ -327,7 +382,7 @@ impl LaneContact for KyLanes {
             ),
             lever,
         );
-        (at, _mm256_mul_pd(_mm256_set1_pd(self.scale), law), at[3])
+        (_mm256_mul_pd(_mm256_set1_pd(self.scale), law), at[3])
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -408,18 +463,18 @@ impl LaneContact for HertzLanes {
     /// `Hertz::elastic_force_stiffness` at `scale · δ`, times `scale`: (3/2) K √d.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    unsafe fn fast_stiffness_avx(
+    unsafe fn stiffness_at_avx(
         &self,
         half: usize,
         delta: __m256d,
-    ) -> ([__m256d; 6], __m256d, __m256d) {
-        let at = self.fast_avx(half, delta);
+        at: &[__m256d; 6],
+    ) -> (__m256d, __m256d) {
         let d = _mm256_mul_pd(_mm256_set1_pd(self.scale), delta);
         let law = _mm256_mul_pd(
             _mm256_mul_pd(_mm256_set1_pd(1.5), load(&self.stiffness, half)),
             _mm256_sqrt_pd(d),
         );
-        (at, _mm256_mul_pd(_mm256_set1_pd(self.scale), law), at[3])
+        (_mm256_mul_pd(_mm256_set1_pd(self.scale), law), at[3])
     }
 }
 
@@ -814,7 +869,29 @@ impl Rotors {
         dydt: &mut [V; 4],
         record: bool,
     ) {
+        self.rhs_avx_with(law, t, y, dydt, record, &mut NoHook)
+    }
+
+    /// [`Rotors::rhs_avx`], handing each ball's geometry and lane-form values to `hook` as
+    /// they are computed (nothing of the right-hand side changes).
+    ///
+    /// # Safety
+    /// As [`Rotors::rhs_avx`].
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    pub(super) unsafe fn rhs_avx_with<C: LaneContact, B: BallHook>(
+        &mut self,
+        law: &C,
+        t: f64,
+        y: &[V; 4],
+        dydt: &mut [V; 4],
+        record: bool,
+        hook: &mut B,
+    ) {
         let [cw, sw, cc, sc] = self.phases(t);
+        if B::ON {
+            hook.begin([cc, sc]);
+        }
         let (cc, sc) = ([load(&cc, 0), load(&cc, 1)], [load(&sc, 0), load(&sc, 1)]);
         let x = [load(&y[0], 0), load(&y[0], 1)];
         let yy = [load(&y[2], 0), load(&y[2], 1)];
@@ -823,13 +900,15 @@ impl Rotors {
         let mut fx = [zero; 2];
         let mut fy = [zero; 2];
         for j in 0..self.offsets.len() {
-            let [ct, st, delta, touching] =
-                ball_geometry_avx(self.offsets[j], [cc, sc], [x, yy], clearance);
+            let geometry = ball_geometry_avx(self.offsets[j], [cc, sc], [x, yy], clearance);
+            let [ct, st, delta, touching] = geometry;
             let mut force = [zero; 2];
             let mut q = [zero; 2];
             let mut q_raw = [zero; 2];
             let mut aux = [zero; 2];
             let (mut slow_bits, mut loaded_bits) = (0, 0);
+            let mut values = [[zero; 6]; 2];
+            let mut touched = [false; 2];
             for h in 0..2 {
                 // a half no lane of which touches has no force: its divisions are skipped
                 if _mm256_movemask_pd(touching[h]) != 0 {
@@ -837,7 +916,13 @@ impl Rotors {
                     (force[h], q[h], q_raw[h], aux[h]) = (r[0], r[1], r[4], r[5]);
                     slow_bits |= _mm256_movemask_pd(r[2]) << (4 * h);
                     loaded_bits |= _mm256_movemask_pd(r[3]) << (4 * h);
+                    if B::ON {
+                        (values[h], touched[h]) = (r, true);
+                    }
                 }
+            }
+            if B::ON {
+                hook.ball(self, law, t, j, &geometry, &values, touched);
             }
             let (slow, loaded) = (
                 BYTE_MASKS[slow_bits as usize],

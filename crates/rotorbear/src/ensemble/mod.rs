@@ -57,7 +57,7 @@ mod tangent;
 mod tests;
 
 pub use kernel::Isa;
-pub(crate) use tangent::{alignment, TangentRun};
+pub(crate) use tangent::{alignment, Kept, TangentRun};
 
 use crate::case::{Case, SolverMethod};
 use crate::model::{BallState, RotorBearing};
@@ -143,6 +143,23 @@ pub fn run(runs: &mut [Run<'_>]) -> Vec<Result<RunReport>> {
 /// [`run`] with the lane kernel on the instruction set `isa` (tests and benchmarks compare
 /// them; [`Isa::Auto`] is the fastest this CPU has). Panics if the CPU lacks `isa`.
 pub fn run_on(isa: Isa, runs: &mut [Run<'_>]) -> Vec<Result<RunReport>> {
+    run_all(isa, runs, false).0
+}
+
+/// [`run`], and for each run simulated in lanes whose analysis integrates the variational
+/// equations (every run of its lane group does, from the same window step,
+/// [`crate::analysis::tangent_first_step`]), what they need of its steady window, kept as the
+/// lanes evaluate it ([`tangent::WindowStore`]): [`crate::analysis::alignment_all_kept`] then
+/// integrates only the deviation vectors. The reports are [`run`]'s, bit for bit.
+pub(crate) fn run_keeping(runs: &mut [Run<'_>]) -> (Vec<Result<RunReport>>, Vec<Option<Kept>>) {
+    run_all(Isa::Auto, runs, true)
+}
+
+fn run_all(
+    isa: Isa,
+    runs: &mut [Run<'_>],
+    keep: bool,
+) -> (Vec<Result<RunReport>>, Vec<Option<Kept>>) {
     let mut models: Vec<Option<Result<RotorBearing>>> = runs
         .iter()
         .map(|r| Some(RotorBearing::from_case(r.case)))
@@ -156,6 +173,7 @@ pub fn run_on(isa: Isa, runs: &mut [Run<'_>]) -> Vec<Result<RunReport>> {
         })
         .collect();
     let mut out: Vec<Option<Result<RunReport>>> = (0..runs.len()).map(|_| None).collect();
+    let mut kept: Vec<Option<Kept>> = vec![None; runs.len()];
     for std::ops::Range { start: i, end } in lane_groups(&families) {
         if end - i == 1 {
             let r = &mut runs[i];
@@ -173,17 +191,34 @@ pub fn run_on(isa: Isa, runs: &mut [Run<'_>]) -> Vec<Result<RunReport>> {
                     _ => unreachable!("runs with a family have a model"),
                 })
                 .collect();
-            for (k, r) in run_group(isa, &mut runs[i..end], group)
-                .into_iter()
-                .enumerate()
-            {
+            // the window the variational equations of every run start from, if they share one
+            let window = keep
+                .then(|| {
+                    let first = crate::analysis::tangent_first_step(runs[i].case)?;
+                    runs[i + 1..end]
+                        .iter()
+                        .all(|r| crate::analysis::tangent_first_step(r.case) == Some(first))
+                        .then_some(first)
+                })
+                .flatten();
+            let (reports, store) = run_group(isa, &mut runs[i..end], group, window);
+            let store = store.map(std::rc::Rc::new);
+            for (k, r) in reports.into_iter().enumerate() {
+                if let Some(store) = &store {
+                    kept[i + k] = r.is_ok().then(|| Kept {
+                        store: store.clone(),
+                        lane: k,
+                    });
+                }
                 out[i + k] = Some(r);
             }
         }
     }
-    out.into_iter()
+    let out = out
+        .into_iter()
         .map(|r| r.expect("every run has a result"))
-        .collect()
+        .collect();
+    (out, kept)
 }
 
 /// The per-lane half of [`simulate::run_model`]'s sampler callback.
@@ -234,8 +269,15 @@ impl kernel::LaneSink for Sinks<'_, '_, '_> {
     }
 }
 
-/// 2 ≤ runs.len() ≤ LANES runs of one family, with their models.
-fn run_group(isa: Isa, runs: &mut [Run<'_>], models: Vec<RotorBearing>) -> Vec<Result<RunReport>> {
+/// 2 ≤ runs.len() ≤ LANES runs of one family, with their models; with `window` (a step),
+/// what their variational equations need from that step on is kept where the lanes run on
+/// AVX2 ([`tangent::Keeper`]).
+fn run_group(
+    isa: Isa,
+    runs: &mut [Run<'_>],
+    models: Vec<RotorBearing>,
+    window: Option<u64>,
+) -> (Vec<Result<RunReport>>, Option<tangent::WindowStore>) {
     let k = runs.len();
     debug_assert!((2..=LANES).contains(&k));
     // padding lanes repeat the first run; their samples are dropped
@@ -264,17 +306,42 @@ fn run_group(isa: Isa, runs: &mut [Run<'_>], models: Vec<RotorBearing>) -> Vec<R
             run,
         })
         .collect();
-    let y = kernel::rk4(
-        isa,
-        &mut rotors,
-        &law,
-        0.0,
-        y0,
-        h,
-        steps,
-        &mut Sinks(&mut states),
-    );
-    states
+    let keeps = window.filter(|_| isa == Isa::Auto && Isa::Avx2.is_available());
+    let (y, store) = match keeps {
+        #[cfg(target_arch = "x86_64")]
+        Some(first) => {
+            let store = tangent::WindowStore::new(first, steps, h, rotors.offsets.len());
+            let mut keeper = tangent::Keeper::new(store);
+            // SAFETY: the CPU has AVX2 (checked).
+            let y = unsafe {
+                tangent::rk4_keeping(
+                    &mut rotors,
+                    &law,
+                    0.0,
+                    y0,
+                    h,
+                    steps,
+                    &mut Sinks(&mut states),
+                    &mut keeper,
+                )
+            };
+            (y, Some(keeper.store))
+        }
+        _ => {
+            let y = kernel::rk4(
+                isa,
+                &mut rotors,
+                &law,
+                0.0,
+                y0,
+                h,
+                steps,
+                &mut Sinks(&mut states),
+            );
+            (y, None)
+        }
+    };
+    let reports = states
         .into_iter()
         .enumerate()
         .map(|(l, mut s)| {
@@ -304,5 +371,6 @@ fn run_group(isa: Isa, runs: &mut [Run<'_>], models: Vec<RotorBearing>) -> Vec<R
                 race_profiles: None,
             })
         })
-        .collect()
+        .collect();
+    (reports, store)
 }

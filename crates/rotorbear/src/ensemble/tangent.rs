@@ -10,7 +10,7 @@
 //! the lanes of one [`super::Family`] do the same together, and **each lane computes exactly
 //! what the scalar path computes**: the ball loop is written out in AVX intrinsics with the
 //! lane contact forms of [`super::lanes`] and their closed-form stiffness on the elastic
-//! branch (nearly always; [`super::lanes::LaneContact::fast_stiffness_avx`]) — the same bits
+//! branch (nearly always; [`super::lanes::LaneContact::stiffness_at_avx`]) — the same bits
 //! as the scalar law's `elastic_force_stiffness`; a lane off it takes the law's own
 //! elastoplastic branch at δ and δ + 10⁻⁶ δ or the scalar `force_and_stiffness` itself. The
 //! Jacobian–vector products and RK4 stages repeat
@@ -52,6 +52,8 @@ pub(crate) struct TangentRun<'a> {
     pub case: &'a Case,
     /// What to integrate ([`crate::analysis::tangent_plan`]).
     pub plan: TangentPlan,
+    /// The simulation's kept window, if its lanes kept one ([`crate::ensemble::run_keeping`]).
+    pub kept: Option<Kept>,
 }
 
 /// What runs sharing lanes must have in common: the model family and the schedule.
@@ -63,11 +65,17 @@ struct Key {
     steps_per_renormalisation: u64,
     transient: usize,
     renormalisations: usize,
+    /// The kept window's address (0: none): the runs of one kept group replay together.
+    store: usize,
 }
 
 fn key(run: &TangentRun<'_>, model: &RotorBearing) -> Option<Key> {
     let s = run.plan.settings;
     Some(Key {
+        store: run
+            .kept
+            .as_ref()
+            .map_or(0, |k| std::rc::Rc::as_ptr(&k.store) as usize),
         family: family(run.case, model)?,
         start_time_bits: run.plan.start_time.to_bits(),
         step_bits: s.step.to_bits(),
@@ -97,7 +105,32 @@ pub(crate) fn alignment(runs: &[TangentRun<'_>]) -> Vec<Result<AlignmentIndices>
         .collect();
     let mut out: Vec<Result<AlignmentIndices>> = Vec::with_capacity(runs.len());
     for group in super::lane_groups(&keys) {
-        if group.len() == 1 {
+        let group_runs = &runs[group.clone()];
+        let store = group_runs[0].kept.as_ref().map(|k| &k.store);
+        let replayable = store.is_some_and(|store| {
+            keys[group.start].is_some()
+                && group_runs.iter().all(|r| {
+                    r.kept
+                        .as_ref()
+                        .is_some_and(|k| std::rc::Rc::ptr_eq(&k.store, store))
+                        && store.covers(&r.plan)
+                })
+        });
+        if replayable {
+            let lane_models: Vec<RotorBearing> = models[group.clone()]
+                .iter_mut()
+                .map(|m| match m.take() {
+                    Some(Ok(m)) => m,
+                    _ => unreachable!("runs with a key have a model"),
+                })
+                .collect();
+            let lanes_of: Vec<usize> = group_runs
+                .iter()
+                .map(|r| r.kept.as_ref().expect("checked").lane)
+                .collect();
+            let store = store.expect("checked");
+            out.extend(replay_group(group_runs, &lanes_of, store, lane_models));
+        } else if group.len() == 1 {
             out.push(run_tangent_plan(
                 runs[group.start].case,
                 &runs[group.start].plan,
@@ -126,47 +159,10 @@ fn run_group(runs: &[TangentRun<'_>], models: Vec<RotorBearing>) -> Vec<Result<A
     let plans: [TangentPlan; LANES] = std::array::from_fn(|l| runs[pick(l)].plan);
     let rotors = Rotors::new(&models);
     let law = super::lanes::lane_law(&rotors.contacts);
-    let n = rotors.offsets.len();
-    let mut lanes = LaneTangent {
-        rotors,
-        models,
-        y: std::array::from_fn(|i| std::array::from_fn(|l| plans[l].start_state[i])),
-        w: [[[0.0; LANES]; 4]; 3],
-        vectors: std::array::from_fn(|l| vector_count(&plans[l].metric)),
-        trackers: plans.iter().map(|p| Tracker::new(p.metric)).collect(),
-        end: StepEnd::new(n),
-        previous_delta: vec![[0.0; LANES]; n],
-        previous_regime: vec![[Regime::NoContact as u8; LANES]; n],
-    };
-    for l in 0..LANES {
-        let w: [[f64; 4]; 3] = if lanes.vectors[l] == 3 {
-            initial_deviations::<4, 3>(&plans[l].metric)
-        } else {
-            let [a, b] = initial_deviations::<4, 2>(&plans[l].metric);
-            // a third vector of zeros stays zero and is never read
-            [a, b, [0.0; 4]]
-        };
-        lanes.set_deviations(l, &w);
-    }
+    let mut lanes = LaneTangent::new(rotors, models, &plans);
     // SAFETY: the caller checked that the CPU has AVX2.
     unsafe { integrate_avx2(&mut lanes, &law, &plans[0]) };
-    let span = plans[0].settings.renormalisations as f64
-        * (plans[0].settings.steps_per_renormalisation.max(1) as f64 * plans[0].settings.step);
-    let LaneTangent {
-        mut rotors,
-        models,
-        trackers,
-        ..
-    } = lanes;
-    trackers
-        .into_iter()
-        .take(k)
-        .enumerate()
-        .map(|(l, tracker)| match rotors.faults[l].take() {
-            Some(fault) => Err(crate::simulate::solve_error(&models[l], fault)),
-            None => Ok(tracker.finish(span)),
-        })
-        .collect()
+    lanes.finish(&plans[0], k)
 }
 
 /// The ball records of an evaluation at a step's end, for the saltations.
@@ -185,6 +181,13 @@ struct StepEnd {
 }
 
 impl StepEnd {
+    /// An evaluation with the cage phase (cos, sin) of each lane begins: no faults yet.
+    fn begin(&mut self, cage_phase: [V; 2]) {
+        self.cage_phase = cage_phase;
+        self.saltation_fault = [None; LANES];
+        self.stage_fault = [None; LANES];
+    }
+
     fn new(balls: usize) -> Self {
         StepEnd {
             delta: vec![[0.0; LANES]; balls],
@@ -208,12 +211,64 @@ struct LaneTangent {
     vectors: [usize; LANES],
     trackers: Vec<Tracker<4>>,
     end: StepEnd,
+    /// The records of the evaluations inside a step (their stage faults stop a lane).
+    scratch: StepEnd,
     /// The saltation's record of the previous step end (`RotorBearing::saltation_balls`).
     previous_delta: Vec<V>,
     previous_regime: Vec<[u8; LANES]>,
 }
 
 impl LaneTangent {
+    /// The lanes of `rotors` (built from `models`) at the start of `plans`.
+    fn new(rotors: Rotors, models: Vec<RotorBearing>, plans: &[TangentPlan; LANES]) -> Self {
+        let n = rotors.offsets.len();
+        let mut lanes = LaneTangent {
+            rotors,
+            models,
+            y: std::array::from_fn(|i| std::array::from_fn(|l| plans[l].start_state[i])),
+            w: [[[0.0; LANES]; 4]; 3],
+            vectors: std::array::from_fn(|l| vector_count(&plans[l].metric)),
+            trackers: plans.iter().map(|p| Tracker::new(p.metric)).collect(),
+            end: StepEnd::new(n),
+            scratch: StepEnd::new(n),
+            previous_delta: vec![[0.0; LANES]; n],
+            previous_regime: vec![[Regime::NoContact as u8; LANES]; n],
+        };
+        for l in 0..LANES {
+            let w: [[f64; 4]; 3] = if lanes.vectors[l] == 3 {
+                initial_deviations::<4, 3>(&plans[l].metric)
+            } else {
+                let [a, b] = initial_deviations::<4, 2>(&plans[l].metric);
+                // a third vector of zeros stays zero and is never read
+                [a, b, [0.0; 4]]
+            };
+            lanes.set_deviations(l, &w);
+        }
+        lanes
+    }
+
+    /// The results of the first `k` lanes after `plan`'s integration: the indices, or the
+    /// error that stopped the lane.
+    fn finish(self, plan: &TangentPlan, k: usize) -> Vec<Result<AlignmentIndices>> {
+        let s = plan.settings;
+        let span = s.renormalisations as f64 * (s.steps_per_renormalisation.max(1) as f64 * s.step);
+        let LaneTangent {
+            mut rotors,
+            models,
+            trackers,
+            ..
+        } = self;
+        trackers
+            .into_iter()
+            .take(k)
+            .enumerate()
+            .map(|(l, tracker)| match rotors.faults[l].take() {
+                Some(fault) => Err(crate::simulate::solve_error(&models[l], fault)),
+                None => Ok(tracker.finish(span)),
+            })
+            .collect()
+    }
+
     fn deviations(&self, l: usize) -> [[f64; 4]; 3] {
         std::array::from_fn(|v| std::array::from_fn(|i| self.w[v][i][l]))
     }
@@ -351,13 +406,11 @@ unsafe fn integrate<C: LaneContact>(lanes: &mut LaneTangent, law: &C, plan: &Tan
     let s = plan.settings;
     let (origin, first, h) = (plan.grid_origin, plan.first_step, s.step);
     let m = s.steps_per_renormalisation.max(1);
-    let interval = m as f64 * h;
     let total = s.transient_renormalisations + s.renormalisations;
     let zero = [[0.0; LANES]; 4];
     let mut jac = [[[0.0; LANES]; 4]; 4];
+    let (mut jac2, mut jac3, mut jac4) = (jac, jac, jac);
     let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (zero, zero, zero, zero, zero);
-    let mut w1 = [zero; 3];
-    let (mut w2, mut w3, mut w4, mut wtmp) = (w1, w1, w1, w1);
     let mut first_end = true;
     // one walk of the run's step grid, from its step `first` (`flow_indices_from_step`)
     lanes
@@ -369,71 +422,45 @@ unsafe fn integrate<C: LaneContact>(lanes: &mut LaneTangent, law: &C, plan: &Tan
         }
         let start = first + k as u64 * m;
         let ta = origin + start as f64 * h;
-        lanes
-            .rotors
-            .rhs_jacobian_avx(law, ta, &lanes.y, &mut k1, &mut jac, None);
+        lanes.rotors.rhs_jacobian_avx(
+            law,
+            ta,
+            &lanes.y,
+            &mut k1,
+            &mut jac,
+            &mut lanes.scratch,
+            false,
+        );
         for step in 0..m {
             let t = origin + (start + step) as f64 * h;
             let t_mid = t + 0.5 * h;
             let t_next = origin + (start + step + 1) as f64 * h;
-            for v in 0..3 {
-                mat_vec(&jac, &lanes.w[v], &mut w1[v]);
-            }
+            let scratch = &mut lanes.scratch;
             stage(&mut tmp, &lanes.y, 0.5 * h, &k1);
-            for v in 0..3 {
-                stage(&mut wtmp[v], &lanes.w[v], 0.5 * h, &w1[v]);
-            }
             lanes
                 .rotors
-                .rhs_jacobian_avx(law, t_mid, &tmp, &mut k2, &mut jac, None);
-            for v in 0..3 {
-                mat_vec(&jac, &wtmp[v], &mut w2[v]);
-            }
+                .rhs_jacobian_avx(law, t_mid, &tmp, &mut k2, &mut jac2, scratch, false);
             stage(&mut tmp, &lanes.y, 0.5 * h, &k2);
-            for v in 0..3 {
-                stage(&mut wtmp[v], &lanes.w[v], 0.5 * h, &w2[v]);
-            }
             lanes
                 .rotors
-                .rhs_jacobian_avx(law, t_mid, &tmp, &mut k3, &mut jac, None);
-            for v in 0..3 {
-                mat_vec(&jac, &wtmp[v], &mut w3[v]);
-            }
+                .rhs_jacobian_avx(law, t_mid, &tmp, &mut k3, &mut jac3, scratch, false);
             stage(&mut tmp, &lanes.y, h, &k3);
-            for v in 0..3 {
-                stage(&mut wtmp[v], &lanes.w[v], h, &w3[v]);
-            }
             lanes
                 .rotors
-                .rhs_jacobian_avx(law, t_next, &tmp, &mut k4, &mut jac, None);
-            for v in 0..3 {
-                mat_vec(&jac, &wtmp[v], &mut w4[v]);
-            }
+                .rhs_jacobian_avx(law, t_next, &tmp, &mut k4, &mut jac4, scratch, false);
             let sixth = h / 6.0;
             for i in 0..4 {
                 for l in 0..LANES {
                     lanes.y[i][l] += sixth * (k1[i][l] + 2.0 * (k2[i][l] + k3[i][l]) + k4[i][l]);
                 }
             }
-            for v in 0..3 {
-                for i in 0..4 {
-                    for l in 0..LANES {
-                        lanes.w[v][i][l] +=
-                            sixth * (w1[v][i][l] + 2.0 * (w2[v][i][l] + w3[v][i][l]) + w4[v][i][l]);
-                    }
-                }
-            }
+            advance_deviations(&mut lanes.w, [&jac, &jac2, &jac3, &jac4], h);
             // `TangentRk4::integrate`'s check, on the vectors the lane integrates
-            let mut infinite = [false; LANES];
+            let mut infinite = infinite_deviations(&lanes.w, &lanes.vectors);
             for l in 0..LANES {
-                let mut bad = false;
                 for i in 0..4 {
-                    bad |= !lanes.y[i][l].is_finite();
-                    for v in 0..3 {
-                        bad |= (v < lanes.vectors[l]) & !lanes.w[v][i][l].is_finite();
-                    }
+                    infinite[l] |= !lanes.y[i][l].is_finite();
                 }
-                infinite[l] = bad;
             }
             for l in 0..LANES {
                 if infinite[l] {
@@ -442,7 +469,7 @@ unsafe fn integrate<C: LaneContact>(lanes: &mut LaneTangent, law: &C, plan: &Tan
             }
             // the step end: the saltations' regimes and the next step's first stage at once
             let LaneTangent { rotors, y, end, .. } = &mut *lanes;
-            rotors.rhs_jacobian_avx(law, t_next, y, &mut k1, &mut jac, Some(end));
+            rotors.rhs_jacobian_avx(law, t_next, y, &mut k1, &mut jac, end, true);
             for l in Rotors::lanes_of(lanes.saltation_lanes()) {
                 lanes.saltation(l, t_next, first_end);
             }
@@ -466,30 +493,79 @@ unsafe fn integrate<C: LaneContact>(lanes: &mut LaneTangent, law: &C, plan: &Tan
                 return;
             }
         }
-        // `flow_indices_k`'s renormalisation and records
+        lanes.renormalise(k, &s, origin + (start + m) as f64 * h);
+    }
+}
+
+/// One RK4 step of `h` of the deviation vectors `w` of every lane, with the Jacobians of the
+/// step's four stages: `TangentRk4`'s arithmetic, operation for operation.
+#[inline(always)]
+fn advance_deviations(w: &mut [[V; 4]; 3], jac: [&[[V; 4]; 4]; 4], h: f64) {
+    let zero = [[0.0; LANES]; 4];
+    let mut w1 = [zero; 3];
+    let (mut w2, mut w3, mut w4, mut wtmp) = (w1, w1, w1, w1);
+    for v in 0..3 {
+        mat_vec(jac[0], &w[v], &mut w1[v]);
+        stage(&mut wtmp[v], &w[v], 0.5 * h, &w1[v]);
+        mat_vec(jac[1], &wtmp[v], &mut w2[v]);
+        stage(&mut wtmp[v], &w[v], 0.5 * h, &w2[v]);
+        mat_vec(jac[2], &wtmp[v], &mut w3[v]);
+        stage(&mut wtmp[v], &w[v], h, &w3[v]);
+        mat_vec(jac[3], &wtmp[v], &mut w4[v]);
+    }
+    let sixth = h / 6.0;
+    for v in 0..3 {
+        for i in 0..4 {
+            for l in 0..LANES {
+                w[v][i][l] +=
+                    sixth * (w1[v][i][l] + 2.0 * (w2[v][i][l] + w3[v][i][l]) + w4[v][i][l]);
+            }
+        }
+    }
+}
+
+/// The lanes with a non-finite component in one of the deviation vectors they integrate.
+#[inline(always)]
+fn infinite_deviations(w: &[[V; 4]; 3], vectors: &[usize; LANES]) -> [bool; LANES] {
+    let mut infinite = [false; LANES];
+    for l in 0..LANES {
+        for i in 0..4 {
+            for v in 0..3 {
+                infinite[l] |= (v < vectors[l]) & !w[v][i][l].is_finite();
+            }
+        }
+    }
+    infinite
+}
+
+impl LaneTangent {
+    /// `flow_indices_k`'s renormalisation and records after interval `k` of the schedule `s`,
+    /// which ends at `time` (the error time of a lane whose vectors cannot be normalised).
+    fn renormalise(
+        &mut self,
+        k: usize,
+        s: &crate::analysis::alignment::FlowIndexSettings,
+        time: f64,
+    ) {
+        let interval = s.steps_per_renormalisation.max(1) as f64 * s.step;
         let averaging = k >= s.transient_renormalisations;
         let j = (k + 1).saturating_sub(s.transient_renormalisations);
-        for l in Rotors::lanes_of(lanes.rotors.alive) {
-            let mut w = lanes.deviations(l);
+        for l in Rotors::lanes_of(self.rotors.alive) {
+            let mut w = self.deviations(l);
             let at = (k + 1) as f64 * interval;
             let averaging_time = j as f64 * interval;
-            let ok = if lanes.vectors[l] == 3 {
-                lanes.trackers[l].record(&mut w, at, averaging, averaging_time)
+            let ok = if self.vectors[l] == 3 {
+                self.trackers[l].record(&mut w, at, averaging, averaging_time)
             } else {
                 let mut two = [w[0], w[1]];
-                let ok = lanes.trackers[l].record(&mut two, at, averaging, averaging_time);
+                let ok = self.trackers[l].record(&mut two, at, averaging, averaging_time);
                 [w[0], w[1]] = two;
                 ok
             };
             if ok {
-                lanes.set_deviations(l, &w);
+                self.set_deviations(l, &w);
             } else {
-                lanes.rotors.fail(
-                    l,
-                    SolveError::NonFinite {
-                        time: origin + (start + m) as f64 * h,
-                    },
-                );
+                self.rotors.fail(l, SolveError::NonFinite { time });
             }
         }
     }
@@ -508,18 +584,183 @@ unsafe fn masked_add(sum: __m256d, term: __m256d, mask: __m256d) -> __m256d {
     _mm256_blendv_pd(sum, _mm256_add_pd(sum, term), mask)
 }
 
+/// Ball `j`'s part of the variational equations, from its geometry (δ, touching
+/// mask) and the lane form's values at δ on the halves where a lane touches: (force,
+/// stiffness) per half, as `force_and_stiffness` gives them — the closed form on the elastic
+/// branch ([`LaneContact::stiffness_at_avx`]), [`slow_stiffness`] for the lanes off it. Its
+/// interference and regime go to `rec`, and so does the first fault of each kind (the
+/// caller decides what a fault stops).
+///
+/// # Safety
+/// AVX.
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+unsafe fn tangent_ball<C: LaneContact>(
+    rotors: &Rotors,
+    law: &C,
+    j: usize,
+    delta: &[__m256d; 2],
+    touching: &[__m256d; 2],
+    values: &[[__m256d; 6]; 2],
+    touched: [bool; 2],
+    rec: &mut StepEnd,
+) -> ([__m256d; 2], [__m256d; 2]) {
+    use super::lanes::{load, store, BYTE_MASKS};
+    let zero = _mm256_setzero_pd();
+    let mut force = [zero; 2];
+    let mut stiffness = [zero; 2];
+    // the form's unmasked Q and intermediate at δ, for `off_branch`
+    let mut raw = [[zero; 2]; 2];
+    let (mut slow_bits, mut elastic_bits) = (0, 0);
+    for h in 0..2 {
+        // a half no lane of which touches has no force: its divisions are skipped
+        if touched[h] {
+            // `force_and_stiffness` on the elastic branch
+            let at = &values[h];
+            let (k, elastic) = law.stiffness_at_avx(h, delta[h], at);
+            raw[0][h] = at[4];
+            raw[1][h] = at[5];
+            force[h] = _mm256_and_pd(elastic, at[0]);
+            stiffness[h] = _mm256_and_pd(elastic, k);
+            slow_bits |= _mm256_movemask_pd(_mm256_andnot_pd(elastic, touching[h])) << (4 * h);
+            elastic_bits |= _mm256_movemask_pd(elastic) << (4 * h);
+        }
+    }
+    let slow = BYTE_MASKS[slow_bits as usize] & rotors.alive;
+    // Regime::Elastic is 1, Regime::NoContact 0
+    rec.regime[j] = BYTE_MASKS[elastic_bits as usize].to_ne_bytes();
+    for h in 0..2 {
+        store(&mut rec.delta[j], h, delta[h]);
+    }
+    if slow != 0 {
+        let (mut fa, mut ka, mut da) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        let mut ra = [[0.0; LANES]; 2];
+        for h in 0..2 {
+            store(&mut fa, h, force[h]);
+            store(&mut ka, h, stiffness[h]);
+            store(&mut da, h, delta[h]);
+            for (r, x) in ra.iter_mut().zip(&raw) {
+                store(r, h, x[h]);
+            }
+        }
+        for l in Rotors::lanes_of(slow) {
+            let raw = [ra[0][l], ra[1][l]];
+            let (f, regime, k) = slow_stiffness(rotors, law, (j, l), da[l], raw, rec);
+            (fa[l], ka[l]) = (f, k);
+            rec.regime[j][l] = regime as u8;
+        }
+        force = [load(&fa, 0), load(&fa, 1)];
+        stiffness = [load(&ka, 0), load(&ka, 1)];
+    }
+    (force, stiffness)
+}
+
+/// Adds ball stiffness `k` at angle (cos θ, sin θ) = (`ct`, `st`) to the bearing stiffness sums
+/// [kxx, kxy, kyy] of the lanes where the ball is loaded (δ > 0, as in the scalar loop).
+///
+/// # Safety
+/// AVX.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn add_stiffness(
+    sums: &mut [[__m256d; 2]; 3],
+    delta: &[__m256d; 2],
+    ct: &[__m256d; 2],
+    st: &[__m256d; 2],
+    k: &[__m256d; 2],
+) {
+    let zero = _mm256_setzero_pd();
+    for h in 0..2 {
+        let loaded = _mm256_cmp_pd::<_CMP_GT_OQ>(delta[h], zero);
+        let k = k[h];
+        sums[0][h] = masked_add(
+            sums[0][h],
+            _mm256_mul_pd(_mm256_mul_pd(k, ct[h]), ct[h]),
+            loaded,
+        );
+        sums[1][h] = masked_add(
+            sums[1][h],
+            _mm256_mul_pd(_mm256_mul_pd(k, ct[h]), st[h]),
+            loaded,
+        );
+        sums[2][h] = masked_add(
+            sums[2][h],
+            _mm256_mul_pd(_mm256_mul_pd(k, st[h]), st[h]),
+            loaded,
+        );
+    }
+}
+
+/// (force, regime, stiffness) of ball `j` of lane `l` at `delta` off the elastic branch:
+/// `force_and_stiffness`'s difference straight from the lane form's values at δ and
+/// δ + h (`raw`: unmasked Q and intermediate at δ, [`LaneContact::off_branch`]; those at
+/// δ + h from [`LaneContact::raw_at`]) when both lie in one regime the form evaluates
+/// itself, else the scalar `force_and_stiffness`
+/// (a NaN interference is a non-finite fault). A fault is recorded in `rec` (the first of
+/// each kind: the regime's, which stops a saltation, and the stiffness's, which stops a
+/// stage); a faulting ball contributes nothing.
+#[inline(never)]
+fn slow_stiffness<C: LaneContact>(
+    rotors: &Rotors,
+    law: &C,
+    (j, l): (usize, usize),
+    delta: f64,
+    raw: [f64; 2],
+    rec: &mut StepEnd,
+) -> (f64, Regime, f64) {
+    let h = crate::model::STIFFNESS_STEP * delta;
+    if let Some((f, regime, _)) = law.off_branch(l, delta, raw[0], raw[1]) {
+        let (q_above, aux_above) = law.raw_at(l, delta + h);
+        // δ is not elastic (else the lane were not here), so `elastic_force_stiffness` is
+        // None and `force_and_stiffness` compares the two regimes
+        if let Some((fu, regime_above, _)) = law.off_branch(l, delta + h, q_above, aux_above) {
+            if regime == regime_above {
+                return (f, regime, (fu - f) / h);
+            }
+        }
+    }
+    let contact = &rotors.contacts[l];
+    let result = if delta > 0.0 {
+        force_and_stiffness(contact, delta)
+    } else {
+        Err(ContactFault::NonFinite)
+    };
+    match result {
+        Ok(r) => r,
+        Err(fault) => {
+            // the saltation evaluates the regime of δ > 0 only (NaN: no contact)
+            let regime = if delta > 0.0 {
+                contact.evaluate_summary(delta).map(|r| r.1)
+            } else {
+                Ok(Regime::NoContact)
+            };
+            let regime = match regime {
+                Ok(r) => r,
+                Err(f) => {
+                    rec.saltation_fault[l].get_or_insert((j, f));
+                    Regime::NoContact
+                }
+            };
+            rec.stage_fault[l].get_or_insert((j, fault));
+            (0.0, regime, 0.0)
+        }
+    }
+}
+
 impl Rotors {
     /// `Variational::rhs_jacobian` of [`RotorBearing`] in every lane: `f(t, y)` into `dydt`,
     /// `∂f/∂y` into `jac` (its constant entries too). The ball loop in AVX registers (two of
-    /// four lanes per quantity) with the lane contact's force and stiffness at δ; lanes with a
-    /// ball off the elastic branch take [`Rotors::slow_stiffness`] for that ball. With `end`
-    /// (a step end), the balls' interference and regime are recorded and faults are kept
-    /// there (see [`StepEnd`]); otherwise a fault stops its lane.
+    /// four lanes per quantity) with the lane contact's force and stiffness at δ
+    /// ([`tangent_ball`]). The balls' interference and regime and the first faults go to
+    /// `rec` (see [`StepEnd`]); at a step end (`at_end`) they stay there for the saltations
+    /// and the next stage, elsewhere a stage fault stops its lane.
     ///
     /// # Safety
     /// AVX.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     unsafe fn rhs_jacobian_avx<C: LaneContact>(
         &mut self,
         law: &C,
@@ -527,105 +768,49 @@ impl Rotors {
         y: &[V; 4],
         dydt: &mut [V; 4],
         jac: &mut [[V; 4]; 4],
-        mut end: Option<&mut StepEnd>,
+        rec: &mut StepEnd,
+        at_end: bool,
     ) {
-        use super::lanes::{ball_geometry_avx, load, store, BYTE_MASKS};
+        use super::lanes::{ball_geometry_avx, load, store};
         let [cw, sw, cc, sc] = self.phases(t);
-        if let Some(e) = end.as_deref_mut() {
-            e.cage_phase = [cc, sc];
-            e.saltation_fault = [None; LANES];
-            e.stage_fault = [None; LANES];
-        }
+        rec.begin([cc, sc]);
         let (cc, sc) = ([load(&cc, 0), load(&cc, 1)], [load(&sc, 0), load(&sc, 1)]);
         let x = [load(&y[0], 0), load(&y[0], 1)];
         let yy = [load(&y[2], 0), load(&y[2], 1)];
         let clearance = [load(&self.clearance, 0), load(&self.clearance, 1)];
         let zero = _mm256_setzero_pd();
         let (mut fx, mut fy) = ([zero; 2], [zero; 2]);
-        let (mut kxx, mut kxy, mut kyy) = ([zero; 2], [zero; 2], [zero; 2]);
+        let mut k_sums = [[zero; 2]; 3];
         for j in 0..self.offsets.len() {
             let [ct, st, delta, touching] =
                 ball_geometry_avx(self.offsets[j], [cc, sc], [x, yy], clearance);
-            let mut force = [zero; 2];
-            let mut stiffness = [zero; 2];
-            // the form's unmasked Q and intermediate at δ, for `off_branch`
-            let mut raw = [[zero; 2]; 2];
-            let (mut slow_bits, mut elastic_bits) = (0, 0);
+            let mut values = [[zero; 6]; 2];
+            let mut touched = [false; 2];
             for h in 0..2 {
-                // a half no lane of which touches has no force: its divisions are skipped
                 if _mm256_movemask_pd(touching[h]) != 0 {
-                    // `force_and_stiffness` on the elastic branch
-                    let (at, k, elastic) = law.fast_stiffness_avx(h, delta[h]);
-                    raw[0][h] = at[4];
-                    raw[1][h] = at[5];
-                    force[h] = _mm256_and_pd(elastic, at[0]);
-                    stiffness[h] = _mm256_and_pd(elastic, k);
-                    slow_bits |=
-                        _mm256_movemask_pd(_mm256_andnot_pd(elastic, touching[h])) << (4 * h);
-                    elastic_bits |= _mm256_movemask_pd(elastic) << (4 * h);
+                    (values[h], touched[h]) = (law.fast_avx(h, delta[h]), true);
                 }
             }
-            let slow = BYTE_MASKS[slow_bits as usize] & self.alive;
-            if let Some(e) = end.as_deref_mut() {
-                // Regime::Elastic is 1, Regime::NoContact 0
-                e.regime[j] = BYTE_MASKS[elastic_bits as usize].to_ne_bytes();
-                for h in 0..2 {
-                    store(&mut e.delta[j], h, delta[h]);
-                }
-            }
-            if slow != 0 {
-                let (mut fa, mut ka, mut da) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-                let mut ra = [[0.0; LANES]; 2];
-                for h in 0..2 {
-                    store(&mut fa, h, force[h]);
-                    store(&mut ka, h, stiffness[h]);
-                    store(&mut da, h, delta[h]);
-                    for (r, x) in ra.iter_mut().zip(&raw) {
-                        store(r, h, x[h]);
-                    }
-                }
-                for l in Self::lanes_of(slow) {
-                    let raw = [ra[0][l], ra[1][l]];
-                    let (f, regime, k) =
-                        self.slow_stiffness(law, (j, l), t, da[l], raw, end.as_deref_mut());
-                    (fa[l], ka[l]) = (f, k);
-                    if let Some(e) = end.as_deref_mut() {
-                        e.regime[j][l] = regime as u8;
-                    }
-                }
-                force = [load(&fa, 0), load(&fa, 1)];
-                stiffness = [load(&ka, 0), load(&ka, 1)];
-            }
+            let (force, stiffness) =
+                tangent_ball(self, law, j, &delta, &touching, &values, touched, rec);
             for h in 0..2 {
                 // only balls with δ > 0 add to the sums, as in the scalar loop
                 let loaded = _mm256_cmp_pd::<_CMP_GT_OQ>(delta[h], zero);
-                let (f, k) = (force[h], stiffness[h]);
-                fx[h] = masked_add(fx[h], _mm256_mul_pd(f, ct[h]), loaded);
-                fy[h] = masked_add(fy[h], _mm256_mul_pd(f, st[h]), loaded);
-                kxx[h] = masked_add(
-                    kxx[h],
-                    _mm256_mul_pd(_mm256_mul_pd(k, ct[h]), ct[h]),
-                    loaded,
-                );
-                kxy[h] = masked_add(
-                    kxy[h],
-                    _mm256_mul_pd(_mm256_mul_pd(k, ct[h]), st[h]),
-                    loaded,
-                );
-                kyy[h] = masked_add(
-                    kyy[h],
-                    _mm256_mul_pd(_mm256_mul_pd(k, st[h]), st[h]),
-                    loaded,
-                );
+                fx[h] = masked_add(fx[h], _mm256_mul_pd(force[h], ct[h]), loaded);
+                fy[h] = masked_add(fy[h], _mm256_mul_pd(force[h], st[h]), loaded);
             }
+            add_stiffness(&mut k_sums, &delta, &ct, &st, &stiffness);
+        }
+        if !at_end {
+            self.fail_stage_faults(rec, t);
         }
         let mut sums = [[0.0; LANES]; 5];
         for h in 0..2 {
             store(&mut sums[0], h, fx[h]);
             store(&mut sums[1], h, fy[h]);
-            store(&mut sums[2], h, kxx[h]);
-            store(&mut sums[3], h, kxy[h]);
-            store(&mut sums[4], h, kyy[h]);
+            store(&mut sums[2], h, k_sums[0][h]);
+            store(&mut sums[3], h, k_sums[1][h]);
+            store(&mut sums[4], h, k_sums[2][h]);
         }
         let [fx, fy, kxx, kxy, kyy] = sums;
         for l in 0..LANES {
@@ -636,7 +821,17 @@ impl Rotors {
             dydt[1][l] = self.gravity[l] + a_u * cw[l] - (fx[l] + damping * y[1][l]) * inv_m;
             dydt[2][l] = y[3][l];
             dydt[3][l] = a_u * sw[l] - (fy[l] + damping * y[3][l]) * inv_m;
-            let c = damping * inv_m;
+        }
+        self.jacobian(&[kxx, kxy, kyy], jac);
+    }
+
+    /// `∂f/∂y` of every lane from the bearing stiffness sums [kxx, kxy, kyy] (N/m): the mass
+    /// and damping terms, the constant entries too.
+    #[inline(always)]
+    fn jacobian(&self, [kxx, kxy, kyy]: &[V; 3], jac: &mut [[V; 4]; 4]) {
+        for l in 0..LANES {
+            let inv_m = self.inv_mass[l];
+            let c = self.damping[l] * inv_m;
             let rows = [
                 [0.0, 1.0, 0.0, 0.0],
                 [-kxx[l] * inv_m, -c, -kxy[l] * inv_m, 0.0],
@@ -651,44 +846,10 @@ impl Rotors {
         }
     }
 
-    /// (force, regime, stiffness) of ball `j` of lane `l` at `delta` off the elastic branch:
-    /// `force_and_stiffness`'s difference straight from the lane form's values at δ and
-    /// δ + h (`raw`: unmasked Q and intermediate at δ, [`LaneContact::off_branch`]; those at
-    /// δ + h from [`LaneContact::raw_at`]) when both lie in one regime the form evaluates
-    /// itself, else the scalar `force_and_stiffness`
-    /// (a NaN interference is a non-finite fault). At a step end the regime's fault and the
-    /// stiffness's are recorded in `end` (the first of each); else a fault stops the lane. A
-    /// faulting ball contributes nothing.
-    #[inline(never)]
-    fn slow_stiffness<C: LaneContact>(
-        &mut self,
-        law: &C,
-        (j, l): (usize, usize),
-        t: f64,
-        delta: f64,
-        raw: [f64; 2],
-        end: Option<&mut StepEnd>,
-    ) -> (f64, Regime, f64) {
-        let h = crate::model::STIFFNESS_STEP * delta;
-        if let Some((f, regime, _)) = law.off_branch(l, delta, raw[0], raw[1]) {
-            let (q_above, aux_above) = law.raw_at(l, delta + h);
-            // δ is not elastic (else the lane were not here), so `elastic_force_stiffness` is
-            // None and `force_and_stiffness` compares the two regimes
-            if let Some((fu, regime_above, _)) = law.off_branch(l, delta + h, q_above, aux_above) {
-                if regime == regime_above {
-                    return (f, regime, (fu - f) / h);
-                }
-            }
-        }
-        let contact = &self.contacts[l];
-        let result = if delta > 0.0 {
-            force_and_stiffness(contact, delta)
-        } else {
-            Err(ContactFault::NonFinite)
-        };
-        match (result, end) {
-            (Ok(r), _) => r,
-            (Err(fault), None) => {
+    /// Stops each running lane whose evaluation at `t` recorded a stage fault in `rec`.
+    fn fail_stage_faults(&mut self, rec: &StepEnd, t: f64) {
+        for l in 0..LANES {
+            if let Some((j, fault)) = rec.stage_fault[l] {
                 self.fail(
                     l,
                     SolveError::Rhs {
@@ -696,25 +857,409 @@ impl Rotors {
                         fault: RotorFault { ball: j + 1, fault },
                     },
                 );
-                (0.0, Regime::NoContact, 0.0)
             }
-            (Err(fault), Some(e)) => {
-                // the saltation evaluates the regime of δ > 0 only (NaN: no contact)
-                let regime = if delta > 0.0 {
-                    contact.evaluate_summary(delta).map(|r| r.1)
-                } else {
-                    Ok(Regime::NoContact)
-                };
-                let regime = match regime {
-                    Ok(r) => r,
-                    Err(f) => {
-                        e.saltation_fault[l].get_or_insert((j, f));
-                        Regime::NoContact
+        }
+    }
+}
+
+/// What the variational equations need of a lane group's simulation over the steady window,
+/// kept by [`Keeper`] as the simulation evaluates it, so that [`alignment`] integrates the
+/// deviation vectors without integrating the state again ([`replay`]): the bearing stiffness
+/// sums of every RK4 evaluation, the step ends where a saltation may apply, and each lane's
+/// first stage fault. The sums are those [`Rotors::rhs_jacobian_avx`] computes at the same
+/// times and states (the simulation's trajectory is the one the variational equations
+/// follow, bit for bit, `flow_indices_from_step`), so the replay gives the separate
+/// integration's results bit for bit.
+pub(crate) struct WindowStore {
+    /// Step of the first kept evaluation (the window's first step).
+    first_step: u64,
+    /// The simulation's RK4 step (s).
+    step: f64,
+    /// [kxx, kxy, kyy] of each lane at stages 1–4 of step `first_step + s`, index s (a step's
+    /// entry is pushed at its first stage, the end of the step before).
+    jacobians: Vec<[[V; 3]; 4]>,
+    /// Step ends with a saltation candidate (a regime change with a force jump, or a regime
+    /// fault), in step order.
+    events: Vec<SaltationEvent>,
+    /// (previous δ, δ, previous regime, regime) of each ball of each event, `balls` per event.
+    ball_records: Vec<(f64, f64, u8, u8)>,
+    balls: usize,
+    /// Each lane's first stage fault: (step, time, ball index, fault).
+    stage_faults: [Option<(u64, f64, usize, ContactFault)>; LANES],
+}
+
+/// One lane's step end for [`LaneTangent::saltation`].
+struct SaltationEvent {
+    /// The step it ends.
+    step: u64,
+    lane: usize,
+    /// State at the step end.
+    y: [f64; 4],
+    /// (cos, sin) of the cage angle there.
+    cage_phase: (f64, f64),
+    /// The first ball whose regime could not be evaluated.
+    fault: Option<(usize, ContactFault)>,
+    /// Index of its first ball record.
+    first_record: usize,
+}
+
+/// The kept window of one lane of a group, for [`alignment`].
+#[derive(Clone)]
+pub(crate) struct Kept {
+    pub store: std::rc::Rc<WindowStore>,
+    pub lane: usize,
+}
+
+impl WindowStore {
+    /// An empty store for evaluations from step `first_step` to the end of a simulation of
+    /// `steps` steps of `step` with `balls` balls.
+    pub(crate) fn new(first_step: u64, steps: u64, step: f64, balls: usize) -> Self {
+        let len = steps.saturating_sub(first_step) as usize + 1;
+        let mut jacobians = SPARE_JACOBIANS.with(|spare| std::mem::take(&mut *spare.borrow_mut()));
+        jacobians.clear();
+        jacobians.reserve(len);
+        WindowStore {
+            first_step,
+            step,
+            jacobians,
+            events: Vec::new(),
+            ball_records: Vec::new(),
+            balls,
+            stage_faults: [None; LANES],
+        }
+    }
+
+    /// Whether `plan`'s integration lies inside what was kept.
+    fn covers(&self, plan: &TangentPlan) -> bool {
+        let s = plan.settings;
+        let steps = (s.transient_renormalisations + s.renormalisations) as u64
+            * s.steps_per_renormalisation.max(1);
+        plan.grid_origin == 0.0
+            && s.step.to_bits() == self.step.to_bits()
+            && plan.first_step == self.first_step
+            && steps < self.jacobians.len() as u64
+    }
+
+    /// Keeps the sums of evaluation `stage` (1–4) of step `step` (stage 1 starts its entry).
+    #[inline(always)]
+    fn keep(&mut self, step: u64, stage: u8, sums: [V; 3]) {
+        if stage == 1 {
+            let zero = [[0.0; LANES]; 3];
+            self.jacobians.push([sums, zero, zero, zero]);
+        } else {
+            let i = (step - self.first_step) as usize;
+            self.jacobians[i][stage as usize - 1] = sums;
+        }
+    }
+}
+
+thread_local! {
+    /// The stiffness buffer of this thread's last store (tens of MB), for the next one: a
+    /// sweep worker keeps one store at a time, and a fresh allocation would be zeroed and
+    /// faulted in page by page again for every lane group.
+    static SPARE_JACOBIANS: std::cell::RefCell<Vec<[[V; 3]; 4]>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
+impl Drop for WindowStore {
+    fn drop(&mut self) {
+        let jacobians = std::mem::take(&mut self.jacobians);
+        // a thread that is exiting has no spare to keep
+        let _ = SPARE_JACOBIANS.try_with(|spare| {
+            let mut spare = spare.borrow_mut();
+            if spare.capacity() < jacobians.capacity() {
+                *spare = jacobians;
+            }
+        });
+    }
+}
+
+/// The [`super::kernel::Evaluator`] that keeps a [`WindowStore`] from the window's first step
+/// on: those evaluations hand each ball to [`TangentBalls`] (the stiffness the variational
+/// equations need, computed from the force's own intermediates), the others are the plain
+/// right-hand side.
+pub(crate) struct Keeper {
+    pub store: WindowStore,
+    /// The records of the evaluation in progress and of the last step end.
+    current: StepEnd,
+    previous: StepEnd,
+}
+
+impl Keeper {
+    pub(crate) fn new(store: WindowStore) -> Self {
+        let n = store.balls;
+        Keeper {
+            store,
+            current: StepEnd::new(n),
+            previous: StepEnd::new(n),
+        }
+    }
+
+    /// After a kept evaluation of stage `stage` of step `n` at `t` (stage 1 at the state `y`
+    /// that ends step n − 1): the saltation candidates of that step end, the stage faults.
+    fn harvest(&mut self, rotors: &Rotors, n: u64, stage: u8, t: f64, y: &[V; 4]) {
+        let store = &mut self.store;
+        if stage == 1 && n > store.first_step {
+            let cur = &self.current;
+            let mut lanes = 0u64;
+            for (now, before) in cur.regime.iter().zip(&self.previous.regime) {
+                lanes |= saltation_flags(*now, *before);
+            }
+            for l in 0..LANES {
+                if cur.saltation_fault[l].is_some() {
+                    lanes |= 1 << (8 * l);
+                }
+            }
+            for l in Rotors::lanes_of(lanes & rotors.alive) {
+                store.events.push(SaltationEvent {
+                    step: n - 1,
+                    lane: l,
+                    y: [y[0][l], y[1][l], y[2][l], y[3][l]],
+                    cage_phase: (cur.cage_phase[0][l], cur.cage_phase[1][l]),
+                    fault: cur.saltation_fault[l],
+                    first_record: store.ball_records.len(),
+                });
+                for j in 0..store.balls {
+                    store.ball_records.push((
+                        self.previous.delta[j][l],
+                        cur.delta[j][l],
+                        self.previous.regime[j][l],
+                        cur.regime[j][l],
+                    ));
+                }
+            }
+        }
+        for l in Rotors::lanes_of(rotors.alive) {
+            if let Some((j, fault)) = self.current.stage_fault[l] {
+                store.stage_faults[l].get_or_insert((n, t, j, fault));
+            }
+        }
+        if stage == 1 {
+            std::mem::swap(&mut self.previous, &mut self.current);
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl super::kernel::Evaluator for Keeper {
+    #[inline(always)]
+    unsafe fn rhs<E: super::kernel::Eval, C: LaneContact>(
+        &mut self,
+        rotors: &mut Rotors,
+        law: &C,
+        t: f64,
+        y: &[V; 4],
+        dydt: &mut [V; 4],
+        record: bool,
+        step: u64,
+        stage: u8,
+    ) {
+        if step < self.store.first_step {
+            return E::rhs(rotors, law, t, y, dydt, record);
+        }
+        let zero = _mm256_setzero_pd();
+        let mut balls = TangentBalls {
+            rec: &mut self.current,
+            sums: [[zero; 2]; 3],
+        };
+        rotors.rhs_avx_with(law, t, y, dydt, record, &mut balls);
+        let mut sums = [[0.0; LANES]; 3];
+        for (out, sum) in sums.iter_mut().zip(&balls.sums) {
+            for h in 0..2 {
+                super::lanes::store(out, h, sum[h]);
+            }
+        }
+        self.store.keep(step, stage, sums);
+        self.harvest(rotors, step, stage, t, y);
+    }
+}
+
+/// The stiffness part of [`Rotors::rhs_jacobian_avx`] as a [`super::lanes::BallHook`]: each
+/// ball's [`tangent_ball`] into the bearing stiffness sums, its records into `rec`.
+#[cfg(target_arch = "x86_64")]
+struct TangentBalls<'a> {
+    rec: &'a mut StepEnd,
+    sums: [[__m256d; 2]; 3],
+}
+
+#[cfg(target_arch = "x86_64")]
+impl super::lanes::BallHook for TangentBalls<'_> {
+    const ON: bool = true;
+
+    #[inline(always)]
+    fn begin(&mut self, cage_phase: [V; 2]) {
+        self.rec.begin(cage_phase);
+    }
+
+    #[inline(always)]
+    unsafe fn ball<C: LaneContact>(
+        &mut self,
+        rotors: &Rotors,
+        law: &C,
+        _t: f64,
+        j: usize,
+        geometry: &[[__m256d; 2]; 4],
+        values: &[[__m256d; 6]; 2],
+        touched: [bool; 2],
+    ) {
+        let [ct, st, delta, touching] = geometry;
+        let (_, stiffness) =
+            tangent_ball(rotors, law, j, delta, touching, values, touched, self.rec);
+        add_stiffness(&mut self.sums, delta, ct, st, &stiffness);
+    }
+}
+
+/// The group's RK4 lanes on AVX2 with `keeper` keeping the window.
+///
+/// # Safety
+/// The CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[multiversion::target("x86_64+avx2")]
+#[allow(clippy::too_many_arguments)]
+pub(crate) unsafe fn rk4_keeping(
+    rotors: &mut Rotors,
+    law: &LaneLaw,
+    t0: f64,
+    y0: [V; 4],
+    h: f64,
+    steps: u64,
+    sink: &mut dyn super::kernel::LaneSink,
+    keeper: &mut Keeper,
+) -> [V; 4] {
+    super::kernel::rk4_law_with::<super::kernel::Avx, _>(
+        rotors, law, t0, y0, h, steps, sink, keeper,
+    )
+}
+
+/// The runs of one kept lane group (`kept[i]` is run i's lane) from their [`WindowStore`]:
+/// result `i` is what [`run_tangent_plan`] gives for run `i`, bit for bit.
+fn replay_group(
+    runs: &[TangentRun<'_>],
+    lanes_of: &[usize],
+    store: &WindowStore,
+    models: Vec<RotorBearing>,
+) -> Vec<Result<AlignmentIndices>> {
+    // lanes without a run here repeat the first run's model and plan and stay stopped
+    let run_of: [Option<usize>; LANES] =
+        std::array::from_fn(|l| lanes_of.iter().position(|&k| k == l));
+    let pick = |l: usize| run_of[l].unwrap_or(0);
+    let models: Vec<RotorBearing> = (0..LANES).map(|l| models[pick(l)].clone()).collect();
+    let plans: [TangentPlan; LANES] = std::array::from_fn(|l| runs[pick(l)].plan);
+    let mut lanes = LaneTangent::new(Rotors::new(&models), models, &plans);
+    lanes.rotors.alive = run_of
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.is_some())
+        .fold(0, |m, (l, _)| m | 0xff << (8 * l));
+    // SAFETY: a store is kept only where the CPU has AVX2.
+    unsafe { replay_avx2(&mut lanes, store, &plans[lanes_of[0]]) };
+    lanes
+        .finish(&plans[lanes_of[0]], LANES)
+        .into_iter()
+        .enumerate()
+        .filter_map(|(l, r)| run_of[l].map(|i| (i, r)))
+        .fold(
+            (0..runs.len()).map(|_| None).collect::<Vec<_>>(),
+            |mut out, (i, r)| {
+                out[i] = Some(r);
+                out
+            },
+        )
+        .into_iter()
+        .map(|r| r.expect("one result per run"))
+        .collect()
+}
+
+/// [`replay`] compiled for AVX2 (its lane loops vectorise).
+///
+/// # Safety
+/// The CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[multiversion::target("x86_64+avx2")]
+unsafe fn replay_avx2(lanes: &mut LaneTangent, store: &WindowStore, plan: &TangentPlan) {
+    replay(lanes, store, plan)
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+unsafe fn replay_avx2(_: &mut LaneTangent, _: &WindowStore, _: &TangentPlan) {
+    unreachable!("stores are kept only where the CPU has AVX2")
+}
+
+/// [`integrate`] from a [`WindowStore`]: the same deviation-vector arithmetic with the kept
+/// stiffness sums, the same checks, saltations and renormalisations in the same order; no
+/// state integration (the kept evaluations were at the run's own states).
+#[inline(always)]
+fn replay(lanes: &mut LaneTangent, store: &WindowStore, plan: &TangentPlan) {
+    let s = plan.settings;
+    let (origin, first, h) = (plan.grid_origin, plan.first_step, s.step);
+    let m = s.steps_per_renormalisation.max(1);
+    let total = s.transient_renormalisations + s.renormalisations;
+    let mut jac = [[[[0.0; LANES]; 4]; 4]; 4];
+    let mut events = store.events.iter().peekable();
+    let mut first_end = true;
+    for k in 0..total {
+        if lanes.rotors.alive == 0 {
+            return;
+        }
+        let start = first + k as u64 * m;
+        for n in start..start + m {
+            let t_next = origin + (n + 1) as f64 * h;
+            // a stage of this step that could not be evaluated (the first fault of the lane)
+            for l in 0..LANES {
+                if let Some((step, time, j, fault)) = store.stage_faults[l] {
+                    if step == n {
+                        lanes.rotors.fail(
+                            l,
+                            SolveError::Rhs {
+                                time,
+                                fault: RotorFault { ball: j + 1, fault },
+                            },
+                        );
                     }
-                };
-                e.stage_fault[l].get_or_insert((j, fault));
-                (0.0, regime, 0.0)
+                }
             }
+            let kept = &store.jacobians[(n - store.first_step) as usize];
+            for (jac, sums) in jac.iter_mut().zip(kept) {
+                lanes.rotors.jacobian(sums, jac);
+            }
+            advance_deviations(&mut lanes.w, [&jac[0], &jac[1], &jac[2], &jac[3]], h);
+            let infinite = infinite_deviations(&lanes.w, &lanes.vectors);
+            for l in 0..LANES {
+                if infinite[l] {
+                    lanes.rotors.fail(l, SolveError::NonFinite { time: t_next });
+                }
+            }
+            while let Some(event) = events.next_if(|e| e.step <= n) {
+                if event.step < n || !lanes.rotors.is_alive(event.lane) {
+                    continue;
+                }
+                lanes.load_event(store, event);
+                lanes.saltation(event.lane, t_next, first_end);
+            }
+            first_end = false;
+            if lanes.rotors.alive == 0 {
+                return;
+            }
+        }
+        lanes.renormalise(k, &s, origin + (start + m) as f64 * h);
+    }
+}
+
+impl LaneTangent {
+    /// The step end of `event` into lane `event.lane`'s state and records.
+    fn load_event(&mut self, store: &WindowStore, event: &SaltationEvent) {
+        let l = event.lane;
+        for i in 0..4 {
+            self.y[i][l] = event.y[i];
+        }
+        (self.end.cage_phase[0][l], self.end.cage_phase[1][l]) = event.cage_phase;
+        self.end.saltation_fault[l] = event.fault;
+        let records = &store.ball_records[event.first_record..event.first_record + store.balls];
+        for (j, &(previous, now, previous_regime, regime)) in records.iter().enumerate() {
+            self.previous_delta[j][l] = previous;
+            self.end.delta[j][l] = now;
+            self.previous_regime[j][l] = previous_regime;
+            self.end.regime[j][l] = regime;
         }
     }
 }
@@ -826,7 +1371,11 @@ mod tests {
         let runs: Vec<TangentRun> = cases
             .iter()
             .zip(&planned)
-            .map(|(case, (plan, _))| TangentRun { case, plan: *plan })
+            .map(|(case, (plan, _))| TangentRun {
+                case,
+                plan: *plan,
+                kept: None,
+            })
             .collect();
         let scalar = assert_lanes_match(&runs);
         assert!(scalar.iter().all(|r| r.is_ok()));
@@ -877,7 +1426,11 @@ mod tests {
             let runs: Vec<TangentRun> = cases
                 .iter()
                 .zip(&planned)
-                .map(|(case, (plan, _))| TangentRun { case, plan: *plan })
+                .map(|(case, (plan, _))| TangentRun {
+                    case,
+                    plan: *plan,
+                    kept: None,
+                })
                 .collect();
             assert!(assert_lanes_match(&runs).iter().all(|r| r.is_ok()));
         }
@@ -908,11 +1461,16 @@ mod tests {
             with(&|p| p.start_state = [0.0, 1e300, 0.0, 1e300]),
             with(&|p| p.metric = [p.metric[0], 1e-300, p.metric[2], 0.0]),
         ]
-        .map(|plan| TangentRun { case: &c, plan })
+        .map(|plan| TangentRun {
+            case: &c,
+            plan,
+            kept: None,
+        })
         .into_iter()
         .chain([
             // another schedule and a scalar-only case split the lane groups
             TangentRun {
+                kept: None,
                 case: &c,
                 plan: with(&|p| {
                     p.settings = FlowIndexSettings {
@@ -924,10 +1482,12 @@ mod tests {
             TangentRun {
                 case: &other,
                 plan: good,
+                kept: None,
             },
             TangentRun {
                 case: &c,
                 plan: good,
+                kept: None,
             },
         ])
         .collect::<Vec<_>>();
@@ -968,7 +1528,11 @@ mod tests {
                 .collect();
             let runs: Vec<TangentRun> = plans
                 .iter()
-                .map(|&plan| TangentRun { case: &c, plan })
+                .map(|&plan| TangentRun {
+                    case: &c,
+                    plan,
+                    kept: None,
+                })
                 .collect();
             for r in assert_lanes_match(&runs) {
                 let time = match r {
@@ -1031,5 +1595,112 @@ mod tests {
         assert!(all[4].as_ref().unwrap().lyapunov.is_none());
         let two = all[5].as_ref().unwrap();
         assert!(two.alignment.is_none() && two.lyapunov.is_some());
+    }
+
+    /// Lane groups simulated with their window kept ([`crate::ensemble::run_keeping`]) give,
+    /// from the kept window alone, the alignment indices and exponents of the separate
+    /// integration of the variational equations (scalar and lanes), bit for bit: undamped
+    /// lanes whose balls cross the Komvopoulos–Ye boundaries (saltations, elastic lanes
+    /// beside them), own speeds and damping, Hertz, groove and whole-deflection forms, a lane
+    /// that fails in the simulation, a group of one and a partial group.
+    #[test]
+    fn kept_windows_replay_the_separate_integration_bit_for_bit() {
+        if !lanes_run() {
+            return;
+        }
+        let groups: Vec<Vec<Case>> = vec![
+            [1.0, 1.46, 1.6, 1.8, 2.0, 2.2, 2.45, 2.6, 1.5, 1.7]
+                .iter()
+                .map(|m| case(0.3, &[("rotor.mass", &m.to_string())]))
+                .collect(),
+            vec![
+                case(0.2, &[("rotor.damping", "0"), ("speed.rpm", "2500")]),
+                case(0.2, &[("rotor.damping", "40"), ("speed.rpm", "3100")]),
+                case(0.2, &[("bearing.clearance", "2e-6"), ("rotor.mass", "2.2")]),
+                // thrown at the race: the interference passes the ball radius, the run fails
+                {
+                    let mut c = case(0.2, &[("rotor.mass", "1.9")]);
+                    c.simulation.initial_state = [0.0, 40.0, 0.0, 0.0];
+                    c
+                },
+                case(
+                    0.2,
+                    &[("contact.yield_stress", "60e6"), ("rotor.mass", "1.9")],
+                ),
+            ],
+            ["1.2", "2.8"]
+                .iter()
+                .map(|m| case(0.2, &[("contact.law", "hertz"), ("rotor.mass", m)]))
+                .collect(),
+            ["1.2", "2.8", "2.0"]
+                .iter()
+                .map(|m| {
+                    let sets = [
+                        ("contact.law", "hertz"),
+                        ("contact.geometry", "groove"),
+                        ("rotor.mass", m),
+                    ];
+                    case(0.2, &sets)
+                })
+                .collect(),
+            ["1.5", "2.4"]
+                .iter()
+                .map(|m| {
+                    case(
+                        0.2,
+                        &[("contact.deflection_sharing", "whole"), ("rotor.mass", m)],
+                    )
+                })
+                .collect(),
+        ];
+        let mut replayed = 0;
+        for cases in &groups {
+            let mut recorders: Vec<Recorder> = cases
+                .iter()
+                .map(|c| Recorder::new(analysis::window_start(c), 1))
+                .collect();
+            let mut runs: Vec<super::super::Run> = cases
+                .iter()
+                .zip(recorders.iter_mut())
+                .map(|(c, r)| super::super::Run::new(c, r))
+                .collect();
+            let (reports, kept) = super::super::run_keeping(&mut runs);
+            drop(runs);
+            let windows: Vec<(&Case, &[simulate::StoredSample])> = cases
+                .iter()
+                .zip(&reports)
+                .zip(&recorders)
+                .map(|((c, report), rec)| match report {
+                    Ok(_) => (c, &rec.samples[..]),
+                    Err(_) => (c, &[][..]),
+                })
+                .collect();
+            // a group of one and a partial group replay from the same store
+            for (lo, hi) in [(0, windows.len()), (1, 2), (0, windows.len().min(3))] {
+                let (w, k) = (&windows[lo..hi], &kept[lo..hi]);
+                let from_store = analysis::alignment_all_kept(w, k);
+                let separate = analysis::alignment_all(w);
+                for (i, (a, b)) in from_store.iter().zip(&separate).enumerate() {
+                    assert_eq!(format!("{a:?}"), format!("{b:?}"), "run {}", lo + i);
+                }
+                for ((case, samples), k) in w.iter().zip(k) {
+                    if let Some(k) = k {
+                        let plan = analysis::tangent_plan(case, samples).unwrap().unwrap();
+                        assert!(k.store.covers(&plan), "the store covers the plan");
+                        replayed += 1;
+                    }
+                }
+                // and each is the scalar integration's
+                for ((case, samples), b) in w.iter().zip(&separate) {
+                    if let Some(Ok(plan)) = analysis::tangent_plan(case, samples) {
+                        let scalar = run_tangent_plan(case, &plan);
+                        assert_eq!(format!("{:?}", b.as_ref().unwrap()), format!("{scalar:?}"));
+                    }
+                }
+            }
+            let failed = reports.iter().filter(|r| r.is_err()).count();
+            assert_eq!(kept.iter().filter(|k| k.is_none()).count(), failed);
+        }
+        assert!(replayed > 0);
     }
 }

@@ -65,7 +65,7 @@ pub(crate) fn run_point_block(spec: &SweepSpec, first: u64, end: u64) -> Vec<Vec
         .zip(recorders.iter_mut())
         .map(|(c, r)| ensemble::Run::new(c, r))
         .collect();
-    let reports = ensemble::run(&mut runs);
+    let (reports, kept) = ensemble::run_keeping(&mut runs);
     drop(runs);
     // the variational equations of the points whose analyses integrate them, in lanes too
     // (the failed runs' empty records ask for none)
@@ -78,7 +78,8 @@ pub(crate) fn run_point_block(spec: &SweepSpec, first: u64, end: u64) -> Vec<Vec
             Err(_) => (case, &[][..]),
         })
         .collect();
-    let mut given = analysis::alignment_all(&windows).into_iter();
+    let mut given = analysis::alignment_all_kept(&windows, &kept).into_iter();
+    drop(kept);
     drop(windows);
     let simulation_share = started.elapsed().as_secs_f64() / indices.len() as f64;
     let mut reports = reports.into_iter();
