@@ -915,13 +915,10 @@ impl WindowStore {
     /// `steps` steps of `step` with `balls` balls.
     pub(crate) fn new(first_step: u64, steps: u64, step: f64, balls: usize) -> Self {
         let len = steps.saturating_sub(first_step) as usize + 1;
-        let mut jacobians = SPARE_JACOBIANS.with(|spare| std::mem::take(&mut *spare.borrow_mut()));
-        jacobians.clear();
-        jacobians.reserve(len);
         WindowStore {
             first_step,
             step,
-            jacobians,
+            jacobians: Vec::with_capacity(len),
             events: Vec::new(),
             ball_records: Vec::new(),
             balls,
@@ -950,27 +947,6 @@ impl WindowStore {
             let i = (step - self.first_step) as usize;
             self.jacobians[i][stage as usize - 1] = sums;
         }
-    }
-}
-
-thread_local! {
-    /// The stiffness buffer of this thread's last store (tens of MB), for the next one: a
-    /// sweep worker keeps one store at a time, and a fresh allocation would be zeroed and
-    /// faulted in page by page again for every lane group.
-    static SPARE_JACOBIANS: std::cell::RefCell<Vec<[[V; 3]; 4]>> =
-        const { std::cell::RefCell::new(Vec::new()) };
-}
-
-impl Drop for WindowStore {
-    fn drop(&mut self) {
-        let jacobians = std::mem::take(&mut self.jacobians);
-        // a thread that is exiting has no spare to keep
-        let _ = SPARE_JACOBIANS.try_with(|spare| {
-            let mut spare = spare.borrow_mut();
-            if spare.capacity() < jacobians.capacity() {
-                *spare = jacobians;
-            }
-        });
     }
 }
 
