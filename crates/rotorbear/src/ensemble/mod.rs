@@ -306,7 +306,9 @@ fn run_group(
             run,
         })
         .collect();
-    let keeps = window.filter(|_| isa == Isa::Auto && Isa::Avx2.is_available());
+    let keeps = window.filter(|&first| {
+        isa == Isa::Auto && Isa::Avx2.is_available() && tangent::WindowStore::fits(first, steps)
+    });
     let (y, store) = match keeps {
         #[cfg(target_arch = "x86_64")]
         Some(first) => {

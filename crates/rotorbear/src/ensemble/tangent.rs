@@ -911,6 +911,18 @@ pub(crate) struct Kept {
 }
 
 impl WindowStore {
+    /// The largest store a lane group keeps (bytes of stiffness sums, 768 a step): 87 381
+    /// window steps, 2.9 s at `solver.dt` = 1/30 000 s. Longer windows take the separate
+    /// integration, so a sweep worker never holds more than this on top of its samples.
+    pub(crate) const MAX_BYTES: u64 = 64 << 20;
+
+    /// Whether the store of a simulation of `steps` steps kept from step `first_step` stays
+    /// within [`WindowStore::MAX_BYTES`].
+    pub(crate) fn fits(first_step: u64, steps: u64) -> bool {
+        let entries = steps.saturating_sub(first_step) + 1;
+        entries.saturating_mul(std::mem::size_of::<[[V; 3]; 4]>() as u64) <= Self::MAX_BYTES
+    }
+
     /// An empty store for evaluations from step `first_step` to the end of a simulation of
     /// `steps` steps of `step` with `balls` balls.
     pub(crate) fn new(first_step: u64, steps: u64, step: f64, balls: usize) -> Self {
@@ -1287,6 +1299,29 @@ mod tests {
         on
     }
 
+    /// Lane groups of the other contact forms: Hertz, the groove geometry with Hertz (three
+    /// runs), the whole deflection on one race.
+    fn other_form_groups() -> Vec<Vec<Case>> {
+        let group = |masses: &[&str], sets: &[(&str, &str)]| -> Vec<Case> {
+            masses
+                .iter()
+                .map(|m| {
+                    let mut all = sets.to_vec();
+                    all.push(("rotor.mass", m));
+                    case(0.2, &all)
+                })
+                .collect()
+        };
+        vec![
+            group(&["1.2", "2.8"], &[("contact.law", "hertz")]),
+            group(
+                &["1.2", "2.8", "2.0"],
+                &[("contact.law", "hertz"), ("contact.geometry", "groove")],
+            ),
+            group(&["1.5", "2.4"], &[("contact.deflection_sharing", "whole")]),
+        ]
+    }
+
     /// Lanes against the scalar integration of each run; returns the scalar results.
     fn assert_lanes_match(runs: &[TangentRun<'_>]) -> Vec<Result<AlignmentIndices>> {
         let lanes = alignment(runs);
@@ -1362,41 +1397,16 @@ mod tests {
         if !lanes_run() {
             return;
         }
-        let groups: Vec<Vec<Case>> = vec![
-            vec![
-                case(0.2, &[("rotor.damping", "0"), ("speed.rpm", "2500")]),
-                case(0.2, &[("rotor.damping", "40"), ("speed.rpm", "3100")]),
-                case(0.2, &[("bearing.clearance", "2e-6"), ("rotor.mass", "2.2")]),
-                case(
-                    0.2,
-                    &[("contact.yield_stress", "60e6"), ("rotor.mass", "1.9")],
-                ),
-            ],
-            ["1.2", "2.8"]
-                .iter()
-                .map(|m| case(0.2, &[("contact.law", "hertz"), ("rotor.mass", m)]))
-                .collect(),
-            ["1.2", "2.8"]
-                .iter()
-                .map(|m| {
-                    let sets = [
-                        ("contact.law", "hertz"),
-                        ("contact.geometry", "groove"),
-                        ("rotor.mass", m),
-                    ];
-                    case(0.2, &sets)
-                })
-                .collect(),
-            ["1.5", "2.4"]
-                .iter()
-                .map(|m| {
-                    case(
-                        0.2,
-                        &[("contact.deflection_sharing", "whole"), ("rotor.mass", m)],
-                    )
-                })
-                .collect(),
-        ];
+        let mut groups: Vec<Vec<Case>> = vec![vec![
+            case(0.2, &[("rotor.damping", "0"), ("speed.rpm", "2500")]),
+            case(0.2, &[("rotor.damping", "40"), ("speed.rpm", "3100")]),
+            case(0.2, &[("bearing.clearance", "2e-6"), ("rotor.mass", "2.2")]),
+            case(
+                0.2,
+                &[("contact.yield_stress", "60e6"), ("rotor.mass", "1.9")],
+            ),
+        ]];
+        groups.extend(other_form_groups());
         for cases in &groups {
             let planned = plans(cases);
             let runs: Vec<TangentRun> = cases
@@ -1584,7 +1594,7 @@ mod tests {
         if !lanes_run() {
             return;
         }
-        let groups: Vec<Vec<Case>> = vec![
+        let mut groups: Vec<Vec<Case>> = vec![
             [1.0, 1.46, 1.6, 1.8, 2.0, 2.2, 2.45, 2.6, 1.5, 1.7]
                 .iter()
                 .map(|m| case(0.3, &[("rotor.mass", &m.to_string())]))
@@ -1604,31 +1614,8 @@ mod tests {
                     &[("contact.yield_stress", "60e6"), ("rotor.mass", "1.9")],
                 ),
             ],
-            ["1.2", "2.8"]
-                .iter()
-                .map(|m| case(0.2, &[("contact.law", "hertz"), ("rotor.mass", m)]))
-                .collect(),
-            ["1.2", "2.8", "2.0"]
-                .iter()
-                .map(|m| {
-                    let sets = [
-                        ("contact.law", "hertz"),
-                        ("contact.geometry", "groove"),
-                        ("rotor.mass", m),
-                    ];
-                    case(0.2, &sets)
-                })
-                .collect(),
-            ["1.5", "2.4"]
-                .iter()
-                .map(|m| {
-                    case(
-                        0.2,
-                        &[("contact.deflection_sharing", "whole"), ("rotor.mass", m)],
-                    )
-                })
-                .collect(),
         ];
+        groups.extend(other_form_groups());
         let mut replayed = 0;
         for cases in &groups {
             let mut recorders: Vec<Recorder> = cases
@@ -1678,5 +1665,35 @@ mod tests {
             assert_eq!(kept.iter().filter(|k| k.is_none()).count(), failed);
         }
         assert!(replayed > 0);
+    }
+
+    /// A window longer than [`WindowStore::MAX_BYTES`] allows is not kept: the runs take the
+    /// separate integration (the same results), so a long window costs no more memory than
+    /// before.
+    #[test]
+    fn windows_beyond_the_store_limit_are_not_kept() {
+        if !lanes_run() {
+            return;
+        }
+        let cases: Vec<Case> = ["1.5", "2.0"]
+            .iter()
+            .map(|m| case(6.0, &[("rotor.damping", "30"), ("rotor.mass", m)]))
+            .collect();
+        let first = analysis::tangent_first_step(&cases[0]).unwrap();
+        let steps = (6.0 / cases[0].solver.dt).round() as u64;
+        assert!(!WindowStore::fits(first, steps));
+        assert!(WindowStore::fits(first, first + 80_000));
+        let mut recorders: Vec<Recorder> = cases
+            .iter()
+            .map(|c| Recorder::new(analysis::window_start(c), 1))
+            .collect();
+        let mut runs: Vec<super::super::Run> = cases
+            .iter()
+            .zip(recorders.iter_mut())
+            .map(|(c, r)| super::super::Run::new(c, r))
+            .collect();
+        let (reports, kept) = super::super::run_keeping(&mut runs);
+        assert!(reports.iter().all(|r| r.is_ok()));
+        assert!(kept.iter().all(|k| k.is_none()));
     }
 }
