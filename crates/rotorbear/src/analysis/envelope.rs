@@ -61,7 +61,7 @@ pub fn envelope(signal: &[f64], dt: f64, band: (f64, f64)) -> Result<Vec<f64>> {
     Ok(band_passed
         .iter()
         .zip(&quadrature)
-        .map(|(a, b)| scale * a.hypot(*b))
+        .map(|(a, b)| scale * super::spectrum::magnitude(*a, *b))
         .collect())
 }
 
@@ -163,7 +163,9 @@ pub fn characteristic_lines(
             CharacteristicLine {
                 name: name.to_string(),
                 frequency_hz: f,
-                amplitude: hit.map_or(0.0, |(_, l)| l.amplitude_x.hypot(l.amplitude_y)),
+                amplitude: hit.map_or(0.0, |(_, l)| {
+                    super::spectrum::magnitude(l.amplitude_x, l.amplitude_y)
+                }),
                 rank: hit.map(|(i, _)| i + 1),
             }
         })

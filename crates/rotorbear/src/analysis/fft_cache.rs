@@ -228,7 +228,7 @@ mod tests {
                 } else {
                     2.0
                 };
-                one_sided * c.norm() / gain
+                one_sided * crate::analysis::spectrum::magnitude(c.re, c.im) / gain
             })
             .collect()
     }

@@ -83,9 +83,19 @@ pub fn amplitude_spectrum(signal: &[f64], dt: f64) -> Result<Vec<f64>> {
         Ok(c.output
             .iter()
             .enumerate()
-            .map(|(k, c)| one_sided(k, n) * c.norm() / gain)
+            .map(|(k, c)| one_sided(k, n) * magnitude(c.re, c.im) / gain)
             .collect())
     })
+}
+
+/// √(a² + b²), the modulus of a + ib, rounded twice more than `f64::hypot` (≤ 2 ulp, hypot
+/// ≤ 1) and without its guard against overflow and underflow of the squares: the spectra's
+/// and envelopes' values are amplitudes of physical records, far inside both ranges (their
+/// squares overflow beyond 1e154 and underflow below 1e-154), and hypot was 2–3 % of a
+/// sweep's time.
+#[inline]
+pub(crate) fn magnitude(a: f64, b: f64) -> f64 {
+    (a * a + b * b).sqrt()
 }
 
 /// [`amplitude_spectrum`] of `x` and of `y` from ONE complex FFT of length N of
@@ -120,8 +130,9 @@ fn amplitude_spectra_pair(x: &[f64], y: &[f64], dt: f64) -> Result<(Vec<f64>, Ve
             let zk = c.buffer[k];
             let zc = c.buffer[(n - k) % n].conj();
             let scale = one_sided(k, n);
-            ax.push(scale * ((zk + zc) * 0.5).norm() / gain);
-            ay.push(scale * ((zk - zc) * 0.5).norm() / gain);
+            let (px, py) = ((zk + zc) * 0.5, (zk - zc) * 0.5);
+            ax.push(scale * magnitude(px.re, px.im) / gain);
+            ay.push(scale * magnitude(py.re, py.im) / gain);
         }
         Ok((ax, ay))
     })
@@ -143,7 +154,7 @@ impl Spectrum {
     }
 
     fn combined(&self, k: usize) -> f64 {
-        self.amplitude_x[k].hypot(self.amplitude_y[k])
+        magnitude(self.amplitude_x[k], self.amplitude_y[k])
     }
 
     /// Lines: bins whose combined amplitude √(A_x² + A_y²) is a strict local maximum over ±2
@@ -204,9 +215,8 @@ impl Spectrum {
             })
             .collect();
         lines.sort_by(|p, q| {
-            q.amplitude_x
-                .hypot(q.amplitude_y)
-                .total_cmp(&p.amplitude_x.hypot(p.amplitude_y))
+            magnitude(q.amplitude_x, q.amplitude_y)
+                .total_cmp(&magnitude(p.amplitude_x, p.amplitude_y))
         });
         lines
     }
