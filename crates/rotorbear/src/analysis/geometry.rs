@@ -245,7 +245,7 @@ impl SmallDistances {
     /// distances' values, in any order) where that gives the same: every distance left out is
     /// above the cut, so where the cut is at or above every threshold they count below none
     /// of them; a threshold above the cut (the largest radius² can round an ulp above the
-    /// d2[hi] it came from) counts all of `d2`.
+    /// `d2[hi]` it came from) counts all of `d2`.
     fn counts_below(&self, kept: &[f64], d2: &[f64], thresholds: &[f64]) -> Vec<usize> {
         let top = thresholds.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         if self.complete || top <= self.cut {

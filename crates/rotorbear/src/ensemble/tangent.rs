@@ -29,6 +29,17 @@
 //! [`Rotors::set_time_grid_walked`]), one walk for all renormalisation intervals, so each lane
 //! integrates its run's sampled trajectory bit for bit.
 //!
+//! A sweep's lane group need not integrate its window twice: [`Keeper`] rides along the
+//! simulation's RK4 lanes from the window's first step, hands every ball of every evaluation to
+//! [`tangent_ball`] from the force's own lane-form values (the stiffness the variational
+//! equations need, the records of the saltations), and keeps the bearing stiffness sums, the
+//! saltation candidates and each lane's first stage fault in a [`WindowStore`]. Since the
+//! simulation's trajectory is the one the variational equations follow, [`replay`] then
+//! integrates only the deviation vectors from the store, with [`integrate`]'s arithmetic, checks
+//! and saltations, and gives its results bit for bit. A store is capped at
+//! [`WindowStore::MAX_BYTES`]; beyond it, and wherever the store does not cover a run's plan,
+//! the separate integration runs.
+//!
 //! Lanes run where the CPU has AVX2; elsewhere every run takes the scalar path.
 
 // One lane index across several per-lane arrays reads as the scalar formula it repeats.
