@@ -1310,6 +1310,30 @@ mod tests {
         on
     }
 
+    /// `cases` simulated by [`crate::ensemble::run_keeping`], each recording its steady window:
+    /// (the recorders, the reports, the kept windows).
+    #[allow(clippy::type_complexity)]
+    fn simulate_keeping(
+        cases: &[Case],
+    ) -> (
+        Vec<Recorder>,
+        Vec<Result<simulate::RunReport>>,
+        Vec<Option<Kept>>,
+    ) {
+        let mut recorders: Vec<Recorder> = cases
+            .iter()
+            .map(|c| Recorder::new(analysis::window_start(c), 1))
+            .collect();
+        let mut runs: Vec<super::super::Run> = cases
+            .iter()
+            .zip(recorders.iter_mut())
+            .map(|(c, r)| super::super::Run::new(c, r))
+            .collect();
+        let (reports, kept) = super::super::run_keeping(&mut runs);
+        drop(runs);
+        (recorders, reports, kept)
+    }
+
     /// Lane groups of the other contact forms: Hertz, the groove geometry with Hertz (three
     /// runs), the whole deflection on one race.
     fn other_form_groups() -> Vec<Vec<Case>> {
@@ -1629,17 +1653,7 @@ mod tests {
         groups.extend(other_form_groups());
         let mut replayed = 0;
         for cases in &groups {
-            let mut recorders: Vec<Recorder> = cases
-                .iter()
-                .map(|c| Recorder::new(analysis::window_start(c), 1))
-                .collect();
-            let mut runs: Vec<super::super::Run> = cases
-                .iter()
-                .zip(recorders.iter_mut())
-                .map(|(c, r)| super::super::Run::new(c, r))
-                .collect();
-            let (reports, kept) = super::super::run_keeping(&mut runs);
-            drop(runs);
+            let (recorders, reports, kept) = simulate_keeping(cases);
             let windows: Vec<(&Case, &[simulate::StoredSample])> = cases
                 .iter()
                 .zip(&reports)
@@ -1694,16 +1708,7 @@ mod tests {
         let steps = (6.0 / cases[0].solver.dt).round() as u64;
         assert!(!WindowStore::fits(first, steps));
         assert!(WindowStore::fits(first, first + 80_000));
-        let mut recorders: Vec<Recorder> = cases
-            .iter()
-            .map(|c| Recorder::new(analysis::window_start(c), 1))
-            .collect();
-        let mut runs: Vec<super::super::Run> = cases
-            .iter()
-            .zip(recorders.iter_mut())
-            .map(|(c, r)| super::super::Run::new(c, r))
-            .collect();
-        let (reports, kept) = super::super::run_keeping(&mut runs);
+        let (_, reports, kept) = simulate_keeping(&cases);
         assert!(reports.iter().all(|r| r.is_ok()));
         assert!(kept.iter().all(|k| k.is_none()));
     }
