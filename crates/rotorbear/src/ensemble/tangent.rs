@@ -1152,20 +1152,14 @@ fn replay_group(
         .fold(0, |m, (l, _)| m | 0xff << (8 * l));
     // SAFETY: a store is kept only where the CPU has AVX2.
     unsafe { replay_avx2(&mut lanes, store, &plans[lanes_of[0]]) };
-    lanes
+    let mut by_lane: Vec<Option<Result<AlignmentIndices>>> = lanes
         .finish(&plans[lanes_of[0]], LANES)
         .into_iter()
-        .enumerate()
-        .filter_map(|(l, r)| run_of[l].map(|i| (i, r)))
-        .fold(
-            (0..runs.len()).map(|_| None).collect::<Vec<_>>(),
-            |mut out, (i, r)| {
-                out[i] = Some(r);
-                out
-            },
-        )
-        .into_iter()
-        .map(|r| r.expect("one result per run"))
+        .map(Some)
+        .collect();
+    lanes_of
+        .iter()
+        .map(|&l| by_lane[l].take().expect("one result per lane"))
         .collect()
 }
 
