@@ -363,18 +363,30 @@ fn saltation_flags(now: [u8; LANES], before: [u8; LANES]) -> u64 {
     changed & plastic
 }
 
-/// `TangentRk4`'s matrix–vector product `J·v` in every lane: the full 4 × 4 sum, in order.
-#[inline(always)]
-fn mat_vec(jac: &[[V; 4]; 4], v: &[V; 4], out: &mut [V; 4]) {
-    for i in 0..4 {
-        for l in 0..LANES {
-            let mut s = 0.0;
-            for k in 0..4 {
-                s += jac[i][k][l] * v[k][l];
-            }
-            out[i][l] = s;
-        }
-    }
+/// The rotor's `∂f/∂y` in every lane, by its two rows that are not constant. For the state
+/// (x, ẋ, y, ẏ) it is
+///
+/// ```text
+/// [    0       1       0      0  ]
+/// [ −kxx/m   −c/m   −kxy/m    0  ]    x: the row of ẍ
+/// [    0       0       0      1  ]
+/// [ −kxy/m     0    −kyy/m  −c/m ]    y: the row of ÿ
+/// ```
+///
+/// with the bearing stiffness sums k (N/m), the mass m and the damping c.
+#[derive(Clone, Copy)]
+struct LaneJacobian {
+    /// ∂ẍ/∂(x, ẋ, y).
+    x: [V; 3],
+    /// ∂ÿ/∂(x, y, ẏ).
+    y: [V; 3],
+}
+
+impl LaneJacobian {
+    const ZERO: LaneJacobian = LaneJacobian {
+        x: [[0.0; LANES]; 3],
+        y: [[0.0; LANES]; 3],
+    };
 }
 
 /// `out = y + a·k` in every lane.
@@ -419,7 +431,7 @@ unsafe fn integrate<C: LaneContact>(lanes: &mut LaneTangent, law: &C, plan: &Tan
     let m = s.steps_per_renormalisation.max(1);
     let total = s.transient_renormalisations + s.renormalisations;
     let zero = [[0.0; LANES]; 4];
-    let mut jac = [[[0.0; LANES]; 4]; 4];
+    let mut jac = LaneJacobian::ZERO;
     let (mut jac2, mut jac3, mut jac4) = (jac, jac, jac);
     let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (zero, zero, zero, zero, zero);
     let mut first_end = true;
@@ -509,30 +521,90 @@ unsafe fn integrate<C: LaneContact>(lanes: &mut LaneTangent, law: &C, plan: &Tan
 }
 
 /// One RK4 step of `h` of the deviation vectors `w` of every lane, with the Jacobians of the
-/// step's four stages: `TangentRk4`'s arithmetic, operation for operation.
+/// step's four stages: `TangentRk4`'s arithmetic, operation for operation, in AVX registers
+/// (four lanes at a time, one vector's stages without leaving them).
+///
+/// The products `J·v` leave out the terms of the Jacobian's constant zeros and ones
+/// ([`LaneJacobian`]): `mat_vec`'s sum in its order without them is the same number whenever
+/// it is not zero (adding ±0 to a non-zero sum or multiplying by 1 changes nothing), so only
+/// the sign of an exact zero can differ, which no norm, product or sum of the deviation
+/// vectors sees.
+///
+/// # Safety
+/// AVX.
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn advance_deviations(w: &mut [[V; 4]; 3], jac: [&[[V; 4]; 4]; 4], h: f64) {
-    let zero = [[0.0; LANES]; 4];
-    let mut w1 = [zero; 3];
-    let (mut w2, mut w3, mut w4, mut wtmp) = (w1, w1, w1, w1);
-    for v in 0..3 {
-        mat_vec(jac[0], &w[v], &mut w1[v]);
-        stage(&mut wtmp[v], &w[v], 0.5 * h, &w1[v]);
-        mat_vec(jac[1], &wtmp[v], &mut w2[v]);
-        stage(&mut wtmp[v], &w[v], 0.5 * h, &w2[v]);
-        mat_vec(jac[2], &wtmp[v], &mut w3[v]);
-        stage(&mut wtmp[v], &w[v], h, &w3[v]);
-        mat_vec(jac[3], &wtmp[v], &mut w4[v]);
-    }
-    let sixth = h / 6.0;
-    for v in 0..3 {
-        for i in 0..4 {
-            for l in 0..LANES {
-                w[v][i][l] +=
-                    sixth * (w1[v][i][l] + 2.0 * (w2[v][i][l] + w3[v][i][l]) + w4[v][i][l]);
+unsafe fn advance_deviations(w: &mut [[V; 4]; 3], jac: [&LaneJacobian; 4], h: f64) {
+    use super::lanes::{load, store};
+    let (half_h, full_h) = (_mm256_set1_pd(0.5 * h), _mm256_set1_pd(h));
+    let (sixth, two) = (_mm256_set1_pd(h / 6.0), _mm256_set1_pd(2.0));
+    let zero = _mm256_setzero_pd();
+    for half in 0..2 {
+        let mut rows = [[[zero; 3]; 2]; 4];
+        for (r, j) in rows.iter_mut().zip(jac) {
+            for c in 0..3 {
+                r[0][c] = load(&j.x[c], half);
+                r[1][c] = load(&j.y[c], half);
+            }
+        }
+        for wv in w.iter_mut() {
+            let mut w0 = [zero; 4];
+            for i in 0..4 {
+                w0[i] = load(&wv[i], half);
+            }
+            let k1 = jacobian_times(&rows[0], &w0);
+            let k2 = jacobian_times(&rows[1], &stage_avx(&w0, half_h, &k1));
+            let k3 = jacobian_times(&rows[2], &stage_avx(&w0, half_h, &k2));
+            let k4 = jacobian_times(&rows[3], &stage_avx(&w0, full_h, &k3));
+            for i in 0..4 {
+                let sum = _mm256_add_pd(
+                    _mm256_add_pd(k1[i], _mm256_mul_pd(two, _mm256_add_pd(k2[i], k3[i]))),
+                    k4[i],
+                );
+                store(
+                    &mut wv[i],
+                    half,
+                    _mm256_add_pd(w0[i], _mm256_mul_pd(sixth, sum)),
+                );
             }
         }
     }
+}
+
+/// `J·v` of four lanes with `J`'s rows of ẍ and ÿ ([`LaneJacobian`]).
+///
+/// # Safety
+/// AVX.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn jacobian_times(rows: &[[__m256d; 3]; 2], v: &[__m256d; 4]) -> [__m256d; 4] {
+    let [[a, b, c], [d, e, f]] = *rows;
+    [
+        v[1],
+        _mm256_add_pd(
+            _mm256_add_pd(_mm256_mul_pd(a, v[0]), _mm256_mul_pd(b, v[1])),
+            _mm256_mul_pd(c, v[2]),
+        ),
+        v[3],
+        _mm256_add_pd(
+            _mm256_add_pd(_mm256_mul_pd(d, v[0]), _mm256_mul_pd(e, v[2])),
+            _mm256_mul_pd(f, v[3]),
+        ),
+    ]
+}
+
+/// `y + a·k` of four lanes.
+///
+/// # Safety
+/// AVX.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn stage_avx(y: &[__m256d; 4], a: __m256d, k: &[__m256d; 4]) -> [__m256d; 4] {
+    let mut out = *y;
+    for i in 0..4 {
+        out[i] = _mm256_add_pd(y[i], _mm256_mul_pd(a, k[i]));
+    }
+    out
 }
 
 /// The lanes with a non-finite component in one of the deviation vectors they integrate.
@@ -778,7 +850,7 @@ impl Rotors {
         t: f64,
         y: &[V; 4],
         dydt: &mut [V; 4],
-        jac: &mut [[V; 4]; 4],
+        jac: &mut LaneJacobian,
         rec: &mut StepEnd,
         at_end: bool,
     ) {
@@ -836,24 +908,19 @@ impl Rotors {
         self.jacobian(&[kxx, kxy, kyy], jac);
     }
 
-    /// `∂f/∂y` of every lane from the bearing stiffness sums [kxx, kxy, kyy] (N/m): the mass
-    /// and damping terms, the constant entries too.
+    /// `∂f/∂y` of every lane from the bearing stiffness sums [kxx, kxy, kyy] (N/m) with the
+    /// mass and damping terms: `RotorBearing::rhs_jacobian`'s entries.
     #[inline(always)]
-    fn jacobian(&self, [kxx, kxy, kyy]: &[V; 3], jac: &mut [[V; 4]; 4]) {
+    fn jacobian(&self, [kxx, kxy, kyy]: &[V; 3], jac: &mut LaneJacobian) {
         for l in 0..LANES {
             let inv_m = self.inv_mass[l];
             let c = self.damping[l] * inv_m;
-            let rows = [
-                [0.0, 1.0, 0.0, 0.0],
-                [-kxx[l] * inv_m, -c, -kxy[l] * inv_m, 0.0],
-                [0.0, 0.0, 0.0, 1.0],
-                [-kxy[l] * inv_m, 0.0, -kyy[l] * inv_m, -c],
-            ];
-            for i in 0..4 {
-                for k in 0..4 {
-                    jac[i][k][l] = rows[i][k];
-                }
-            }
+            jac.x[0][l] = -kxx[l] * inv_m;
+            jac.x[1][l] = -c;
+            jac.x[2][l] = -kxy[l] * inv_m;
+            jac.y[0][l] = -kxy[l] * inv_m;
+            jac.y[1][l] = -kyy[l] * inv_m;
+            jac.y[2][l] = -c;
         }
     }
 
@@ -1181,13 +1248,14 @@ unsafe fn replay_avx2(_: &mut LaneTangent, _: &WindowStore, _: &TangentPlan) {
 /// [`integrate`] from a [`WindowStore`]: the same deviation-vector arithmetic with the kept
 /// stiffness sums, the same checks, saltations and renormalisations in the same order; no
 /// state integration (the kept evaluations were at the run's own states).
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn replay(lanes: &mut LaneTangent, store: &WindowStore, plan: &TangentPlan) {
+unsafe fn replay(lanes: &mut LaneTangent, store: &WindowStore, plan: &TangentPlan) {
     let s = plan.settings;
     let (origin, first, h) = (plan.grid_origin, plan.first_step, s.step);
     let m = s.steps_per_renormalisation.max(1);
     let total = s.transient_renormalisations + s.renormalisations;
-    let mut jac = [[[[0.0; LANES]; 4]; 4]; 4];
+    let mut jac = [LaneJacobian::ZERO; 4];
     let mut events = store.events.iter().peekable();
     let mut first_end = true;
     for k in 0..total {
@@ -1705,5 +1773,97 @@ mod tests {
         let (_, reports, kept) = simulate_keeping(&cases);
         assert!(reports.iter().all(|r| r.is_ok()));
         assert!(kept.iter().all(|k| k.is_none()));
+    }
+
+    proptest::proptest! {
+        /// One step of the deviation vectors in AVX with the Jacobian's two rows equals
+        /// `TangentRk4`'s step with the full 4 × 4 Jacobian and `solver::mat_vec` (its sums
+        /// in order, the constant zeros and ones included), bit for bit but for the sign of
+        /// an exact zero.
+        #[test]
+        fn the_deviation_step_is_tangent_rk4s_with_the_full_jacobian(
+            seed in proptest::prelude::any::<u64>(),
+            h in 1e-6f64..1e-3,
+            zeros in 0u32..4,
+        ) {
+            if !lanes_run() {
+                return Ok(());
+            }
+            // a simple generator: the values of stiffness sums, masses and deviations span
+            // several decades and both signs; with `zeros`, some are exact zeros
+            let mut state = seed | 1;
+            let mut next = |scale: f64| {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+                if zeros > 0 && state % 7 < zeros as u64 {
+                    0.0
+                } else {
+                    scale * (2.0 * u - 1.0) * 10f64.powf(4.0 * u - 2.0)
+                }
+            };
+            let stage_jacs: Vec<[[[f64; 4]; 4]; LANES]> = (0..4)
+                .map(|_| {
+                    std::array::from_fn(|_| {
+                        let (kxx, kxy, kyy) = (next(1e7), next(1e6), next(1e7));
+                        let (inv_m, c) = (1.0 / (1.0 + next(1.0).abs()), next(50.0));
+                        [
+                            [0.0, 1.0, 0.0, 0.0],
+                            [-kxx * inv_m, -c, -kxy * inv_m, 0.0],
+                            [0.0, 0.0, 0.0, 1.0],
+                            [-kxy * inv_m, 0.0, -kyy * inv_m, -c],
+                        ]
+                    })
+                })
+                .collect();
+            let mut w = [[[0.0; LANES]; 4]; 3];
+            for v in w.iter_mut().flatten().flatten() {
+                *v = next(1.0);
+            }
+            // TangentRk4's arithmetic, lane by lane
+            let expected: Vec<[[f64; 4]; 3]> = (0..LANES)
+                .map(|l| {
+                    let j = |s: usize| stage_jacs[s][l];
+                    std::array::from_fn(|v| {
+                        let w0: [f64; 4] = std::array::from_fn(|i| w[v][i][l]);
+                        let at = |a: f64, k: &[f64; 4]| std::array::from_fn(|i| w0[i] + a * k[i]);
+                        let k1 = crate::solver::mat_vec(&j(0), &w0);
+                        let k2 = crate::solver::mat_vec(&j(1), &at(0.5 * h, &k1));
+                        let k3 = crate::solver::mat_vec(&j(2), &at(0.5 * h, &k2));
+                        let k4 = crate::solver::mat_vec(&j(3), &at(h, &k3));
+                        std::array::from_fn(|i| {
+                            w0[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+                        })
+                    })
+                })
+                .collect();
+            let rows: Vec<LaneJacobian> = stage_jacs
+                .iter()
+                .map(|lanes| {
+                    let mut jac = LaneJacobian::ZERO;
+                    for (l, full) in lanes.iter().enumerate() {
+                        for c in 0..3 {
+                            jac.x[c][l] = full[1][[0, 1, 2][c]];
+                            jac.y[c][l] = full[3][[0, 2, 3][c]];
+                        }
+                    }
+                    jac
+                })
+                .collect();
+            // SAFETY: lanes_run() checked AVX2.
+            unsafe { advance_deviations(&mut w, [&rows[0], &rows[1], &rows[2], &rows[3]], h) };
+            for l in 0..LANES {
+                for v in 0..3 {
+                    for i in 0..4 {
+                        let (got, want) = (w[v][i][l], expected[l][v][i]);
+                        proptest::prop_assert!(
+                            got.to_bits() == want.to_bits() || (got == 0.0 && want == 0.0),
+                            "lane {l}, vector {v}, component {i}: {got:e} against {want:e}"
+                        );
+                    }
+                }
+            }
+        }
     }
 }
