@@ -104,8 +104,12 @@ impl Pending {
         Ok(Pending {
             out,
             timeseries,
-            window: simulate::Recorder::new(window_start, 1),
-            series: simulate::Recorder::new(f64::NEG_INFINITY, files.decimate),
+            window: simulate::Recorder::for_run(case, window_start, 1),
+            series: if files.series_in_memory {
+                simulate::Recorder::for_run(case, f64::NEG_INFINITY, files.decimate)
+            } else {
+                simulate::Recorder::new(f64::NEG_INFINITY, files.decimate)
+            },
             series_in_memory: files.series_in_memory,
         })
     }

@@ -538,7 +538,29 @@ impl Recorder {
             samples: Vec::new(),
         }
     }
+
+    /// [`Recorder::new`] with room for every sample a run of `case` keeps: a fixed-step run's
+    /// samples are known in advance (steps n·dt, n = 0..=duration/dt), so they are recorded
+    /// without the vector growing and moving them on the way. An adaptive run's are not;
+    /// its recorder grows as it goes.
+    pub fn for_run(case: &Case, start: f64, stride: u64) -> Self {
+        let mut recorder = Recorder::new(start, stride);
+        if case.solver.method == SolverMethod::Rk4 && start < f64::INFINITY {
+            let h = case.solver.dt;
+            let steps = (case.simulation.duration / h).round().max(0.0);
+            // the first step at or after `start`, give or take one
+            let first = (start / h).floor().clamp(0.0, steps);
+            let kept = ((steps - first) / recorder.stride as f64).floor() + 2.0;
+            if kept.is_finite() && kept < MAX_RESERVED_SAMPLES {
+                recorder.samples.reserve_exact(kept as usize);
+            }
+        }
+        recorder
+    }
 }
+
+/// [`Recorder::for_run`] reserves at most this many samples (1.3 GB); a longer record grows.
+const MAX_RESERVED_SAMPLES: f64 = 2e7;
 
 impl Observer for Recorder {
     fn observe(&mut self, s: &Sample<'_>) -> Result<()> {

@@ -58,7 +58,7 @@ pub(crate) fn run_point_block(spec: &SweepSpec, first: u64, end: u64) -> Vec<Vec
     let ok: Vec<&Case> = cases.iter().filter_map(|c| c.as_ref().ok()).collect();
     let mut recorders: Vec<Recorder> = ok
         .iter()
-        .map(|c| Recorder::new(analysis::window_start(c), 1))
+        .map(|c| Recorder::for_run(c, analysis::window_start(c), 1))
         .collect();
     let mut runs: Vec<ensemble::Run> = ok
         .iter()

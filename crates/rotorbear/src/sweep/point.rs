@@ -256,7 +256,7 @@ pub fn evaluate_point(
     options: &PointOptions,
 ) -> Result<PointResult> {
     let mut model = crate::model::RotorBearing::from_case(case)?;
-    let mut rec = Recorder::new(analysis::window_start(case), 1);
+    let mut rec = Recorder::for_run(case, analysis::window_start(case), 1);
     let report = simulate::run_model(
         case,
         &mut model,
