@@ -289,7 +289,9 @@ pub(crate) fn close_box<DB: DrawingBackend>(ch: &Chart<DB>, th: &Theme) -> Resul
 }
 
 /// Reduces a densely sampled curve to what a plot of `px_x`×`px_y` pixels can show:
-/// a point is kept once it moves about half a pixel from the last one kept.
+/// a point is kept once it moves a pixel (in x or y) from the last one kept, so no kept
+/// segment is shorter than a pixel and none of the points left out lies a pixel or more
+/// from the polyline's last kept point (1-px-wide anti-aliased lines show no finer detail).
 pub(crate) fn thin(
     pts: impl Iterator<Item = (f64, f64)>,
     x: &Range<f64>,
@@ -304,7 +306,7 @@ pub(crate) fn thin(
             continue;
         }
         match out.last() {
-            Some(q) if ((p.0 - q.0) * sx).abs() < 0.5 && ((p.1 - q.1) * sy).abs() < 0.5 => {}
+            Some(q) if ((p.0 - q.0) * sx).abs() < 1.0 && ((p.1 - q.1) * sy).abs() < 1.0 => {}
             _ => out.push(p),
         }
     }
@@ -484,4 +486,50 @@ pub(crate) fn legend_row<DB: DrawingBackend>(
         x += mark + gap / 2 + tw + gap;
     }
     Ok(rest)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A circle of radius 100 px sampled 100 000 times: the kept points are a pixel or more
+    /// apart (in x or y), every sample lies within a pixel of the last point kept before it,
+    /// and their number is the circle's length in the max-norm over a pixel, 4√2·R = 565.7
+    /// (closed form: ∫ max(|sin θ|, |cos θ|) dθ over a turn is 4√2), less the overshoot of
+    /// the last step of each.
+    #[test]
+    fn thinning_keeps_a_point_a_pixel() {
+        let (r, n) = (100.0, 100_000);
+        let circle: Vec<(f64, f64)> = (0..=n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                (r * a.cos(), r * a.sin())
+            })
+            .chain([(f64::NAN, 0.0), (0.0, f64::INFINITY)])
+            .collect();
+        // 1 data unit = 1 px on a 400 × 400 plot
+        let range = -200.0..200.0;
+        let kept = thin(circle.iter().copied(), &range, &range, (400, 400));
+        let far = |p: (f64, f64), q: (f64, f64)| (p.0 - q.0).abs().max((p.1 - q.1).abs());
+        assert!(kept.windows(2).all(|w| far(w[0], w[1]) >= 1.0));
+        // the kept points are a subsequence of the samples: follow it
+        let mut last = 0;
+        for p in circle.iter().filter(|p| p.0.is_finite() && p.1.is_finite()) {
+            if last + 1 < kept.len() && *p == kept[last + 1] {
+                last += 1;
+            }
+            assert!(
+                far(*p, kept[last]) < 1.0,
+                "{p:?} is a pixel from {:?}",
+                kept[last]
+            );
+        }
+        assert_eq!(last, kept.len() - 1);
+        let expected = 4.0 * 2f64.sqrt() * r;
+        let count = kept.len() as f64;
+        assert!(
+            count <= expected + 2.0 && count >= 0.98 * expected,
+            "{count} points for a max-norm length of {expected}"
+        );
+    }
 }
