@@ -107,8 +107,8 @@ fn encode_png(rgb: &[u8], w: u32, h: u32, path: &Path) -> Result<Vec<u8>, PlotEr
     enc.set_depth(png::BitDepth::Eight);
     // fast deflate, but adaptive row filters: 1.6× smaller files for 2.4× the encoding time
     // of unfiltered rows (measured on the reproduce figures, docs/performance.md)
-    enc.set_compression(png::Compression::Fast);
-    enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+    enc.set_deflate_compression(png::DeflateCompression::FdeflateUltraFast);
+    enc.set_filter(png::Filter::Adaptive);
     // 1 px = 0.1 mm at 254 dpi would be odd; record 300 dpi for print layout.
     enc.set_pixel_dims(Some(png::PixelDimensions {
         xppu: 11811,

@@ -89,7 +89,10 @@ pub fn png_thumbnail(bytes: &[u8], max_width: u32, path: &Path) -> Result<Vec<u8
     let mut reader = decoder
         .read_info()
         .map_err(|e| bad(format!("not a readable PNG: {e}")))?;
-    let mut buf = vec![0; reader.output_buffer_size()];
+    let size = reader
+        .output_buffer_size()
+        .ok_or_else(|| bad("too large to decode in memory".into()))?;
+    let mut buf = vec![0; size];
     let info = reader
         .next_frame(&mut buf)
         .map_err(|e| bad(format!("not a readable PNG: {e}")))?;
@@ -151,8 +154,10 @@ fn shrink(
     let mut enc = png::Encoder::new(&mut png_out, tw as u32, th as u32);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
-    enc.set_compression(png::Compression::Default);
-    enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+    // deflate level 2 with adaptive row filters: 0.37 s for the 82 thumbnails of a
+    // `reproduce`, 6.7 MB, against 0.98 s and 6.2 MB at level 6 (docs/performance.md)
+    enc.set_deflate_compression(png::DeflateCompression::Level(2));
+    enc.set_filter(png::Filter::Adaptive);
     let mut wr = enc.write_header().map_err(enc_err)?;
     wr.write_image_data(&out).map_err(enc_err)?;
     wr.finish().map_err(enc_err)?;
