@@ -593,3 +593,48 @@ pub(crate) fn solve_error(
         SolveError::Sink(e) => e,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fixed-step run fills the room `Recorder::for_run` reserved, to within the two
+    /// samples it allows for rounding, without growing it; an adaptive run reserves none.
+    #[test]
+    fn a_fixed_step_recorder_is_reserved_for_its_run() {
+        let mut case = Case::builtin("paper-6804").unwrap();
+        case.set("simulation.duration", "0.05").unwrap();
+        for (start, stride) in [(0.0, 1), (0.02, 1), (0.0175, 3), (f64::NEG_INFINITY, 4)] {
+            let mut rec = Recorder::for_run(&case, start, stride);
+            let reserved = rec.samples.capacity();
+            run(&case, &mut rec).unwrap();
+            // steps n·dt, n = 0..=1500, from `start` on, every `stride`-th
+            let dt = case.solver.dt;
+            let expected = (0..=1500u64)
+                .filter(|n| *n as f64 * dt >= start && n % stride == 0)
+                .count();
+            assert_eq!(
+                rec.samples.len(),
+                expected,
+                "start {start}, stride {stride}"
+            );
+            assert_eq!(
+                rec.samples.capacity(),
+                reserved,
+                "start {start}, stride {stride}"
+            );
+            assert!(
+                reserved <= expected + 2,
+                "{reserved} reserved for {expected}"
+            );
+        }
+        assert_eq!(
+            Recorder::for_run(&case, f64::INFINITY, 1)
+                .samples
+                .capacity(),
+            0
+        );
+        case.set("solver.method", "\"dopri5\"").unwrap();
+        assert_eq!(Recorder::for_run(&case, 0.0, 1).samples.capacity(), 0);
+    }
+}
