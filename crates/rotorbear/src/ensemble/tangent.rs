@@ -127,33 +127,28 @@ pub(crate) fn alignment(runs: &[TangentRun<'_>]) -> Vec<Result<AlignmentIndices>
                         && store.covers(&r.plan)
                 })
         });
+        if !replayable && group.len() == 1 {
+            out.push(run_tangent_plan(
+                runs[group.start].case,
+                &runs[group.start].plan,
+            ));
+            continue;
+        }
+        let lane_models: Vec<RotorBearing> = models[group.clone()]
+            .iter_mut()
+            .map(|m| match m.take() {
+                Some(Ok(m)) => m,
+                _ => unreachable!("runs with a key have a model"),
+            })
+            .collect();
         if replayable {
-            let lane_models: Vec<RotorBearing> = models[group.clone()]
-                .iter_mut()
-                .map(|m| match m.take() {
-                    Some(Ok(m)) => m,
-                    _ => unreachable!("runs with a key have a model"),
-                })
-                .collect();
             let lanes_of: Vec<usize> = group_runs
                 .iter()
                 .map(|r| r.kept.as_ref().expect("checked").lane)
                 .collect();
             let store = store.expect("checked");
             out.extend(replay_group(group_runs, &lanes_of, store, lane_models));
-        } else if group.len() == 1 {
-            out.push(run_tangent_plan(
-                runs[group.start].case,
-                &runs[group.start].plan,
-            ));
         } else {
-            let lane_models: Vec<RotorBearing> = models[group.clone()]
-                .iter_mut()
-                .map(|m| match m.take() {
-                    Some(Ok(m)) => m,
-                    _ => unreachable!("runs with a key have a model"),
-                })
-                .collect();
             out.extend(run_group(&runs[group], lane_models));
         }
     }
