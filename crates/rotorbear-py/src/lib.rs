@@ -402,7 +402,7 @@ struct Columns {
 
 impl Observer for Columns {
     fn observe(&mut self, s: &Sample<'_>) -> rotorbear::Result<()> {
-        if s.index % self.stride == 0 {
+        if s.index.is_multiple_of(self.stride) {
             let [x, vx, y, vy] = s.state;
             self.t.push(s.time);
             self.x.push(x);

@@ -239,7 +239,7 @@ impl<W: std::io::Write> TimeseriesCsv<W> {
 
 impl<W: std::io::Write> Observer for TimeseriesCsv<W> {
     fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
-        if s.index % self.stride != 0 {
+        if !s.index.is_multiple_of(self.stride) {
             return Ok(());
         }
         let [x, vx, y, vy] = s.state;
@@ -564,7 +564,7 @@ const MAX_RESERVED_SAMPLES: f64 = 2e7;
 
 impl Observer for Recorder {
     fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
-        if s.time >= self.start && s.index % self.stride == 0 {
+        if s.time >= self.start && s.index.is_multiple_of(self.stride) {
             self.samples.push(StoredSample {
                 t: s.time,
                 state: s.state,

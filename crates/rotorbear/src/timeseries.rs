@@ -231,7 +231,7 @@ impl<W: Write + Send> TimeseriesParquet<W> {
 
 impl<W: Write + Send> Observer for TimeseriesParquet<W> {
     fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
-        if s.index % self.stride != 0 {
+        if !s.index.is_multiple_of(self.stride) {
             return Ok(());
         }
         let r = &mut self.rows;

@@ -43,7 +43,7 @@ pub fn envelope(signal: &[f64], dt: f64, band: (f64, f64)) -> Result<Vec<f64>> {
     for (k, c) in spectrum.iter_mut().enumerate() {
         let f = k as f64 * df;
         // DC and Nyquist have no analytic-signal counterpart: drop them with the stop band
-        if f < band.0 || f > band.1 || k == 0 || (n % 2 == 0 && k == last) {
+        if f < band.0 || f > band.1 || k == 0 || (n.is_multiple_of(2) && k == last) {
             *c = Complex::new(0.0, 0.0);
         }
     }

@@ -223,7 +223,7 @@ mod tests {
         out.iter()
             .enumerate()
             .map(|(k, c)| {
-                let one_sided = if k == 0 || (n % 2 == 0 && k == n / 2) {
+                let one_sided = if k == 0 || (n.is_multiple_of(2) && k == n / 2) {
                     1.0
                 } else {
                     2.0

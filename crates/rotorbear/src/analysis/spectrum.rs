@@ -59,7 +59,7 @@ fn check_record(n: usize, dt: f64) -> Result<()> {
 /// One-sided amplitude of bin k of an n-point transform: DC and Nyquist have no
 /// negative-frequency twin, every other bin counts twice.
 fn one_sided(k: usize, n: usize) -> f64 {
-    if k == 0 || (n % 2 == 0 && k == n / 2) {
+    if k == 0 || (n.is_multiple_of(2) && k == n / 2) {
         1.0
     } else {
         2.0
@@ -386,7 +386,7 @@ mod tests {
                     re += v * c;
                     im += v * s;
                 }
-                let twice = if k == 0 || (n % 2 == 0 && k == n / 2) {
+                let twice = if k == 0 || (n.is_multiple_of(2) && k == n / 2) {
                     1.0
                 } else {
                     2.0

@@ -110,11 +110,11 @@ fn fft_length(min: usize) -> usize {
     loop {
         let mut r = m;
         for f in [2, 3, 5] {
-            while r % f == 0 {
+            while r.is_multiple_of(f) {
                 r /= f;
             }
         }
-        if r == 1 && m % 2 == 0 {
+        if r == 1 && m.is_multiple_of(2) {
             return m;
         }
         m += 1;
@@ -624,11 +624,11 @@ mod tests {
         let smooth = |m: usize| {
             let mut r = m;
             for f in [2, 3, 5] {
-                while r % f == 0 {
+                while r.is_multiple_of(f) {
                     r /= f;
                 }
             }
-            r == 1 && m % 2 == 0
+            r == 1 && m.is_multiple_of(2)
         };
         for min in [1, 2, 3, 7, 110, 366, 1100, 5500, 5499] {
             let len = fft_length(min);

@@ -1621,7 +1621,7 @@ mod tests {
                 kinds.insert(
                     if steps.fract().abs() > 1e-6 && (1.0 - steps.fract()).abs() > 1e-6 {
                         "mid-step"
-                    } else if (steps.round() as u64) % m == 0 {
+                    } else if (steps.round() as u64).is_multiple_of(m) {
                         "interval end"
                     } else {
                         "step end"

@@ -395,7 +395,7 @@ fn physical_cases_finish_finite_everywhere_or_stop_with_a_typed_error() {
             };
             let mut t = tallies.lock().unwrap();
             *t.entry(key).or_default() += 1;
-            if k % 250 == 0 {
+            if k.is_multiple_of(250) {
                 // progress of a long run (proptest stops at the first failure)
                 eprintln!("physical cases: {k} tried: {t:?}");
             }
