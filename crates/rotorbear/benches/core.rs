@@ -14,7 +14,7 @@
 //!   the floor the sweep machinery adds to.
 //! - `ensemble/paper-8-lanes-rk4-60000`: eight paper-case masses (1.0..=2.4 kg) as one
 //!   `ensemble::run` lane group on one thread, summary only; divide by 8 for the cost per
-//!   trajectory (compare `simulate/paper-rk4-60000`). `-baseline`/`-avx2` force the kernel
+//!   trajectory (compare `simulate/paper-rk4-60000`). `-baseline`/`-avx2`/`-avx512` force the kernel
 //!   onto those instruction sets.
 //! - `ensemble/sweep-mass-64-point`: a 64-point mass sweep (1.0..=2.26 kg) through
 //!   `sweep::run_in_memory` on a one-thread pool with every analysis but the Lyapunov exponent
@@ -206,6 +206,7 @@ fn ensemble(c: &mut Criterion) {
     for (name, isa) in [
         ("paper-8-lanes-rk4-60000", Isa::Auto),
         ("paper-8-lanes-rk4-60000-avx2", Isa::Avx2),
+        ("paper-8-lanes-rk4-60000-avx512", Isa::Avx512),
         ("paper-8-lanes-rk4-60000-baseline", Isa::Baseline),
     ] {
         if isa.is_available() {

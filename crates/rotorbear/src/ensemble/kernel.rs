@@ -1,8 +1,9 @@
 //! Classical RK4 over all lanes at once. [`Isa::Auto`] takes, where the CPU has AVX2, the
 //! kernel whose right-hand side is written out in AVX intrinsics ([`Rotors::rhs_avx`], two
-//! 256-bit registers of four lanes per quantity); elsewhere, and when [`Isa::Baseline`] or
-//! [`Isa::Avx512`] is forced, the plain per-lane loops of [`Rotors::rhs`], which the compiler
-//! vectorises for the target the kernel is compiled for (via [`multiversion`]).
+//! 256-bit registers of four lanes per quantity); elsewhere, and when [`Isa::Baseline`] is
+//! forced, the plain per-lane loops of [`Rotors::rhs`], which the compiler vectorises for the
+//! target the kernel is compiled for (via [`multiversion`]). [`Isa::Avx512`], forced only,
+//! writes the right-hand side in AVX-512 intrinsics ([`Rotors::rhs_avx512`]).
 //!
 //! The step is [`crate::solver::Rk4`]'s, operation for operation (the same stage times
 //! `t0 + k·h`, `t + h/2`, the same `y + (h/2)·k₁` and `y + (h/6)·(k₁ + 2(k₂ + k₃) + k₄)`), so a
@@ -38,15 +39,16 @@ pub(crate) trait LaneSink {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Isa {
     /// [`Isa::Avx2`] when this CPU has it (detected at run time), else the baseline. AVX-512 is
-    /// not chosen: its compiler-vectorised loops ran slower than the AVX2 kernel on this
-    /// project's machine (docs/performance.md).
+    /// not chosen: on this project's machine its kernel is 2–10 % faster alone, but a sweep
+    /// with its analyses ran 4–14 % slower with it (docs/performance.md, session 13).
     Auto,
     /// The plain lane loops in the baseline x86-64 build (SSE2, two lanes per register) or the
     /// target's default.
     Baseline,
     /// The right-hand side in AVX intrinsics (four lanes per register), x86-64 only.
     Avx2,
-    /// The plain lane loops compiled for AVX-512F (eight lanes per register), x86-64 only.
+    /// The right-hand side in AVX-512 intrinsics (eight lanes per register,
+    /// [`super::avx512`]), x86-64 only.
     Avx512,
 }
 
@@ -178,6 +180,25 @@ impl Eval for Avx {
         record: bool,
     ) {
         rotors.rhs_avx(law, t, y, dydt, record)
+    }
+}
+
+/// Written out in AVX-512 intrinsics ([`Rotors::rhs_avx512`]).
+#[cfg(target_arch = "x86_64")]
+pub(super) struct Avx512;
+
+#[cfg(target_arch = "x86_64")]
+impl Eval for Avx512 {
+    #[inline(always)]
+    unsafe fn rhs<C: LaneContact>(
+        rotors: &mut Rotors,
+        law: &C,
+        t: f64,
+        y: &[V; 4],
+        dydt: &mut [V; 4],
+        record: bool,
+    ) {
+        rotors.rhs_avx512(law, t, y, dydt, record)
     }
 }
 
@@ -321,7 +342,7 @@ macro_rules! forced {
     };
 }
 forced!(rk4_avx2, "x86_64+avx2", Avx);
-forced!(rk4_avx512, "x86_64+avx512f+avx512vl+avx512dq", Portable);
+forced!(rk4_avx512, "x86_64+avx512f+avx512vl+avx512dq", Avx512);
 
 /// Runs the RK4 lanes on `isa` (which must be available, see [`Isa::is_available`]).
 #[allow(clippy::too_many_arguments)]

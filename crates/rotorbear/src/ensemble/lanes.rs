@@ -2,13 +2,15 @@
 //!
 //! Every function here repeats, lane by lane, the arithmetic of the scalar model
 //! ([`crate::model::RotorBearing`]'s right-hand side and the contact laws' `evaluate`) in the
-//! same order, so that each lane's result has the same bits. Two forms of the same code:
+//! same order, so that each lane's result has the same bits. Three forms of the same code:
 //! [`Rotors::rhs`] and [`LaneContact::fast`] are plain `for l in 0..LANES` loops over arrays,
-//! which the compiler vectorises for the target the caller was compiled for (the baseline and
-//! the forced AVX-512 path, see [`super::kernel`]); [`Rotors::rhs_avx`] and
-//! [`LaneContact::fast_avx`] write the same operations out in AVX intrinsics, two registers of
-//! four lanes per quantity (the AVX2 path). IEEE `+ − × ÷ √` give the same bits in a vector lane
-//! as in a scalar register, and neither form fuses a multiply and an add. Only the elastic
+//! which the compiler vectorises for the target the caller was compiled for (the baseline
+//! path, see [`super::kernel`]); [`Rotors::rhs_avx`] and [`LaneContact::fast_avx`] write the
+//! same operations out in AVX intrinsics, two registers of four lanes per quantity (the AVX2
+//! path); [`Rotors::rhs_avx512`] and [`LaneContact::fast_avx512`] in AVX-512 intrinsics, one
+//! register of eight lanes ([`super::avx512`], the forced AVX-512 path). IEEE `+ − × ÷ √` give
+//! the same bits in a vector lane as in a scalar register, and no form fuses a multiply and
+//! an add. Only the elastic
 //! branches run in lanes. Off them, a Komvopoulos–Ye contact inside the law's range takes the
 //! law's own branch code (`KomvopoulosYe::area_force_at`, with the Q and truncated area the
 //! vector code computed, [`LaneContact::off_branch`]) on the AVX path; everything else (NaN,
@@ -55,6 +57,18 @@ pub(crate) trait LaneContact {
     /// `half` is 0 or 1.
     #[cfg(target_arch = "x86_64")]
     unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 6];
+
+    /// [`LaneContact::fast_avx`] on all eight lanes in one AVX-512 register, the same
+    /// operations (so the same values). This default runs both AVX halves
+    /// ([`super::avx512::from_halves`]); the Komvopoulos–Ye form has its own.
+    ///
+    /// # Safety
+    /// Only where the CPU has AVX-512F (the caller is compiled with it, see [`super::kernel`]).
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn fast_avx512(&self, delta: __m512d) -> super::avx512::Fast8 {
+        super::avx512::from_halves(self, delta)
+    }
 
     /// The ball stiffness dF/dδ the scalar `force_and_stiffness` gives at δ, from `at`, the
     /// [`LaneContact::fast_avx`] values there (so an evaluation of the right-hand side adds
@@ -262,6 +276,19 @@ unsafe fn zero_aux() -> __m256d {
     _mm256_setzero_pd()
 }
 
+/// The all-ones mask of lane `l` of four (`_mm256_blendv_pd` reads the sign bits).
+#[cfg(target_arch = "x86_64")]
+const LANE_MASKS: [__m256i; 4] = {
+    let mut t = [[0i64; 4]; 4];
+    let mut l = 0;
+    while l < 4 {
+        t[l][l] = -1;
+        l += 1;
+    }
+    // SAFETY: [i64; 4] and __m256i have the same size, and every bit pattern is valid for both
+    unsafe { std::mem::transmute::<[[i64; 4]; 4], [__m256i; 4]>(t) }
+};
+
 /// The byte mask (lane l in byte l) of a 8-bit lane mask (lane l in bit l).
 #[cfg(target_arch = "x86_64")]
 pub(super) const BYTE_MASKS: [u64; 256] = {
@@ -383,6 +410,12 @@ impl LaneContact for KyLanes {
             lever,
         );
         (_mm256_mul_pd(_mm256_set1_pd(self.scale), law), at[3])
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn fast_avx512(&self, delta: __m512d) -> super::avx512::Fast8 {
+        super::avx512::ky_fast(self, delta)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -934,20 +967,23 @@ impl Rotors {
             }
             let slow = slow & self.alive;
             if slow != 0 {
-                let mut a = [[0.0; LANES]; 5];
+                // the slow lanes' inputs read from memory, their results blended into the
+                // registers lane by lane (a vector load of scalar stores would wait for them
+                // to reach the cache)
+                let mut a = [[0.0; LANES]; 3];
                 for h in 0..2 {
-                    store(&mut a[0], h, force[h]);
-                    store(&mut a[1], h, q[h]);
-                    store(&mut a[2], h, delta[h]);
-                    store(&mut a[3], h, q_raw[h]);
-                    store(&mut a[4], h, aux[h]);
+                    store(&mut a[0], h, delta[h]);
+                    store(&mut a[1], h, q_raw[h]);
+                    store(&mut a[2], h, aux[h]);
                 }
-                let [fa, qa, da, qr, xa] = &mut a;
+                let [da, qr, xa] = &a;
                 for l in Self::lanes_of(slow) {
-                    self.slow_lane(law, j, l, t, [da[l], qr[l], xa[l]], &mut fa[l], &mut qa[l]);
+                    let (mut fl, mut ql) = (0.0, 0.0);
+                    self.slow_lane(law, j, l, t, [da[l], qr[l], xa[l]], &mut fl, &mut ql);
+                    let (h, lane) = (l / 4, _mm256_castsi256_pd(LANE_MASKS[l % 4]));
+                    force[h] = _mm256_blendv_pd(force[h], _mm256_set1_pd(fl), lane);
+                    q[h] = _mm256_blendv_pd(q[h], _mm256_set1_pd(ql), lane);
                 }
-                force = [load(fa, 0), load(fa, 1)];
-                q = [load(qa, 0), load(qa, 1)];
             }
             for h in 0..2 {
                 fx[h] = _mm256_add_pd(fx[h], _mm256_mul_pd(force[h], ct[h]));
@@ -992,7 +1028,7 @@ impl Rotors {
     #[allow(clippy::too_many_arguments)]
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    fn slow_lane<C: LaneContact>(
+    pub(super) fn slow_lane<C: LaneContact>(
         &mut self,
         law: &C,
         j: usize,

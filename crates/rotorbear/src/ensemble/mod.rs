@@ -50,6 +50,8 @@
 //! assert_eq!(reports[2].as_ref().unwrap().final_state, scalar.final_state);
 //! ```
 
+#[cfg(target_arch = "x86_64")]
+mod avx512;
 mod kernel;
 mod lanes;
 mod tangent;

@@ -400,11 +400,13 @@ fn an_observer_that_reads_no_balls_gets_the_summary_of_the_balls_it_was_spared()
     }
 }
 
-/// One right-hand side of both forms on the same rotors and state: the alive mask, dydt and the
-/// recorded ball arrays of the alive lanes as bits, and every lane's fault as text.
+/// One right-hand side of every form on the same rotors and state (the portable loops, the
+/// AVX form and, where the CPU has AVX-512F, the AVX-512 form; else the portable result
+/// again): the alive mask, dydt and the recorded ball arrays of the alive lanes as bits, and
+/// every lane's fault as text.
 #[cfg(target_arch = "x86_64")]
-fn both_forms(models: &[RotorBearing], t: f64, y: &[lanes::V; 4]) -> [(Vec<u64>, Vec<String>); 2] {
-    let mut out = [(Vec::new(), Vec::new()), (Vec::new(), Vec::new())];
+fn all_forms(models: &[RotorBearing], t: f64, y: &[lanes::V; 4]) -> [(Vec<u64>, Vec<String>); 3] {
+    let mut out: [(Vec<u64>, Vec<String>); 3] = Default::default();
     for (form, (bits, faults)) in out.iter_mut().enumerate() {
         let mut r = lanes::Rotors::new(models);
         let law = lanes::lane_law(&r.contacts);
@@ -412,11 +414,15 @@ fn both_forms(models: &[RotorBearing], t: f64, y: &[lanes::V; 4]) -> [(Vec<u64>,
             panic!("the paper case is Komvopoulos–Ye")
         };
         let mut dydt = [[0.0; LANES]; 4];
-        if form == 0 {
-            r.rhs(ky, t, y, &mut dydt, true);
-        } else {
+        if form == 1 {
             // SAFETY: the caller checked AVX2
             unsafe { r.rhs_avx(ky, t, y, &mut dydt, true) };
+        } else if form == 2 && Isa::Avx512.is_available() {
+            // SAFETY: the CPU has AVX-512F (checked); `rhs_avx512` is inlined into a function
+            // compiled for it
+            unsafe { rhs_avx512(&mut r, ky, t, y, &mut dydt) };
+        } else {
+            r.rhs(ky, t, y, &mut dydt, true);
         }
         bits.push(r.alive);
         for l in 0..LANES {
@@ -438,10 +444,26 @@ fn both_forms(models: &[RotorBearing], t: f64, y: &[lanes::V; 4]) -> [(Vec<u64>,
     out
 }
 
+/// [`lanes::Rotors::rhs_avx512`] compiled for AVX-512F, recording the ball states.
+///
+/// # Safety
+/// The CPU has AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn rhs_avx512(
+    r: &mut lanes::Rotors,
+    law: &lanes::KyLanes,
+    t: f64,
+    y: &[lanes::V; 4],
+    dydt: &mut [lanes::V; 4],
+) {
+    r.rhs_avx512(law, t, y, dydt, true)
+}
+
 #[cfg(target_arch = "x86_64")]
 #[test]
 #[allow(clippy::needless_range_loop)] // one lane index across the state's rows
-fn the_avx_right_hand_side_equals_the_portable_one_on_edge_states() {
+fn the_avx_right_hand_sides_equal_the_portable_one_on_edge_states() {
     if !Isa::Avx2.is_available() {
         eprintln!("no AVX2 on this CPU: skipped");
         return;
@@ -506,8 +528,12 @@ fn the_avx_right_hand_side_equals_the_portable_one_on_edge_states() {
                 y[0][2] = f64::NAN;
                 y[0][3] = 0.0;
             }
-            let [portable, avx] = both_forms(&models, 0.0, &y);
-            assert_eq!(portable, avx, "edge {e} ({edge:e} m), {ulps} ulps");
+            let [portable, avx, avx512] = all_forms(&models, 0.0, &y);
+            assert_eq!(portable, avx, "AVX: edge {e} ({edge:e} m), {ulps} ulps");
+            assert_eq!(
+                portable, avx512,
+                "AVX-512: edge {e} ({edge:e} m), {ulps} ulps"
+            );
             compared += 1;
         }
     }
