@@ -133,8 +133,13 @@ pub struct PeakToPeak {
 /// Spectrum summary for `analysis.json`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct SpectrumSummary {
-    /// Frequency resolution (Hz).
+    /// Frequency resolution (Hz): 1/(`samples` · dt).
     pub resolution_hz: f64,
+    /// Samples the FFT transforms: the last [`spectrum::record_len`] of the window's (the
+    /// largest count ≤ the window's with prime factors 2, 3, 5 and 7 only). Absent (0) in
+    /// results written before this field existed, which transformed the whole window.
+    #[serde(default)]
+    pub samples: usize,
     /// Window function.
     pub window: String,
     /// Lines above the threshold.
@@ -320,8 +325,10 @@ fn analyze_inner(
         (None, None)
     };
     let mut report = analyze_series(samples, &settings, lyap, indices)?;
-    let x: Vec<f64> = samples.iter().map(|s| s.state[0]).collect();
-    let y: Vec<f64> = samples.iter().map(|s| s.state[2]).collect();
+    // the envelope spectrum of the same record as the spectrum's
+    let record = &samples[samples.len() - report.spectrum.samples..];
+    let x: Vec<f64> = record.iter().map(|s| s.state[0]).collect();
+    let y: Vec<f64> = record.iter().map(|s| s.state[2]).collect();
     let (characteristic, env) = envelope::for_case(case, &report, &x, &y, with_envelope);
     report.characteristic = Some(characteristic);
     report.envelope = env;
@@ -587,8 +594,9 @@ pub fn analyze_series(
         })
         .fold(0.0_f64, f64::max);
 
-    // spectrum
-    let spec = Spectrum::of(&x, &y, dt)?;
+    // spectrum, of the window's last `record_len(n)` samples (an FFT-friendly length)
+    let record = n - spectrum::record_len(n);
+    let spec = Spectrum::of(&x[record..], &y[record..], dt)?;
     let (mut lines, line_power_fraction) = spec.lines_and_power_fraction(settings.line_threshold);
     for l in &mut lines {
         spectrum::label_line(
@@ -759,6 +767,7 @@ pub fn analyze_series(
         },
         spectrum: SpectrumSummary {
             resolution_hz: spec.resolution_hz,
+            samples: n - record,
             window: "hann".into(),
             line_count: lines.len(),
             line_power_fraction,

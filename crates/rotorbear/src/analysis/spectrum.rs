@@ -56,6 +56,43 @@ fn check_record(n: usize, dt: f64) -> Result<()> {
     Ok(())
 }
 
+/// The length of the record a window of `n` samples has its spectrum taken over: the largest
+/// m ≤ n whose prime factors are all at most 13 (n itself when it is one). The spectrum of a
+/// window is that of its last m samples. A length with a large prime factor is transformed by
+/// Bluestein's algorithm, several times slower than a mixed-radix FFT of about the same
+/// length: the 30 001-sample window of a 2 s paper run (19 × 1579) costs 5× its 30 000
+/// (2⁴·3·5⁴, exactly 1 Hz bins; docs/performance.md). This drops less than 2 % of a window of
+/// 1000 samples or more from its start, less than 1 % from 10 000 on (tested), and nothing from
+/// windows that are already such lengths. For n < 8 (too short for a spectrum) it returns n.
+pub fn record_len(n: usize) -> usize {
+    /// The largest product ≤ n of `base` and powers of `primes` (the last prime is 2).
+    fn largest(n: usize, base: usize, primes: &[usize]) -> usize {
+        match primes {
+            [] | [_] => {
+                let mut m = base;
+                while m <= n / 2 {
+                    m *= 2;
+                }
+                m
+            }
+            [p, rest @ ..] => {
+                let (mut best, mut b) = (0, base);
+                loop {
+                    best = best.max(largest(n, b, rest));
+                    match b.checked_mul(*p) {
+                        Some(v) if v <= n => b = v,
+                        _ => return best,
+                    }
+                }
+            }
+        }
+    }
+    if n < 8 {
+        return n;
+    }
+    largest(n, 1, &[13, 11, 7, 5, 3, 2])
+}
+
 /// One-sided amplitude of bin k of an n-point transform: DC and Nyquist have no
 /// negative-frequency twin, every other bin counts twice.
 fn one_sided(k: usize, n: usize) -> f64 {
@@ -313,6 +350,68 @@ fn combination_label(m: i32, k: i32) -> String {
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    /// Whether every prime factor of `m` is at most 13, by trial division.
+    fn smooth(mut m: usize) -> bool {
+        for p in [2, 3, 5, 7, 11, 13] {
+            while m % p == 0 {
+                m /= p;
+            }
+        }
+        m == 1
+    }
+
+    #[test]
+    fn the_record_is_the_largest_length_with_prime_factors_up_to_13_in_the_window() {
+        // by hand: 30 001 = 19·1579, 30 000 = 2⁴·3·5⁴; 1579 is prime, 1578 = 2·3·263,
+        // 1577 = 19·83, 1576 = 2³·197, 1575 = 3²·5²·7; 17 → 16; 13 and 11 themselves
+        for (n, m) in [
+            (30_001, 30_000),
+            (30_000, 30_000),
+            (1579, 1575),
+            (17, 16),
+            (13, 13),
+            (11, 11),
+        ] {
+            assert_eq!(record_len(n), m, "n = {n}");
+        }
+        // too short for a spectrum: unchanged (the spectrum reports the error)
+        for n in 0..8 {
+            assert_eq!(record_len(n), n);
+        }
+        // every n up to 60 000 against a search down from n, and the largest share dropped
+        let mut worst = [0.0f64; 2];
+        for n in 8..=60_000 {
+            let m = record_len(n);
+            let expected = (1..=n).rev().find(|&k| smooth(k)).unwrap();
+            assert_eq!(m, expected, "n = {n}");
+            let dropped = (n - m) as f64 / n as f64;
+            if n >= 1000 {
+                worst[0] = worst[0].max(dropped);
+            }
+            if n >= 10_000 {
+                worst[1] = worst[1].max(dropped);
+            }
+        }
+        assert!(
+            worst[0] < 0.02,
+            "from 1000 on, up to {:.2} % dropped",
+            100.0 * worst[0]
+        );
+        assert!(
+            worst[1] < 0.01,
+            "from 10 000 on, up to {:.2} % dropped",
+            100.0 * worst[1]
+        );
+        // long windows (a 1000 s run at 30 kHz): smooth, at most n, and close to it
+        for n in [29_999_999usize, 30_000_001, 123_456_789] {
+            let m = record_len(n);
+            assert!(
+                m <= n && smooth(m) && (n - m) as f64 / (n as f64) < 0.01,
+                "{n} → {m}"
+            );
+        }
+    }
 
     #[test]
     fn an_off_bin_sine_reads_its_amplitude_and_frequency() {

@@ -168,6 +168,17 @@ fn linear_oscillator_strobe_fixed_point_and_spectrum_amplitude() {
     let samples = oscillator_samples(osc, 1e-3, 20.0, 60.0);
     let period = 2.0 * std::f64::consts::PI / w;
     let r = analyze_series(&samples, &forcing_settings(period), None, None).unwrap();
+    // 40 001 = 13·17·181 samples: the spectrum is that of the last 40 000 = 2⁶·5⁴, 0.025 Hz bins
+    assert_eq!((r.window.samples, r.spectrum.samples), (40_001, 40_000));
+    assert!(within(
+        r.spectrum.resolution_hz,
+        1.0 / (40_000.0 * 1e-3),
+        1e-12
+    ));
+    let last: Vec<&StoredSample> = samples[1..].iter().collect();
+    let (x, y): (Vec<f64>, Vec<f64>) = last.iter().map(|s| (s.state[0], s.state[2])).unzip();
+    let dt = (samples[40_000].t - samples[0].t) / 40_000.0;
+    assert_eq!(r.spectrum_bins, Spectrum::of(&x, &y, dt).unwrap());
     let (amp, _) = osc.steady_amplitude_phase();
     let strobe = &r.sections[0];
     assert_eq!(r.classification.evidence.clocks[0].clusters, 1);

@@ -47,8 +47,7 @@ pub enum Isa {
     Baseline,
     /// The right-hand side in AVX intrinsics (four lanes per register), x86-64 only.
     Avx2,
-    /// The right-hand side in AVX-512 intrinsics (eight lanes per register,
-    /// [`super::avx512`]), x86-64 only.
+    /// The right-hand side in AVX-512 intrinsics (eight lanes per register), x86-64 only.
     Avx512,
 }
 
