@@ -354,7 +354,7 @@ mod tests {
     /// Whether every prime factor of `m` is at most 13, by trial division.
     fn smooth(mut m: usize) -> bool {
         for p in [2, 3, 5, 7, 11, 13] {
-            while m % p == 0 {
+            while m.is_multiple_of(p) {
                 m /= p;
             }
         }
