@@ -71,6 +71,13 @@ pub trait Observer {
     fn reads_balls(&self) -> bool {
         true
     }
+
+    /// The time (s) before which [`Observer::observe`] does nothing with a sample (returns
+    /// `Ok(())` and changes nothing), so a producer may leave those samples out: the start of
+    /// a [`Recorder`]'s or [`SteadyStats`]' window. −∞ (the default): every sample counts.
+    fn ignores_before(&self) -> f64 {
+        f64::NEG_INFINITY
+    }
 }
 
 impl<T: Observer + ?Sized> Observer for &mut T {
@@ -80,6 +87,10 @@ impl<T: Observer + ?Sized> Observer for &mut T {
 
     fn reads_balls(&self) -> bool {
         (**self).reads_balls()
+    }
+
+    fn ignores_before(&self) -> f64 {
+        (**self).ignores_before()
     }
 }
 
@@ -96,6 +107,13 @@ impl Observer for Observers<'_> {
 
     fn reads_balls(&self) -> bool {
         self.0.iter().any(|o| o.reads_balls())
+    }
+
+    fn ignores_before(&self) -> f64 {
+        self.0
+            .iter()
+            .map(|o| o.ignores_before())
+            .fold(f64::INFINITY, f64::min)
     }
 }
 
@@ -186,6 +204,10 @@ impl Observer for SteadyStats {
 
     fn reads_balls(&self) -> bool {
         false
+    }
+
+    fn ignores_before(&self) -> f64 {
+        self.start
     }
 }
 
@@ -577,6 +599,10 @@ impl Observer for Recorder {
 
     fn reads_balls(&self) -> bool {
         false
+    }
+
+    fn ignores_before(&self) -> f64 {
+        self.start
     }
 }
 

@@ -33,6 +33,16 @@ pub(crate) trait LaneSink {
         f: [f64; 4],
         summary: BallSummary,
     ) -> crate::Result<()>;
+
+    /// The time (s) before which the samples of every lane count only for their largest Q:
+    /// [`LaneSink::quiet`] then takes them instead of [`LaneSink::sample`].
+    fn quiet_until(&self) -> f64;
+
+    /// The samples of the running lanes (`alive`, a byte per lane) at a time before
+    /// [`LaneSink::quiet_until`], of which only each lane's largest Q over the balls (`max_q`)
+    /// counts. Returns whether a stop was requested ([`crate::interrupt`]): every running lane
+    /// then stops, as [`LaneSink::sample`] would stop each.
+    fn quiet(&mut self, alive: u64, max_q: &V) -> bool;
 }
 
 /// An instruction set the kernel can be forced onto (tests and benchmarks compare them).
@@ -70,8 +80,28 @@ impl Isa {
     }
 }
 
-fn emit(rotors: &mut Rotors, sink: &mut dyn LaneSink, index: u64, t: f64, y: &[V; 4], f: &[V; 4]) {
+/// Hands the running lanes' samples at `(t, y)` with `f(t, y)` to `sink`: each on its own
+/// ([`LaneSink::sample`]) from `quiet_until` on, before it only their largest Q, all lanes at
+/// once ([`LaneSink::quiet`]).
+#[allow(clippy::too_many_arguments)]
+fn emit(
+    rotors: &mut Rotors,
+    sink: &mut dyn LaneSink,
+    index: u64,
+    t: f64,
+    y: &[V; 4],
+    f: &[V; 4],
+    quiet_until: f64,
+) {
     let (elastoplastic, max_q) = rotors.summaries();
+    if t < quiet_until {
+        if sink.quiet(rotors.alive, &max_q) {
+            for l in Rotors::lanes_of(rotors.alive) {
+                rotors.fail(l, SolveError::Sink(crate::Error::Interrupted));
+            }
+        }
+        return;
+    }
     for l in Rotors::lanes_of(rotors.alive) {
         let yl = [y[0][l], y[1][l], y[2][l], y[3][l]];
         let fl = [f[0][l], f[1][l], f[2][l], f[3][l]];
@@ -231,10 +261,11 @@ unsafe fn rk4_body<E: Eval, C: LaneContact, H: Evaluator>(
     evaluator: &mut H,
 ) -> [V; 4] {
     rotors.set_time_grid(t0, 0.5 * h);
+    let quiet_until = sink.quiet_until();
     let mut y = y0;
     let mut k1 = [[0.0; LANES]; 4];
     evaluator.rhs::<E, C>(rotors, law, t0, &y, &mut k1, true, 0, 1);
-    emit(rotors, sink, 0, t0, &y, &k1);
+    emit(rotors, sink, 0, t0, &y, &k1, quiet_until);
     let (mut k2, mut k3, mut k4, mut tmp) = (k1, k1, k1, k1);
     for k in 0..steps {
         if rotors.alive == 0 {
@@ -273,7 +304,7 @@ unsafe fn rk4_body<E: Eval, C: LaneContact, H: Evaluator>(
         }
         let mut f1 = [[0.0; LANES]; 4];
         evaluator.rhs::<E, C>(rotors, law, t_next, &y1, &mut f1, true, k + 1, 1);
-        emit(rotors, sink, k + 1, t_next, &y1, &f1);
+        emit(rotors, sink, k + 1, t_next, &y1, &f1, quiet_until);
         y = y1;
         k1 = f1;
     }

@@ -228,6 +228,8 @@ struct LaneState<'r, 'a> {
     run: &'r mut Run<'a>,
     steady: SteadyStats,
     max_q_overall: f64,
+    /// Before this time (s) neither the steady statistics nor the observer use a sample.
+    quiet_until: f64,
     /// Whether the observer reads the ball states (else `balls` stays empty).
     reads_balls: bool,
     balls: Vec<BallState>,
@@ -269,6 +271,23 @@ impl kernel::LaneSink for Sinks<'_, '_, '_> {
         }
         s.run.observer.observe(&sample)
     }
+
+    fn quiet_until(&self) -> f64 {
+        self.0
+            .iter()
+            .map(|s| s.quiet_until)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    fn quiet(&mut self, alive: u64, max_q: &lanes::V) -> bool {
+        // lanes past the group are padding
+        let group = self.0.len();
+        for l in Rotors::lanes_of(alive).take_while(|&l| l < group) {
+            let s = &mut self.0[l];
+            s.max_q_overall = s.max_q_overall.max(max_q[l]);
+        }
+        crate::interrupt::is_requested()
+    }
 }
 
 /// 2 ≤ runs.len() ≤ LANES runs of one family, with their models; with `window` (a step),
@@ -303,6 +322,7 @@ fn run_group(
         .map(|run| LaneState {
             steady: SteadyStats::new(simulate::steady_start(run.case)),
             max_q_overall: 0.0,
+            quiet_until: simulate::steady_start(run.case).min(run.observer.ignores_before()),
             reads_balls: run.observer.reads_balls(),
             balls: Vec::with_capacity(rotors.offsets.len()),
             run,

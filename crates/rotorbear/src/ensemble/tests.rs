@@ -127,6 +127,88 @@ fn regimes_seen(bits: &[u64], balls: usize) -> (u64, bool) {
     (top, all_unloaded)
 }
 
+/// [`Bits`] of the samples from `start` on, and says so ([`Observer::ignores_before`]): the
+/// lanes hand it nothing before while no lane's observer or steady window needs a sample.
+struct BitsFrom {
+    start: f64,
+    bits: Bits,
+}
+
+impl Observer for BitsFrom {
+    fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
+        if s.time >= self.start {
+            self.bits.observe(s)
+        } else {
+            Ok(())
+        }
+    }
+
+    fn ignores_before(&self) -> f64 {
+        self.start
+    }
+}
+
+#[test]
+fn lanes_whose_observers_ignore_the_first_samples_equal_the_scalar_runs() {
+    // the onset masses over 0.12 s (steady window from 0.06 s); each observer from its own
+    // start, so the lanes' quiet span ends at the earliest of them
+    let masses = [1.0, 1.3, 1.46, 1.6, 1.8, 2.0, 2.3, 2.6];
+    let starts = [0.09, 0.05, 0.1, 0.11, 0.07, 0.08, 0.1, 0.09];
+    let cases: Vec<Case> = masses
+        .iter()
+        .map(|m| case(0.12, &[("rotor.mass", &m.to_string())]))
+        .collect();
+    assert!(grouped_in_lanes(&cases));
+    let observers = || -> Vec<BitsFrom> {
+        starts
+            .iter()
+            .map(|&start| BitsFrom {
+                start,
+                bits: Bits::default(),
+            })
+            .collect()
+    };
+    let mut scalar_obs = observers();
+    let expected: Vec<(Vec<u64>, Vec<u64>)> = cases
+        .iter()
+        .zip(scalar_obs.iter_mut())
+        .map(|(c, o)| {
+            let r = simulate::run(c, &mut *o).unwrap();
+            (report_bits(&r), std::mem::take(&mut o.bits.0))
+        })
+        .collect();
+    // the largest Q of some runs comes before their steady window: the quiet samples count
+    let early_max = cases
+        .iter()
+        .map(|c| simulate::run(c, &mut Bits::default()).unwrap())
+        .filter(|r| r.max_q_overall > r.steady.max_q)
+        .count();
+    assert!(
+        early_max > 0,
+        "every run's largest Q lies in its steady window"
+    );
+    for isa in [Isa::Auto, Isa::Baseline, Isa::Avx2, Isa::Avx512] {
+        if !isa.is_available() {
+            continue;
+        }
+        let mut obs = observers();
+        let mut runs: Vec<Run> = cases
+            .iter()
+            .zip(obs.iter_mut())
+            .map(|(c, o)| Run::new(c, o))
+            .collect();
+        let got: Vec<Vec<u64>> = run_on(isa, &mut runs)
+            .iter()
+            .map(|r| report_bits(r.as_ref().unwrap()))
+            .collect();
+        for (i, ((g, o), (e, eb))) in got.iter().zip(&obs).zip(&expected).enumerate() {
+            assert_eq!(g, e, "{isa:?}: run {i}: report differs");
+            assert!(!o.bits.0.is_empty());
+            assert_eq!(&o.bits.0, eb, "{isa:?}: run {i}: samples differ");
+        }
+    }
+}
+
 #[test]
 fn undamped_mass_lanes_through_the_elastoplastic_onset_equal_the_scalar_runs() {
     // 8 masses around the paper's onset (1.46 kg): elastic and elastoplastic lanes together
