@@ -93,15 +93,15 @@ fn emit(
     f: &[V; 4],
     quiet_until: f64,
 ) {
-    let (elastoplastic, max_q) = rotors.summaries();
     if t < quiet_until {
-        if sink.quiet(rotors.alive, &max_q) {
+        if sink.quiet(rotors.alive, &rotors.max_q()) {
             for l in Rotors::lanes_of(rotors.alive) {
                 rotors.fail(l, SolveError::Sink(crate::Error::Interrupted));
             }
         }
         return;
     }
+    let (elastoplastic, max_q) = rotors.summaries();
     for l in Rotors::lanes_of(rotors.alive) {
         let yl = [y[0][l], y[1][l], y[2][l], y[3][l]];
         let fl = [f[0][l], f[1][l], f[2][l], f[3][l]];

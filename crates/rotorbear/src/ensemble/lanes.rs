@@ -840,17 +840,30 @@ impl Rotors {
     /// never NaN or −0).
     #[inline(always)]
     pub fn summaries(&self) -> ([u32; LANES], V) {
-        const ONES: u64 = u64::from_ne_bytes([1; LANES]);
-        debug_assert!(Regime::ALL[2..].iter().all(|r| *r as u8 & 6 != 0));
-        debug_assert!(Regime::ALL[..2].iter().all(|r| *r as u8 & 6 == 0));
+        (self.elastoplastic_counts(), self.max_q())
+    }
+
+    /// The largest Q of every lane at the last recorded evaluation ([`Rotors::summaries`]).
+    #[inline(always)]
+    pub fn max_q(&self) -> V {
         let mut q = [0.0f64; LANES];
         for qj in &self.q {
             for l in 0..LANES {
                 q[l] = if qj[l] > q[l] { qj[l] } else { q[l] };
             }
         }
+        q
+    }
+
+    /// The balls past the elastic range of every lane at the last recorded evaluation
+    /// ([`Rotors::summaries`]).
+    #[inline(always)]
+    fn elastoplastic_counts(&self) -> [u32; LANES] {
+        const ONES: u64 = u64::from_ne_bytes([1; LANES]);
+        debug_assert!(Regime::ALL[2..].iter().all(|r| *r as u8 & 6 != 0));
+        debug_assert!(Regime::ALL[..2].iter().all(|r| *r as u8 & 6 == 0));
         // at most 255 balls fit a byte's count; more are counted one lane at a time
-        let n = if self.offsets.len() <= u8::MAX as usize {
+        if self.offsets.len() <= u8::MAX as usize {
             let mut counts = 0u64;
             for r in &self.regime {
                 let r = u64::from_ne_bytes(*r);
@@ -863,8 +876,7 @@ impl Rotors {
                     .filter(|&j| self.regime[j][l] >= Regime::ElastoplasticSmall as u8)
                     .count() as u32
             })
-        };
-        (n, q)
+        }
     }
 
     /// The ball states of lane `l` at the last recorded evaluation, into `out`.
