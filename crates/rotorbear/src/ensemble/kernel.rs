@@ -175,61 +175,44 @@ impl Evaluator for Plain {
     }
 }
 
-/// Plain loops over the lanes, vectorised by the compiler for the target of the function they
-/// are compiled into.
-struct Portable;
+/// An [`Eval`] that calls one form of [`Rotors`]' right-hand side.
+macro_rules! eval {
+    ($(#[$attr:meta])* $name:ident => $method:ident) => {
+        $(#[$attr])*
+        pub(super) struct $name;
 
-impl Eval for Portable {
-    #[inline(always)]
-    unsafe fn rhs<C: LaneContact>(
-        rotors: &mut Rotors,
-        law: &C,
-        t: f64,
-        y: &[V; 4],
-        dydt: &mut [V; 4],
-        record: bool,
-    ) {
-        rotors.rhs(law, t, y, dydt, record)
-    }
+        $(#[$attr])*
+        impl Eval for $name {
+            #[inline(always)]
+            unsafe fn rhs<C: LaneContact>(
+                rotors: &mut Rotors,
+                law: &C,
+                t: f64,
+                y: &[V; 4],
+                dydt: &mut [V; 4],
+                record: bool,
+            ) {
+                rotors.$method(law, t, y, dydt, record)
+            }
+        }
+    };
 }
 
-/// Written out in AVX intrinsics ([`Rotors::rhs_avx`]).
-#[cfg(target_arch = "x86_64")]
-pub(super) struct Avx;
-
-#[cfg(target_arch = "x86_64")]
-impl Eval for Avx {
-    #[inline(always)]
-    unsafe fn rhs<C: LaneContact>(
-        rotors: &mut Rotors,
-        law: &C,
-        t: f64,
-        y: &[V; 4],
-        dydt: &mut [V; 4],
-        record: bool,
-    ) {
-        rotors.rhs_avx(law, t, y, dydt, record)
-    }
-}
-
-/// Written out in AVX-512 intrinsics ([`Rotors::rhs_avx512`]).
-#[cfg(target_arch = "x86_64")]
-pub(super) struct Avx512;
-
-#[cfg(target_arch = "x86_64")]
-impl Eval for Avx512 {
-    #[inline(always)]
-    unsafe fn rhs<C: LaneContact>(
-        rotors: &mut Rotors,
-        law: &C,
-        t: f64,
-        y: &[V; 4],
-        dydt: &mut [V; 4],
-        record: bool,
-    ) {
-        rotors.rhs_avx512(law, t, y, dydt, record)
-    }
-}
+eval!(
+    /// Plain loops over the lanes, vectorised by the compiler for the target of the function
+    /// they are compiled into ([`Rotors::rhs`]).
+    Portable => rhs
+);
+eval!(
+    /// Written out in AVX intrinsics ([`Rotors::rhs_avx`]).
+    #[cfg(target_arch = "x86_64")]
+    Avx => rhs_avx
+);
+eval!(
+    /// Written out in AVX-512 intrinsics ([`Rotors::rhs_avx512`]).
+    #[cfg(target_arch = "x86_64")]
+    Avx512 => rhs_avx512
+);
 
 /// `out = y + a·k`, every quantity of every lane (one flat loop, so it vectorises whole).
 #[inline(always)]
