@@ -49,8 +49,8 @@ pub(crate) trait LaneSink {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Isa {
     /// [`Isa::Avx2`] when this CPU has it (detected at run time), else the baseline. AVX-512 is
-    /// not chosen: on this project's machine its kernel is 2–10 % faster alone, but a sweep
-    /// with its analyses ran 4–14 % slower with it (docs/performance.md, session 13).
+    /// not chosen: on this project's machine its kernel is 3–11 % faster alone, but a sweep
+    /// with its analyses ran 2–14 % slower with it (docs/performance.md, session 13).
     Auto,
     /// The plain lane loops in the baseline x86-64 build (SSE2, two lanes per register) or the
     /// target's default.
