@@ -62,8 +62,9 @@ fn check_record(n: usize, dt: f64) -> Result<()> {
 /// Bluestein's algorithm, several times slower than a mixed-radix FFT of about the same
 /// length: the 30 001-sample window of a 2 s paper run (19 × 1579) costs 5× its 30 000
 /// (2⁴·3·5⁴, exactly 1 Hz bins; docs/performance.md). This drops less than 2 % of a window of
-/// 1000 samples or more from its start, less than 1 % from 10 000 on (tested for every n up to 60 000), and nothing from
-/// windows that are already such lengths. For n < 8 (too short for a spectrum) it returns n.
+/// 1000 samples or more from its start, less than 1 % from 10 000 on (tested for every n up
+/// to 60 000), and nothing from windows that are already such lengths. For n < 8 (too short
+/// for a spectrum) it returns n.
 pub fn record_len(n: usize) -> usize {
     /// The largest product ≤ n of `base` and powers of `primes` (the last prime is 2).
     fn largest(n: usize, base: usize, primes: &[usize]) -> usize {
