@@ -41,15 +41,24 @@ fn minimal_bench_kernel_matches_the_library() {
 /// The paper's case and its default law are bit-identical to the results recorded on main
 /// (commit 844882f) before the elastoplastic-contact extensions of issue 13: final state, largest
 /// Q and most elastoplastic balls of 0.1 s runs below, at and above the elastoplastic onset.
+///
+/// Except for one change: since issue 15 (session 14) the Komvopoulos–Ye logarithm (Eqs. 7–9)
+/// is `libm::log`, not the platform's `ln` (the SIMD lanes repeat it bit for bit). The run at
+/// 2.2 kg, with elastoplastic balls in every ball pass, takes different last bits from it; it is
+/// pinned to its new bits and held within 2·10⁻¹³ relative of the bits recorded with glibc's
+/// `ln` (the runs at 1.0 and 1.46 kg are unchanged).
 #[test]
 fn paper_case_results_are_pinned_to_the_pre_issue_13_bits() {
     #[rustfmt::skip]
     let pinned: [(f64, &str, [u64; 4], u64, u32); 4] = [
         (1.0, "komvopoulos-ye", [4538866659593987918, 13797356938964256068, 13722560797095418982, 13767114532931278478], 0x3ff91b633751094a, 0),
         (1.46, "komvopoulos-ye", [4530705123465486835, 13801314682475519428, 4509676157061943958, 4548300741443806602], 0x3ffc7eb050a27089, 1),
-        (2.2, "komvopoulos-ye", [13734235664886486898, 13783358363241639780, 13731507203462579273, 13790593730387620178], 0x40007fb99684f4be, 3),
+        (2.2, "komvopoulos-ye", [13734235664886488268, 13783358363241640010, 13731507203462579200, 13790593730387620172], 0x40007fb99684f4be, 3),
         (1.46, "hertz", [4529561012665728060, 13800906776867954975, 4509161520081229141, 4547795602518033197], 0x3ffc7ad28de18f3c, 0),
     ];
+    // 2.2 kg as recorded at 844882f, with glibc's ln
+    #[rustfmt::skip]
+    let with_platform_ln: ([u64; 4], u64) = ([13734235664886486898, 13783358363241639780, 13731507203462579273, 13790593730387620178], 0x40007fb99684f4be);
     for (mass, law, state, max_q, balls) in pinned {
         let mut case = Case::builtin("paper-6804").unwrap();
         case.set("rotor.mass", &mass.to_string()).unwrap();
@@ -66,6 +75,21 @@ fn paper_case_results_are_pinned_to_the_pre_issue_13_bits() {
         );
         assert_eq!(report.steady.max_elastoplastic_balls, balls);
         assert_eq!(report.solver.steps, 3000);
+        if mass == 2.2 {
+            let (old_state, old_q) = with_platform_ln;
+            let near = |a: f64, b: u64| {
+                let b = f64::from_bits(b);
+                (a - b).abs() <= 2e-13 * b.abs()
+            };
+            for (i, (&a, &b)) in report.final_state.iter().zip(&old_state).enumerate() {
+                assert!(
+                    near(a, b),
+                    "component {i}: {a:e} against {:e}",
+                    f64::from_bits(b)
+                );
+            }
+            assert!(near(report.max_q_overall, old_q));
+        }
     }
 }
 

@@ -73,6 +73,15 @@ impl KomvopoulosYe {
     }
 }
 
+/// The natural logarithm of Eqs. 7–9: FreeBSD's `e_log.c` as the `libm` crate writes it
+/// (error below 1 ulp), not the platform's `ln`, whose last bit differs between C libraries and
+/// which SIMD code cannot reproduce; the ensemble lanes compute the same operations four at a
+/// time (`ensemble::log`), so a lane's elastoplastic contact gives the scalar law's bits.
+#[inline]
+pub(crate) fn ln(x: f64) -> f64 {
+    libm::log(x)
+}
+
 /// Eq. 8's area ratio A'/A for the elastic–plastic branches.
 #[inline]
 fn eq8_area_divisor(ln_q: f64) -> f64 {
@@ -182,7 +191,7 @@ impl KomvopoulosYe {
                 q,
             ) // Eq. 4
         } else if q <= Q_SMALL_LIMIT {
-            let ln_q = q.ln();
+            let ln_q = ln(q);
             let area = truncated_area / eq8_area_divisor(ln_q); // Eq. 8
             (
                 area,
@@ -191,7 +200,7 @@ impl KomvopoulosYe {
                 q,
             ) // Eq. 7
         } else if q <= Q_MEDIUM_LIMIT {
-            let area = truncated_area / eq8_area_divisor(q.ln()); // Eq. 8
+            let area = truncated_area / eq8_area_divisor(ln(q)); // Eq. 8
             (area, area * 2.9 * sy, Regime::ElastoplasticMedium, q) // Eq. 9
         } else {
             let area = truncated_area / 0.71; // Eq. 10

@@ -21,7 +21,9 @@ pub use jackson_green::{JacksonGreen, JG_HERTZ_LIMIT};
 pub use kogut_etsion::KogutEtsion;
 pub use komvopoulos_ye::KomvopoulosYe;
 // for the SIMD lanes (`ensemble::lanes`), which repeat the elastic branch
-pub(crate) use komvopoulos_ye::{ELASTIC_FORCE_FACTOR, ELASTIC_STIFFNESS_FACTOR, Q_ELASTIC_LIMIT};
+pub(crate) use komvopoulos_ye::{
+    ELASTIC_FORCE_FACTOR, ELASTIC_STIFFNESS_FACTOR, Q_ELASTIC_LIMIT, Q_MEDIUM_LIMIT, Q_SMALL_LIMIT,
+};
 pub use series::{BallContact, BallEval};
 pub use thornton::Thornton;
 pub use unloading::{load_unload_cycle, ContactMemory, CyclePoint, Unloading};

@@ -33,6 +33,7 @@ use std::f64::consts::PI;
 use crate::contact::ELASTIC_STIFFNESS_FACTOR as KY_STIFFNESS_FACTOR;
 /// Eq. 4's factor and the upper bound of the elastic range of Q: the law's own constants.
 pub(crate) use crate::contact::{ELASTIC_FORCE_FACTOR as KY_ELASTIC_FACTOR, Q_ELASTIC_LIMIT};
+use crate::contact::{Q_MEDIUM_LIMIT as KY_MEDIUM_LIMIT, Q_SMALL_LIMIT as KY_SMALL_LIMIT};
 
 /// One value per lane.
 pub(crate) type V = [f64; LANES];
@@ -109,6 +110,28 @@ pub(crate) trait LaneContact {
     /// evaluation (faults, NaN, other laws).
     #[inline(always)]
     fn off_branch(&self, _l: usize, _delta: f64, _q: f64, _aux: f64) -> Option<(f64, Regime, f64)> {
+        None
+    }
+
+    /// [`LaneContact::off_branch`] on the four lanes `4·half..4·half + 4` in AVX registers, the
+    /// same operations in the same order, from δ and [`LaneContact::fast_avx`]'s unmasked Q and
+    /// intermediate there: (force, Q, the lanes it evaluates — all ones or all zeros —, and the
+    /// regime codes' increments past `ElastoplasticSmall`: the masks Q > 21 and Q > 400), or
+    /// `None` where the form has no such branch (every lane off the fast branch then takes the
+    /// scalar law). A lane it does not evaluate takes [`LaneContact::off_branch`] or the scalar
+    /// law.
+    ///
+    /// # Safety
+    /// As [`LaneContact::fast_avx`]; the CPU has AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn off_branch_avx(
+        &self,
+        _half: usize,
+        _delta: __m256d,
+        _q: __m256d,
+        _aux: __m256d,
+    ) -> Option<[__m256d; 5]> {
         None
     }
 }
@@ -289,6 +312,32 @@ const LANE_MASKS: [__m256i; 4] = {
     unsafe { std::mem::transmute::<[[i64; 4]; 4], [__m256i; 4]>(t) }
 };
 
+/// The all-ones masks of the lanes of a 4-bit lane mask (lane l of four in bit l).
+#[cfg(target_arch = "x86_64")]
+const HALF_MASKS: [__m256i; 16] = {
+    let mut t = [[0i64; 4]; 16];
+    let mut b = 0;
+    while b < 16 {
+        let mut l = 0;
+        while l < 4 {
+            if b & (1 << l) != 0 {
+                t[b][l] = -1;
+            }
+            l += 1;
+        }
+        b += 1;
+    }
+    // SAFETY: [i64; 4] and __m256i have the same size, and every bit pattern is valid for both
+    unsafe { std::mem::transmute::<[[i64; 4]; 16], [__m256i; 16]>(t) }
+};
+
+/// The 8-bit lane mask (lane l in bit l) of a byte mask of 0s and 1s (lane l in byte l): the
+/// multiplication gathers bit 0 of every byte into the top byte.
+#[inline(always)]
+fn lane_bits(bytes: u64) -> u64 {
+    (bytes & 0x0101_0101_0101_0101).wrapping_mul(0x0102_0408_1020_4080) >> 56
+}
+
 /// The byte mask (lane l in byte l) of a 8-bit lane mask (lane l in bit l).
 #[cfg(target_arch = "x86_64")]
 pub(super) const BYTE_MASKS: [u64; 256] = {
@@ -337,6 +386,8 @@ pub(crate) struct KyLanes {
     pub radius: V,
     pub modulus_over_yield: V,
     pub yield_stress: V,
+    /// Eq. 10's mean pressure over S_y (`large_mean_pressure_ratio`).
+    pub large_mean_pressure_ratio: V,
 }
 
 impl LaneContact for KyLanes {
@@ -370,6 +421,59 @@ impl LaneContact for KyLanes {
             let (_, force, regime, q) = self.laws[l].area_force_at(aux, q);
             (force, regime, q)
         })
+    }
+
+    /// `KomvopoulosYe::area_force_at` on the lanes with 0 < scale·δ ≤ R and Q > 1.78 (those
+    /// [`Self::off_branch`] takes off the elastic branch): Eqs. 7–10, the same operations per
+    /// lane (ln as [`super::log::log_avx`], which is the law's `libm::log`), the branch's
+    /// divisor and factor chosen per lane so that one division serves all three.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn off_branch_avx(
+        &self,
+        half: usize,
+        delta: __m256d,
+        q: __m256d,
+        truncated_area: __m256d,
+    ) -> Option<[__m256d; 5]> {
+        let c = |v: f64| _mm256_set1_pd(v);
+        let d = _mm256_mul_pd(c(self.scale), delta);
+        let covered = _mm256_and_pd(
+            _mm256_and_pd(
+                gt_avx(d, _mm256_setzero_pd()),
+                le_avx(d, load(&self.radius, half)),
+            ),
+            gt_avx(q, c(Q_ELASTIC_LIMIT)),
+        );
+        let ln_q = super::log::log_avx(q);
+        let small = le_avx(q, c(KY_SMALL_LIMIT));
+        let medium = le_avx(q, c(KY_MEDIUM_LIMIT));
+        // Eq. 8: 0.05·ln²Q − 0.57·ln Q + 2.41 (`eq8_area_divisor`), Eq. 10: 0.71
+        let eq8 = _mm256_add_pd(
+            _mm256_sub_pd(
+                _mm256_mul_pd(_mm256_mul_pd(c(0.05), ln_q), ln_q),
+                _mm256_mul_pd(c(0.57), ln_q),
+            ),
+            c(2.41),
+        );
+        let area = _mm256_div_pd(truncated_area, _mm256_blendv_pd(c(0.71), eq8, medium));
+        // the mean pressure over S_y: Eq. 7's 0.7·ln Q + 0.66, Eq. 9's 2.9, Eq. 10's own
+        let pressure = _mm256_blendv_pd(
+            _mm256_blendv_pd(load(&self.large_mean_pressure_ratio, half), c(2.9), medium),
+            _mm256_add_pd(_mm256_mul_pd(c(0.7), ln_q), c(0.66)),
+            small,
+        );
+        let force = _mm256_mul_pd(
+            _mm256_mul_pd(area, pressure),
+            load(&self.yield_stress, half),
+        );
+        Some([
+            force,
+            q,
+            covered,
+            _mm256_andnot_pd(small, covered),
+            _mm256_andnot_pd(medium, covered),
+        ])
     }
 
     /// Q (Eq. 1) and the truncated area A' (Eq. 6) at `scale · δ`: [`Self::fast_avx`]'s
@@ -689,6 +793,7 @@ pub(crate) fn lane_law(contacts: &[BallContact; LANES]) -> LaneLaw {
             // the same quotient `plasticity_index` receives
             modulus_over_yield: p(&|k| k.modulus / k.yield_stress),
             yield_stress: p(&|k| k.yield_stress),
+            large_mean_pressure_ratio: p(&|k| k.large_mean_pressure_ratio),
         }
     };
     let hertz = |scale: f64, pick: &dyn for<'c> Fn(&'c BallContact) -> &'c Hertz| HertzLanes {
@@ -979,23 +1084,37 @@ impl Rotors {
             }
             let slow = slow & self.alive;
             if slow != 0 {
-                // the slow lanes' inputs read from memory, their results blended into the
-                // registers lane by lane (a vector load of scalar stores would wait for them
-                // to reach the cache)
-                let mut a = [[0.0; LANES]; 3];
+                let mut rest = slow;
                 for h in 0..2 {
-                    store(&mut a[0], h, delta[h]);
-                    store(&mut a[1], h, q_raw[h]);
-                    store(&mut a[2], h, aux[h]);
+                    // the half's lanes off the fast branch the form evaluates in registers
+                    if (slow >> (32 * h)) as u32 == 0 {
+                        continue;
+                    }
+                    let Some([f, ql, covered, above_21, above_400]) =
+                        law.off_branch_avx(h, delta[h], q_raw[h], aux[h])
+                    else {
+                        break;
+                    };
+                    let bytes =
+                        |m: __m256d| BYTE_MASKS[(_mm256_movemask_pd(m) << (4 * h)) as usize];
+                    let took = bytes(covered) & slow;
+                    if took != 0 {
+                        let lanes =
+                            _mm256_castsi256_pd(HALF_MASKS[(lane_bits(took) >> (4 * h)) as usize]);
+                        force[h] = _mm256_blendv_pd(force[h], f, lanes);
+                        q[h] = _mm256_blendv_pd(q[h], ql, lanes);
+                        rest &= !took;
+                        if record {
+                            // ElastoplasticSmall is 2, Medium 3, Large 4; these lanes' codes
+                            // are 0 (not loaded on the fast branch)
+                            let codes =
+                                2 * took + (bytes(above_21) & took) + (bytes(above_400) & took);
+                            self.regime[j] =
+                                (u64::from_ne_bytes(self.regime[j]) + codes).to_ne_bytes();
+                        }
+                    }
                 }
-                let [da, qr, xa] = &a;
-                for l in Self::lanes_of(slow) {
-                    let (mut fl, mut ql) = (0.0, 0.0);
-                    self.slow_lane(law, j, l, t, [da[l], qr[l], xa[l]], &mut fl, &mut ql);
-                    let (h, lane) = (l / 4, _mm256_castsi256_pd(LANE_MASKS[l % 4]));
-                    force[h] = _mm256_blendv_pd(force[h], _mm256_set1_pd(fl), lane);
-                    q[h] = _mm256_blendv_pd(q[h], _mm256_set1_pd(ql), lane);
-                }
+                self.slow_lanes(law, j, t, rest, [delta, q_raw, aux], &mut force, &mut q);
             }
             for h in 0..2 {
                 fx[h] = _mm256_add_pd(fx[h], _mm256_mul_pd(force[h], ct[h]));
@@ -1032,6 +1151,45 @@ impl Rotors {
                     _mm256_mul_pd(_mm256_add_pd(fy[h], _mm256_mul_pd(c, vy)), inv_m),
                 ),
             );
+        }
+    }
+
+    /// Ball `j`'s lanes `lanes` (a byte mask) off the fast branch, one at a time
+    /// ([`Rotors::slow_lane`]): their inputs read from memory, their results blended into the
+    /// registers `force` and `q` lane by lane (a vector load of scalar stores would wait for
+    /// them to reach the cache).
+    ///
+    /// # Safety
+    /// AVX.
+    #[allow(clippy::too_many_arguments)]
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn slow_lanes<C: LaneContact>(
+        &mut self,
+        law: &C,
+        j: usize,
+        t: f64,
+        lanes: u64,
+        [delta, q_raw, aux]: [[__m256d; 2]; 3],
+        force: &mut [__m256d; 2],
+        q: &mut [__m256d; 2],
+    ) {
+        if lanes == 0 {
+            return;
+        }
+        let mut a = [[0.0; LANES]; 3];
+        for h in 0..2 {
+            store(&mut a[0], h, delta[h]);
+            store(&mut a[1], h, q_raw[h]);
+            store(&mut a[2], h, aux[h]);
+        }
+        let [da, qr, xa] = &a;
+        for l in Self::lanes_of(lanes) {
+            let (mut fl, mut ql) = (0.0, 0.0);
+            self.slow_lane(law, j, l, t, [da[l], qr[l], xa[l]], &mut fl, &mut ql);
+            let (h, lane) = (l / 4, _mm256_castsi256_pd(LANE_MASKS[l % 4]));
+            force[h] = _mm256_blendv_pd(force[h], _mm256_set1_pd(fl), lane);
+            q[h] = _mm256_blendv_pd(q[h], _mm256_set1_pd(ql), lane);
         }
     }
 

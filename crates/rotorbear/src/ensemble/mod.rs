@@ -3,19 +3,21 @@
 //! A sweep is hundreds of independent runs of the same equations. [`run`] advances up to
 //! [`LANES`] of them at once: the state, the per-lane parameters (mass, damping, gravity,
 //! unbalance, clearance, contact constants, speeds) and the per-ball contact state are stored
-//! as structure of arrays, and the ball loop evaluates the elastic contact branch for all lanes
-//! in vector registers: written out in AVX intrinsics where the CPU has AVX2 (detected at run
-//! time), else plain per-lane loops the compiler vectorises (the `multiversion` crate compiles
+//! as structure of arrays, and the ball loop evaluates the contact for all lanes in vector
+//! registers: written out in AVX intrinsics where the CPU has AVX2 (detected at run time) — the
+//! elastic branch and the elastoplastic Komvopoulos–Ye regimes, Eqs. 7–10 —, else the elastic
+//! branch in plain per-lane loops the compiler vectorises (the `multiversion` crate compiles
 //! them for AVX-512 and the baseline; AVX-512 is used only when forced, it ran slower here).
 //!
 //! **Each lane computes exactly what the scalar path computes.** The lane arithmetic repeats
 //! [`crate::model::RotorBearing`]'s right-hand side and the contact laws in the same order
 //! (IEEE `+ − × ÷ √` round the same in a vector lane, and no multiply–add is fused); each lane
-//! keeps the scalar [`crate::bearing::PhaseClock`] of its speeds; and everything off the
-//! elastic branch — the logarithms of the elastoplastic Komvopoulos–Ye regimes, interference
-//! beyond the law's range, NaN — is evaluated, for the lanes that need it only, by the scalar
-//! law's own code (its branches with the lane's Q on the AVX path, its whole evaluation
-//! otherwise). So a run's samples, report and error are the same bits whatever runs share its
+//! keeps the scalar [`crate::bearing::PhaseClock`] of its speeds; the Komvopoulos–Ye law's
+//! logarithm is `libm::log` (FreeBSD's `e_log.c`), which the lanes repeat operation for
+//! operation, not the platform's; and everything else off the elastic branch — interference
+//! beyond the law's range, NaN, and the elastoplastic regimes on the AVX-512 and portable
+//! forms — is evaluated, for the lanes that need it only, by the scalar law's own code (its
+//! branches with the lane's Q where it has them, its whole evaluation otherwise). So a run's samples, report and error are the same bits whatever runs share its
 //! lanes, and a sweep's tables the same bytes whatever the thread count, shard split or
 //! grouping (tested against [`crate::simulate::run_model`] on every path this CPU has).
 //!
@@ -54,6 +56,8 @@
 mod avx512;
 mod kernel;
 mod lanes;
+#[cfg(target_arch = "x86_64")]
+mod log;
 mod tangent;
 #[cfg(test)]
 mod tests;

@@ -544,16 +544,38 @@ unsafe fn rhs_avx512(
 
 #[cfg(target_arch = "x86_64")]
 #[test]
-#[allow(clippy::needless_range_loop)] // one lane index across the state's rows
 fn the_avx_right_hand_sides_equal_the_portable_one_on_edge_states() {
     if !Isa::Avx2.is_available() {
         eprintln!("no AVX2 on this CPU: skipped");
         return;
     }
+    // the paper's yield stress (Q ≤ E'/S_y ≈ 26 up to δ/2 = R: Q = 400 lies past the range)
+    // and one 60 times lower, where all four Komvopoulos–Ye regimes lie inside it
+    for (yield_stress, top) in [
+        ("130e6", Regime::ElastoplasticMedium),
+        ("2e6", Regime::ElastoplasticLarge),
+    ] {
+        let seen = edge_states(yield_stress);
+        assert_eq!(
+            seen, top as u8,
+            "S_y = {yield_stress}: the highest regime recorded"
+        );
+    }
+}
+
+/// [`the_avx_right_hand_sides_equal_the_portable_one_on_edge_states`] at one yield stress:
+/// returns the highest regime code the portable form recorded.
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::needless_range_loop)] // one lane index across the state's rows
+fn edge_states(yield_stress: &str) -> u8 {
     let models: Vec<RotorBearing> = (0..LANES)
         .map(|l| {
             let m = format!("{}", 1.0 + 0.1 * l as f64);
-            RotorBearing::from_case(&case(0.01, &[("rotor.mass", &m)])).unwrap()
+            let sets = [
+                ("rotor.mass", m.as_str()),
+                ("contact.yield_stress", yield_stress),
+            ];
+            RotorBearing::from_case(&case(0.01, &sets)).unwrap()
         })
         .collect();
     let ky = match &models[0].contact {
@@ -582,7 +604,7 @@ fn the_avx_right_hand_sides_equal_the_portable_one_on_edge_states() {
         1e-9,
     ];
     let x_at = |delta: f64| (delta + models[0].clearance) / probe;
-    let mut compared = 0;
+    let (mut compared, mut top) = (0, 0);
     for (e, &edge) in edges.iter().enumerate() {
         for ulps in -24i64..=24 {
             let mut y = [[0.0; LANES]; 4];
@@ -616,10 +638,18 @@ fn the_avx_right_hand_sides_equal_the_portable_one_on_edge_states() {
                 portable, avx512,
                 "AVX-512: edge {e} ({edge:e} m), {ulps} ulps"
             );
+            let mut r = lanes::Rotors::new(&models);
+            let law = lanes::lane_law(&r.contacts);
+            let lanes::LaneLaw::Ky(ky) = &law else {
+                unreachable!()
+            };
+            r.rhs(ky, 0.0, &y, &mut [[0.0; LANES]; 4], true);
+            top = r.regime.iter().flatten().fold(top, |a, b| a.max(*b));
             compared += 1;
         }
     }
     assert_eq!(compared, edges.len() * 49);
+    top
 }
 
 #[test]
