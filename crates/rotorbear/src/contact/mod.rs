@@ -21,6 +21,9 @@ pub use jackson_green::{JacksonGreen, JG_HERTZ_LIMIT};
 pub use kogut_etsion::KogutEtsion;
 pub use komvopoulos_ye::KomvopoulosYe;
 // for the SIMD lanes (`ensemble::lanes`), which repeat the elastic branch
+/// The law's logarithm, which the SIMD lanes' `ensemble::log` is tested against.
+#[cfg(test)]
+pub(crate) use komvopoulos_ye::ln as komvopoulos_ye_ln;
 pub(crate) use komvopoulos_ye::{
     ELASTIC_FORCE_FACTOR, ELASTIC_STIFFNESS_FACTOR, Q_ELASTIC_LIMIT, Q_MEDIUM_LIMIT, Q_SMALL_LIMIT,
 };

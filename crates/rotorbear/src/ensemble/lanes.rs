@@ -333,6 +333,7 @@ const HALF_MASKS: [__m256i; 16] = {
 
 /// The 8-bit lane mask (lane l in bit l) of a byte mask of 0s and 1s (lane l in byte l): the
 /// multiplication gathers bit 0 of every byte into the top byte.
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn lane_bits(bytes: u64) -> u64 {
     (bytes & 0x0101_0101_0101_0101).wrapping_mul(0x0102_0408_1020_4080) >> 56

@@ -97,6 +97,7 @@ pub(super) unsafe fn log_avx(x: __m256d) -> __m256d {
 #[cfg(all(test, target_arch = "x86_64"))]
 mod tests {
     use super::*;
+    use crate::contact::komvopoulos_ye_ln as ln;
 
     /// `log_avx` of `xs`, four at a time.
     #[target_feature(enable = "avx2")]
@@ -108,7 +109,7 @@ mod tests {
         out
     }
 
-    fn lanes_equal_libm(xs: &mut Vec<f64>) -> usize {
+    fn lanes_equal_the_laws_ln(xs: &mut Vec<f64>) -> usize {
         while !xs.len().is_multiple_of(4) {
             xs.push(2.0);
         }
@@ -117,10 +118,10 @@ mod tests {
         for (x, g) in xs.iter().zip(&got) {
             assert_eq!(
                 g.to_bits(),
-                libm::log(*x).to_bits(),
-                "ln {x:e} ({:#x}): {g:e} against libm's {:e}",
+                ln(*x).to_bits(),
+                "ln {x:e} ({:#x}): {g:e} against the law's {:e}",
                 x.to_bits(),
-                libm::log(*x)
+                ln(*x)
             );
         }
         xs.len()
@@ -178,7 +179,7 @@ mod tests {
                 }
             }
         }
-        assert!(lanes_equal_libm(&mut xs) > 820_000);
+        assert!(lanes_equal_the_laws_ln(&mut xs) > 820_000);
     }
 
     #[test]
@@ -189,17 +190,20 @@ mod tests {
         let mut worst = 0;
         for i in 0..200_000 {
             let x = 1.78 * 1.0001f64.powi(i / 2) + i as f64 * 1e-7;
-            worst = worst.max(ulps(libm::log(x), x.ln()));
+            worst = worst.max(ulps(ln(x), x.ln()));
         }
-        assert!(worst <= 1, "libm::log is {worst} ulp from ln");
-        assert_eq!(libm::log(1.0), 0.0);
+        assert!(
+            worst <= 1,
+            "the law's ln is {worst} ulp from the platform's"
+        );
+        assert_eq!(ln(1.0), 0.0);
         for k in 1..=6 {
             let x = (k as f64).exp();
-            assert!((libm::log(x) - k as f64).abs() <= 2.0 * f64::EPSILON * k as f64);
+            assert!((ln(x) - k as f64).abs() <= 2.0 * f64::EPSILON * k as f64);
         }
         for k in [-1000, -3, 1, 7, 1000] {
             let exact = k as f64 * std::f64::consts::LN_2;
-            assert!((libm::log(2f64.powi(k)) - exact).abs() <= f64::EPSILON * exact.abs());
+            assert!((ln(2f64.powi(k)) - exact).abs() <= f64::EPSILON * exact.abs());
         }
     }
 }
