@@ -1,13 +1,13 @@
 //! Load–unload curves of contact laws (`rotorbear contact`).
 
+use std::borrow::Cow;
 use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::render::{
-    chart, close_box, de, legend_row, render, titled, Ctx, Draw, LegendMark, Panel,
-};
+use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::render::{close_box, de, LegendEntry, Panel};
 use crate::style::{min_max, padded, UM};
 use crate::{Figure, FigureOptions, PlotError};
 
@@ -35,25 +35,33 @@ const LAW_COLORS: [RGBColor; 6] = [
 
 struct ContactFig<'a>(&'a [ContactCurve]);
 
-impl Draw for ContactFig<'_> {
-    fn grid(&self) -> (u32, u32) {
-        (1, 1)
+fn law_color(i: usize) -> RGBColor {
+    LAW_COLORS[i % LAW_COLORS.len()]
+}
+
+impl ChartSpec for ContactFig<'_> {
+    fn figure(&self) -> Figure {
+        Figure::Contact
+    }
+    fn title(&self) -> Cow<'static, str> {
+        "Contact law: loading and unloading".into()
+    }
+    fn legend(&self) -> Vec<LegendEntry> {
+        self.0
+            .iter()
+            .enumerate()
+            .map(|(i, c)| LegendEntry::line(c.label.clone(), law_color(i)))
+            .collect()
+    }
+    fn check(&self) -> Result<(), Rejected> {
+        Rejected::if_empty(self.0.iter().all(|c| c.loading.is_empty()), "curves")
     }
     fn draw<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
         ctx: &Ctx,
     ) -> Result<(), PlotError> {
         let th = &ctx.theme;
-        let area = titled(root, ctx, "Contact law: loading and unloading")?;
-        let color = |i: usize| LAW_COLORS[i % LAW_COLORS.len()];
-        let legend: Vec<(String, RGBColor, LegendMark)> = self
-            .0
-            .iter()
-            .enumerate()
-            .map(|(i, c)| (c.label.clone(), color(i), LegendMark::Line))
-            .collect();
-        let area = legend_row(&area, th, &legend)?;
         let all = || {
             self.0
                 .iter()
@@ -66,20 +74,11 @@ impl Draw for ContactFig<'_> {
             None => 0.0..padded(0.0, x_hi, 0.03).1,
         };
         let y = 0.0..padded(0.0, f_hi, 0.06).1;
-        let mut ch = chart(
-            &area,
-            th,
-            &Panel {
-                caption: Some("solid: loading; thin: unloading to the residual interference"),
-                x,
-                y,
-                xdesc: "Interference δ (µm)",
-                ydesc: "Normal force F (N)",
-                y_integer: false,
-            },
-        )?;
+        let mut ch = Panel::new(x, y, "Interference δ (µm)", "Normal force F (N)")
+            .caption("solid: loading; thin: unloading to the residual interference")
+            .on(area, th)?;
         for (i, c) in self.0.iter().enumerate() {
-            let col = color(i);
+            let col = law_color(i);
             ch.draw_series(LineSeries::new(
                 c.loading.iter().map(|p| (p.0 * UM, p.1)),
                 col.stroke_width(th.line),
@@ -101,12 +100,5 @@ pub fn render_contact_curves(
     opts: &FigureOptions,
     path: impl AsRef<Path>,
 ) -> Result<(), PlotError> {
-    if curves.is_empty() || curves.iter().all(|c| c.loading.is_empty()) {
-        return Err(PlotError::invalid(
-            Figure::Contact.name(),
-            "curves",
-            "is empty",
-        ));
-    }
-    render(&ContactFig(curves), Figure::Contact, opts, path.as_ref())
+    ContactFig(curves).render(opts, path)
 }

@@ -26,6 +26,24 @@ pub struct TimeSeries {
     pub steady_start: Option<f64>,
 }
 
+impl TimeSeries {
+    /// Displacement in one direction, m.
+    pub(crate) fn displacement(&self, axis: Axis) -> &[f64] {
+        match axis {
+            Axis::X => &self.x,
+            Axis::Y => &self.y,
+        }
+    }
+
+    /// Velocity in one direction, m/s.
+    pub(crate) fn velocity(&self, axis: Axis) -> &[f64] {
+        match axis {
+            Axis::X => &self.vx,
+            Axis::Y => &self.vy,
+        }
+    }
+}
+
 /// A labelled frequency (1X, ball-pass, harmonics) marked on spectra.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Line {
@@ -58,6 +76,16 @@ pub struct Spectrum {
     pub lines: Vec<Line>,
 }
 
+impl Spectrum {
+    /// Amplitudes in one direction, m.
+    pub(crate) fn amplitude(&self, axis: Axis) -> &[f64] {
+        match axis {
+            Axis::X => &self.amplitude_x,
+            Axis::Y => &self.amplitude_y,
+        }
+    }
+}
+
 /// One point of a Poincaré section: the state at a clock tick.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StatePoint {
@@ -69,6 +97,16 @@ pub struct StatePoint {
     pub y: f64,
     /// ẏ, m/s.
     pub vy: f64,
+}
+
+impl StatePoint {
+    /// (displacement m, velocity m/s) in one direction.
+    pub(crate) fn phase(&self, axis: Axis) -> (f64, f64) {
+        match axis {
+            Axis::X => (self.x, self.vx),
+            Axis::Y => (self.y, self.vy),
+        }
+    }
 }
 
 /// A Poincaré section sampled by one clock (shaft revolution, cage revolution, ball pass…).

@@ -35,6 +35,9 @@
 //! a [`PlotError`]. Callers that find an input missing report it with
 //! [`PlotError::missing`]. Output is deterministic: the same input gives the same bytes.
 //!
+//! Synthetic inputs for every figure (the `fixtures` module, used by the crate's tests,
+//! benchmark and sample renders) are behind the cargo feature `fixtures`.
+//!
 //! ```no_run
 //! use rotorbear_plot::{render_spectrum, FigureOptions, Format, Line, Spectrum};
 //! let s = Spectrum {
@@ -52,6 +55,8 @@
 mod contact;
 pub mod data;
 mod error;
+mod figure;
+#[cfg(feature = "fixtures")]
 pub mod fixtures;
 mod modes;
 mod options;

@@ -9,15 +9,15 @@
 //! direct DFT. A natural frequency f_n (fixed in Hz) lies at order 60 f_n / N, a hyperbola that
 //! meets order 1 at the critical speed N = 60 f_n; both are drawn.
 
+use std::borrow::Cow;
 use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
-use crate::render::{
-    chart, close_box, de, legend_row, render, titled, Ctx, Draw, LegendMark, Panel,
-};
+use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::render::{close_box, de, LegendEntry, Panel};
 use crate::style::{MARK, UM};
 use crate::{Figure, FigureOptions, PlotError};
 
@@ -110,30 +110,39 @@ impl OrderWaterfall {
 
 struct OrderFig<'a>(&'a OrderWaterfall);
 
-impl Draw for OrderFig<'_> {
-    fn grid(&self) -> (u32, u32) {
-        (1, 1)
+impl ChartSpec for OrderFig<'_> {
+    fn figure(&self) -> Figure {
+        Figure::OrderWaterfall
+    }
+    fn title(&self) -> Cow<'static, str> {
+        "Order-tracked waterfall of x".into()
+    }
+    fn legend(&self) -> Vec<LegendEntry> {
+        self.0
+            .natural_frequencies_hz
+            .iter()
+            .map(|(f, l)| LegendEntry::dashed(format!("{l} = {f:.1} Hz at order 60·f/N"), MARK))
+            .collect()
+    }
+    fn check(&self) -> Result<(), Rejected> {
+        if self.0.amplitude_x.len() < 2 {
+            return Err(Rejected::invalid(
+                "windows",
+                format!(
+                    "needs at least two windows of {} revolutions",
+                    OrderWaterfall::WINDOW_REVOLUTIONS
+                ),
+            ));
+        }
+        Ok(())
     }
     fn draw<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
         ctx: &Ctx,
     ) -> Result<(), PlotError> {
         let th = &ctx.theme;
         let w = self.0;
-        let area = titled(root, ctx, "Order-tracked waterfall of x")?;
-        let items: Vec<(String, RGBColor, LegendMark)> = w
-            .natural_frequencies_hz
-            .iter()
-            .map(|(f, l)| {
-                (
-                    format!("{l} = {f:.1} Hz at order 60·f/N"),
-                    MARK,
-                    LegendMark::Dashed,
-                )
-            })
-            .collect();
-        let area = legend_row(&area, th, &items)?;
         let (s0, s1) = w
             .speeds_rpm
             .iter()
@@ -145,18 +154,14 @@ impl Draw for OrderFig<'_> {
             None => s0..s1.max(s0 + 1.0),
         };
         let o_hi = w.orders.last().copied().unwrap_or(1.0).min(6.0);
-        let mut ch = chart(
-            &area,
-            th,
-            &Panel {
-                caption: Some("colour: amplitude, log scale over 3 decades; dashed: natural frequencies (modes)"),
-                x: x.clone(),
-                y: 0.0..o_hi,
-                xdesc: "Shaft speed (rpm)",
-                ydesc: "Order (× shaft speed)",
-                y_integer: false,
-            },
-        )?;
+        let mut ch = Panel::new(
+            x.clone(),
+            0.0..o_hi,
+            "Shaft speed (rpm)",
+            "Order (× shaft speed)",
+        )
+        .caption("colour: amplitude, log scale over 3 decades; dashed: natural frequencies (modes)")
+        .on(area, th)?;
         let amax = w
             .amplitude_x
             .iter()
@@ -235,15 +240,5 @@ pub fn render_order_waterfall(
     opts: &FigureOptions,
     path: impl AsRef<Path>,
 ) -> Result<(), PlotError> {
-    if w.amplitude_x.len() < 2 {
-        return Err(PlotError::invalid(
-            Figure::OrderWaterfall.name(),
-            "windows",
-            format!(
-                "needs at least two windows of {} revolutions",
-                OrderWaterfall::WINDOW_REVOLUTIONS
-            ),
-        ));
-    }
-    render(&OrderFig(w), Figure::OrderWaterfall, opts, path.as_ref())
+    OrderFig(w).render(opts, path)
 }

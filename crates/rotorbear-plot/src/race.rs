@@ -1,13 +1,13 @@
 //! Residual-depth profiles of the races (`contact.race_memory`, `race.csv`).
 
+use std::borrow::Cow;
 use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::render::{
-    chart, close_box, de, legend_row, render, titled, Ctx, Draw, LegendMark, Panel,
-};
+use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::render::{close_box, de, LegendEntry, Panel};
 use crate::style::{min_max, padded, UM};
 use crate::{Figure, FigureOptions, PlotError};
 
@@ -25,33 +25,31 @@ const OUTER: RGBColor = RGBColor(213, 94, 0);
 
 struct RaceFig<'a>(&'a RaceProfiles);
 
-impl Draw for RaceFig<'_> {
-    fn grid(&self) -> (u32, u32) {
-        (1, 1)
+impl ChartSpec for RaceFig<'_> {
+    fn figure(&self) -> Figure {
+        Figure::Race
+    }
+    fn title(&self) -> Cow<'static, str> {
+        "Race memory: residual depth of the races".into()
+    }
+    fn legend(&self) -> Vec<LegendEntry> {
+        vec![
+            LegendEntry::line("inner race (rotating frame)", INNER),
+            LegendEntry::line("outer race (stationary)", OUTER),
+        ]
+    }
+    fn check(&self) -> Result<(), Rejected> {
+        Rejected::if_empty(
+            self.0.inner.is_empty() && self.0.outer.is_empty(),
+            "profiles",
+        )
     }
     fn draw<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
         ctx: &Ctx,
     ) -> Result<(), PlotError> {
         let th = &ctx.theme;
-        let area = titled(root, ctx, "Race memory: residual depth of the races")?;
-        let area = legend_row(
-            &area,
-            th,
-            &[
-                (
-                    "inner race (rotating frame)".to_string(),
-                    INNER,
-                    LegendMark::Line,
-                ),
-                (
-                    "outer race (stationary)".to_string(),
-                    OUTER,
-                    LegendMark::Line,
-                ),
-            ],
-        )?;
         let all = || self.0.inner.iter().chain(self.0.outer.iter());
         let (_, d_hi) = min_max(all().map(|p| p.1 * UM));
         let y_hi = if d_hi > 0.0 {
@@ -63,18 +61,9 @@ impl Draw for RaceFig<'_> {
             Some((a, b)) => a..b,
             None => 0.0..360.0,
         };
-        let mut ch = chart(
-            &area,
-            th,
-            &Panel {
-                caption: Some("depth a plastic contact left; later balls meet δ reduced by it"),
-                x,
-                y: 0.0..y_hi,
-                xdesc: "Race angle (deg)",
-                ydesc: "Residual depth (µm)",
-                y_integer: false,
-            },
-        )?;
+        let mut ch = Panel::new(x, 0.0..y_hi, "Race angle (deg)", "Residual depth (µm)")
+            .caption("depth a plastic contact left; later balls meet δ reduced by it")
+            .on(area, th)?;
         for (profile, col) in [(&self.0.inner, INNER), (&self.0.outer, OUTER)] {
             ch.draw_series(LineSeries::new(
                 profile.iter().map(|p| (p.0, p.1 * UM)),
@@ -92,12 +81,5 @@ pub fn render_race_profiles(
     opts: &FigureOptions,
     path: impl AsRef<Path>,
 ) -> Result<(), PlotError> {
-    if profiles.inner.is_empty() && profiles.outer.is_empty() {
-        return Err(PlotError::invalid(
-            Figure::Race.name(),
-            "profiles",
-            "is empty",
-        ));
-    }
-    render(&RaceFig(profiles), Figure::Race, opts, path.as_ref())
+    RaceFig(profiles).render(opts, path)
 }

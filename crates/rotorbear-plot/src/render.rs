@@ -1,194 +1,25 @@
-//! Backend dispatch, output writing and chart helpers shared by all figures.
+//! Chart helpers shared by all figures: panels, ticks, legends, thinned curves and dots.
 
 use std::ops::Range;
-use std::path::Path;
 
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::style::{decimals_for, ensure_font, fmt_tick, step_decimals, Theme, FONT, GRID, INK};
-use crate::{Figure, FigureOptions, Format, PlotError};
+use crate::style::{decimals_for, fmt_tick, step_decimals, Theme, FONT, GRID, INK};
+use crate::PlotError;
 
 /// A 2-D chart over f64 axes.
 pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// What a figure needs while drawing.
-pub(crate) struct Ctx<'o> {
-    pub opts: &'o FigureOptions,
-    pub theme: Theme,
-}
-
-/// A figure that can draw itself on any backend.
-pub(crate) trait Draw {
-    /// Panels across and down, to scale fonts.
-    fn grid(&self) -> (u32, u32);
-    /// Draws on a white, titled-by-caller root.
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError>;
-}
-
-/// Maps a plotters error into ours; the figure name is filled in by [`render`].
+/// Maps a plotters error into ours; the figure name is filled in by
+/// [`crate::figure::ChartSpec::render`].
 pub(crate) fn de<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> PlotError {
     PlotError::Drawing {
         figure: String::new(),
         message: e.to_string(),
     }
-}
-
-/// Draws `fig` and writes it to `path` in `opts.format`; nothing is left at `path` on error.
-pub(crate) fn render<D: Draw>(
-    fig: &D,
-    figure: Figure,
-    opts: &FigureOptions,
-    path: &Path,
-) -> Result<(), PlotError> {
-    opts.validate()?;
-    ensure_font()?;
-    let (dw, dh) = figure.default_size();
-    let (w, h) = (opts.width.unwrap_or(dw), opts.height.unwrap_or(dh));
-    let (cols, rows) = fig.grid();
-    let ctx = Ctx {
-        opts,
-        theme: Theme::new(w, h, cols, rows),
-    };
-    let name_error = |mut e: PlotError| {
-        if let PlotError::Drawing { figure: f, .. } = &mut e {
-            if f.is_empty() {
-                *f = figure.name().to_string();
-            }
-        }
-        e
-    };
-    let mut pixels = None;
-    let bytes = match opts.format {
-        Format::Png => {
-            let mut buf = vec![255u8; w as usize * h as usize * 3];
-            {
-                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-                root.fill(&WHITE).map_err(de).map_err(name_error)?;
-                fig.draw(&root, &ctx).map_err(name_error)?;
-                root.present().map_err(de).map_err(name_error)?;
-            }
-            let png = encode_png(&buf, w, h, path)?;
-            pixels = Some(buf);
-            png
-        }
-        Format::Svg => {
-            let mut s = String::new();
-            {
-                let root = SVGBackend::with_string(&mut s, (w, h)).into_drawing_area();
-                root.fill(&WHITE).map_err(de).map_err(name_error)?;
-                fig.draw(&root, &ctx).map_err(name_error)?;
-                root.present().map_err(de).map_err(name_error)?;
-            }
-            s.into_bytes()
-        }
-    };
-    write_atomic(path, &bytes)?;
-    if let Some(rgb) = pixels {
-        crate::thumbnail::keep_rendered(&rgb, w, h, path);
-    }
-    Ok(())
-}
-
-fn encode_png(rgb: &[u8], w: u32, h: u32, path: &Path) -> Result<Vec<u8>, PlotError> {
-    let mut out = Vec::with_capacity(rgb.len() / 8);
-    let err = |e: png::EncodingError| PlotError::Encode {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    };
-    let mut enc = png::Encoder::new(&mut out, w, h);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    // fast deflate, but adaptive row filters: 1.6× smaller files for 2.4× the encoding time
-    // of unfiltered rows (measured on the reproduce figures, docs/performance.md)
-    enc.set_deflate_compression(png::DeflateCompression::FdeflateUltraFast);
-    enc.set_filter(png::Filter::Adaptive);
-    // 1 px = 0.1 mm at 254 dpi would be odd; record 300 dpi for print layout.
-    enc.set_pixel_dims(Some(png::PixelDimensions {
-        xppu: 11811,
-        yppu: 11811,
-        unit: png::Unit::Meter,
-    }));
-    let mut wr = enc.write_header().map_err(err)?;
-    wr.write_image_data(rgb).map_err(err)?;
-    wr.finish().map_err(err)?;
-    Ok(out)
-}
-
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
-    let io = |source| PlotError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    if let Some(dir) = path.parent() {
-        if !dir.as_os_str().is_empty() {
-            std::fs::create_dir_all(dir).map_err(io)?;
-        }
-    }
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".partial");
-    std::fs::write(&tmp, bytes).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        io(e)
-    })
-}
-
-/// Puts the figure title on top (figure name, then the case from the options) and
-/// returns the area below, with margins.
-pub(crate) fn titled<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    ctx: &Ctx,
-    name: &str,
-) -> Result<DrawingArea<DB, Shift>, PlotError> {
-    let th = &ctx.theme;
-    let text = match &ctx.opts.title {
-        Some(t) if !t.is_empty() => format!("{name} — {t}"),
-        _ => name.to_string(),
-    };
-    let area = root.margin(th.margin / 2, th.margin / 2, th.margin, th.margin);
-    let (w, _) = area.dim_in_pixel();
-    let fits = |size: f64, t: &str| {
-        let font: TextStyle = (FONT, size, FontStyle::Bold).into_font().into();
-        area.estimate_text_size(t, &font)
-            .map(|(tw, _)| tw <= w)
-            .unwrap_or(true)
-    };
-    // One line if it fits (shrinking up to 20 %), else the case on a second line.
-    let mut size = th.title;
-    while !fits(size, &text) && size > th.title * 0.8 {
-        size *= 0.95;
-    }
-    let lines: Vec<String> = if fits(size, &text) {
-        vec![text]
-    } else {
-        size = th.title;
-        let mut v: Vec<String> = text.splitn(2, " — ").map(str::to_string).collect();
-        for l in v.iter_mut() {
-            while !fits(size, l) && size > th.title * 0.5 {
-                size *= 0.95;
-            }
-        }
-        v
-    };
-    let font = (FONT, size, FontStyle::Bold).into_font().color(&INK);
-    let line_h = (size * 1.25) as i32;
-    for (i, l) in lines.iter().enumerate() {
-        area.draw(&Text::new(
-            l.clone(),
-            (w as i32 / 2, i as i32 * line_h),
-            font.clone().pos(Pos::new(HPos::Center, VPos::Top)),
-        ))
-        .map_err(de)?;
-    }
-    let used = (line_h * lines.len() as i32) as u32 + th.margin / 2;
-    Ok(area.split_vertically(used).1)
 }
 
 /// Axis labels and ranges of one 2-D panel.
@@ -200,6 +31,45 @@ pub(crate) struct Panel<'s> {
     pub ydesc: &'s str,
     /// Integer-valued y axis (counts): only whole-number ticks are labelled.
     pub y_integer: bool,
+}
+
+impl<'s> Panel<'s> {
+    /// A panel over `x` × `y` with these axis titles, no caption, a real-valued y axis.
+    pub fn new(x: Range<f64>, y: Range<f64>, xdesc: &'s str, ydesc: &'s str) -> Self {
+        Panel {
+            caption: None,
+            x,
+            y,
+            xdesc,
+            ydesc,
+            y_integer: false,
+        }
+    }
+
+    /// The same panel with a caption above it.
+    pub fn caption(self, caption: &'s str) -> Self {
+        Panel {
+            caption: Some(caption),
+            ..self
+        }
+    }
+
+    /// The same panel with an integer-valued y axis when `yes` (counts).
+    pub fn integer_y(self, yes: bool) -> Self {
+        Panel {
+            y_integer: yes,
+            ..self
+        }
+    }
+
+    /// Builds the panel's chart on `area` (see [`chart`]).
+    pub fn on<'a, DB: DrawingBackend>(
+        &self,
+        area: &'a DrawingArea<DB, Shift>,
+        th: &Theme,
+    ) -> Result<Chart<'a, DB>, PlotError> {
+        chart(area, th, self)
+    }
 }
 
 /// Formatter for ticks of `r` drawn with about `n` labels.
@@ -414,7 +284,7 @@ pub(crate) fn draw_dots<DB: DrawingBackend>(
 
 /// How a legend entry is marked.
 #[derive(Debug, Clone, Copy)]
-pub(crate) enum LegendMark {
+enum LegendMark {
     /// A square dot.
     Dot,
     /// A short solid line (a curve).
@@ -423,12 +293,48 @@ pub(crate) enum LegendMark {
     Dashed,
 }
 
+/// One entry of a figure's legend strip.
+#[derive(Debug, Clone)]
+pub(crate) struct LegendEntry {
+    /// What the mark stands for.
+    label: String,
+    /// Colour of the mark.
+    color: RGBColor,
+    /// How it is marked.
+    mark: LegendMark,
+}
+
+impl LegendEntry {
+    /// An entry marked by a short solid line.
+    pub fn line(label: impl Into<String>, color: RGBColor) -> Self {
+        Self::new(label, color, LegendMark::Line)
+    }
+
+    /// An entry marked by a short dashed line.
+    pub fn dashed(label: impl Into<String>, color: RGBColor) -> Self {
+        Self::new(label, color, LegendMark::Dashed)
+    }
+
+    /// An entry marked by a square dot.
+    pub fn dot(label: impl Into<String>, color: RGBColor) -> Self {
+        Self::new(label, color, LegendMark::Dot)
+    }
+
+    fn new(label: impl Into<String>, color: RGBColor, mark: LegendMark) -> Self {
+        LegendEntry {
+            label: label.into(),
+            color,
+            mark,
+        }
+    }
+}
+
 /// A one-line legend strip (for dense plots, where an inset box would hide data);
 /// returns the area below it.
 pub(crate) fn legend_row<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     th: &Theme,
-    items: &[(String, RGBColor, LegendMark)],
+    items: &[LegendEntry],
 ) -> Result<DrawingArea<DB, Shift>, PlotError> {
     if items.is_empty() {
         return Ok(area.clone());
@@ -440,8 +346,8 @@ pub(crate) fn legend_row<DB: DrawingBackend>(
     let gap = (th.legend * 1.2) as i32;
     let widths: Vec<i32> = items
         .iter()
-        .map(|(l, _, _)| {
-            top.estimate_text_size(l, &font)
+        .map(|e| {
+            top.estimate_text_size(&e.label, &font)
                 .map(|s| s.0 as i32)
                 .unwrap_or(80)
         })
@@ -450,7 +356,15 @@ pub(crate) fn legend_row<DB: DrawingBackend>(
     let (w, _) = top.dim_in_pixel();
     let mut x = (w as i32 - total).max(0) / 2;
     let cy = row as i32 / 2;
-    for ((label, color, kind), tw) in items.iter().zip(widths) {
+    for (
+        LegendEntry {
+            label,
+            color,
+            mark: kind,
+        },
+        tw,
+    ) in items.iter().zip(widths)
+    {
         match kind {
             LegendMark::Dot => {
                 let r = (th.legend * 0.32) as i32;

@@ -1,15 +1,15 @@
 //! Run-up / coast-down: per-revolution response amplitude against the instantaneous shaft
 //! speed, with the 1X crossings of the linearised natural frequencies marked.
 
+use std::borrow::Cow;
 use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
-use crate::render::{
-    chart, close_box, de, legend_row, render, titled, Ctx, Draw, LegendMark, Panel,
-};
+use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::render::{close_box, de, LegendEntry, Panel};
 use crate::style::{min_max, padded, MARK, UM, X_COLOR, Y_COLOR};
 use crate::{Figure, FigureOptions, PlotError};
 
@@ -71,26 +71,39 @@ impl RunUp {
 
 struct RunUpFig<'a>(&'a RunUp);
 
-impl Draw for RunUpFig<'_> {
-    fn grid(&self) -> (u32, u32) {
-        (1, 1)
+impl ChartSpec for RunUpFig<'_> {
+    fn figure(&self) -> Figure {
+        Figure::RunUp
+    }
+    fn title(&self) -> Cow<'static, str> {
+        "Run-up: response amplitude against shaft speed".into()
+    }
+    fn legend(&self) -> Vec<LegendEntry> {
+        let mut items = vec![
+            LegendEntry::line("x, per revolution", X_COLOR),
+            LegendEntry::line("y, per revolution", Y_COLOR),
+        ];
+        for (rpm, label) in &self.0.critical_speeds {
+            items.push(LegendEntry::dashed(format!("{label}: {rpm:.0} rpm"), MARK));
+        }
+        items
+    }
+    fn check(&self) -> Result<(), Rejected> {
+        if self.0.points.len() < 2 {
+            return Err(Rejected::invalid(
+                "points",
+                "needs at least two shaft revolutions",
+            ));
+        }
+        Ok(())
     }
     fn draw<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
         ctx: &Ctx,
     ) -> Result<(), PlotError> {
         let th = &ctx.theme;
         let p = &self.0.points;
-        let area = titled(root, ctx, "Run-up: response amplitude against shaft speed")?;
-        let mut items = vec![
-            ("x, per revolution".to_string(), X_COLOR, LegendMark::Line),
-            ("y, per revolution".to_string(), Y_COLOR, LegendMark::Line),
-        ];
-        for (rpm, label) in &self.0.critical_speeds {
-            items.push((format!("{label}: {rpm:.0} rpm"), MARK, LegendMark::Dashed));
-        }
-        let area = legend_row(&area, th, &items)?;
         let x = match ctx.opts.xlim {
             Some((a, b)) => a..b,
             None => {
@@ -107,18 +120,9 @@ impl Draw for RunUpFig<'_> {
         } else {
             1.0
         };
-        let mut ch = chart(
-            &area,
-            th,
-            &Panel {
-                caption: Some("half peak-to-peak over each shaft revolution; dashed: 1X crosses a linearised natural frequency (modes)"),
-                x: x.clone(),
-                y: 0.0..y_hi,
-                xdesc: "Shaft speed (rpm)",
-                ydesc: "Amplitude (µm)",
-                y_integer: false,
-            },
-        )?;
+        let mut ch = Panel::new(x.clone(), 0.0..y_hi, "Shaft speed (rpm)", "Amplitude (µm)")
+            .caption("half peak-to-peak over each shaft revolution; dashed: 1X crosses a linearised natural frequency (modes)")
+            .on(area, th)?;
         for (pick, col) in [
             (
                 (|q: &RunUpPoint| q.amplitude_x) as fn(&RunUpPoint) -> f64,
@@ -154,12 +158,5 @@ pub fn render_run_up(
     opts: &FigureOptions,
     path: impl AsRef<Path>,
 ) -> Result<(), PlotError> {
-    if run_up.points.len() < 2 {
-        return Err(PlotError::invalid(
-            Figure::RunUp.name(),
-            "points",
-            "needs at least two shaft revolutions",
-        ));
-    }
-    render(&RunUpFig(run_up), Figure::RunUp, opts, path.as_ref())
+    RunUpFig(run_up).render(opts, path)
 }

@@ -4,7 +4,7 @@ use std::sync::OnceLock;
 
 use plotters::style::{FontStyle, RGBColor};
 
-use crate::{MotionClass, PlotError};
+use crate::{Axis, MotionClass, PlotError};
 
 /// Font family name the bundled DejaVu Sans is registered under.
 pub(crate) const FONT: &str = "sans-serif";
@@ -41,6 +41,43 @@ pub(crate) const GRID: RGBColor = RGBColor(225, 225, 225);
 pub(crate) const SHADE: RGBColor = RGBColor(232, 240, 250);
 /// Labelled spectral lines.
 pub(crate) const MARK: RGBColor = RGBColor(110, 110, 110);
+
+/// Both directions, in panel order (x first).
+pub(crate) const BOTH_AXES: [Axis; 2] = [Axis::X, Axis::Y];
+
+impl Axis {
+    /// Colour of this direction's curves.
+    pub(crate) fn color(self) -> RGBColor {
+        match self {
+            Axis::X => X_COLOR,
+            Axis::Y => Y_COLOR,
+        }
+    }
+
+    /// Axis title of the displacement, `x (µm)`.
+    pub(crate) fn position_label(self) -> &'static str {
+        match self {
+            Axis::X => "x (µm)",
+            Axis::Y => "y (µm)",
+        }
+    }
+
+    /// Axis title of the velocity, `ẋ (µm/s)`.
+    pub(crate) fn velocity_label(self) -> &'static str {
+        match self {
+            Axis::X => "ẋ (µm/s)",
+            Axis::Y => "ẏ (µm/s)",
+        }
+    }
+
+    /// Caption of this direction's panel in a figure of an x and a y panel.
+    pub(crate) fn panel_caption(self) -> &'static str {
+        match self {
+            Axis::X => "(a) x-direction",
+            Axis::Y => "(b) y-direction",
+        }
+    }
+}
 
 /// Colour of a motion class (colour-blind-safe, Okabe–Ito based).
 pub fn class_color(class: MotionClass) -> RGBColor {

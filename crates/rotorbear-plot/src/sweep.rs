@@ -1,5 +1,6 @@
 //! Sweep figures: bifurcation diagram, peak-to-peak curves, elastoplastic balls, regime map.
 
+use std::borrow::Cow;
 use std::collections::BTreeSet;
 use std::ops::Range;
 use std::path::Path;
@@ -7,11 +8,9 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::render::titled;
-use crate::render::{
-    chart, close_box, de, draw_dots, legend_row, render, Ctx, Draw, LegendMark, Panel,
-};
-use crate::style::{class_color, min_max, padded, FONT, INK, UM, X_COLOR, Y_COLOR};
+use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::render::{close_box, de, draw_dots, LegendEntry, Panel};
+use crate::style::{class_color, min_max, padded, BOTH_AXES, INK, UM};
 use crate::{
     Axis, Bifurcation, ClassAt, ElastoplasticBalls, Figure, FigureOptions, MotionClass, PeakToPeak,
     PlotError, RegimeMap, SweepParameter,
@@ -26,10 +25,10 @@ fn param_range(values: impl Iterator<Item = f64>, opts: &FigureOptions) -> Range
     lo..hi
 }
 
-fn class_legend(classes: &BTreeSet<MotionClass>) -> Vec<(String, RGBColor, LegendMark)> {
+fn class_legend(classes: &BTreeSet<MotionClass>) -> Vec<LegendEntry> {
     classes
         .iter()
-        .map(|c| (c.to_string(), class_color(*c), LegendMark::Dot))
+        .map(|c| LegendEntry::dot(c.to_string(), class_color(*c)))
         .collect()
 }
 
@@ -56,34 +55,57 @@ fn class_near(classes: &[ClassAt], p: f64) -> MotionClass {
 
 struct BifurcationFig<'a> {
     b: &'a Bifurcation,
+    /// `b.classes` sorted by parameter.
     classes: Vec<ClassAt>,
 }
 
-impl Draw for BifurcationFig<'_> {
+impl BifurcationFig<'_> {
+    fn present(&self) -> BTreeSet<MotionClass> {
+        self.classes.iter().map(|c| c.class).collect()
+    }
+}
+
+impl ChartSpec for BifurcationFig<'_> {
+    fn figure(&self) -> Figure {
+        Figure::Bifurcation
+    }
+    fn title(&self) -> Cow<'static, str> {
+        "Bifurcation diagram".into()
+    }
     fn grid(&self) -> (u32, u32) {
         (1, 2)
     }
+    fn legend(&self) -> Vec<LegendEntry> {
+        class_legend(&self.present())
+    }
+    fn check(&self) -> Result<(), Rejected> {
+        for axis in BOTH_AXES {
+            if !self.b.points.iter().any(|p| p.axis == axis) {
+                return Err(Rejected::invalid(
+                    "points",
+                    format!("has no {}-peaks", axis.name()),
+                ));
+            }
+        }
+        Ok(())
+    }
     fn draw<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
         ctx: &Ctx,
     ) -> Result<(), PlotError> {
         let (b, th) = (self.b, &ctx.theme);
-        let mut area = titled(root, ctx, "Bifurcation diagram")?;
-        let present: BTreeSet<MotionClass> = self.classes.iter().map(|c| c.class).collect();
+        let present = self.present();
         let palette: Vec<RGBColor> = if self.classes.is_empty() {
             vec![INK]
         } else {
-            area = legend_row(&area, th, &class_legend(&present))?;
             present.iter().map(|c| class_color(*c)).collect()
         };
         let index_of = |c: MotionClass| present.iter().position(|p| *p == c).unwrap_or(0) as u8;
         let xr = param_range(b.points.iter().map(|p| p.parameter), ctx.opts);
         let parts = area.split_evenly((2, 1));
-        for (k, (axis, caption)) in [(Axis::X, "(a) x-direction"), (Axis::Y, "(b) y-direction")]
-            .into_iter()
-            .enumerate()
-        {
+        let xdesc = b.parameter.label();
+        for (part, axis) in parts.iter().zip(BOTH_AXES) {
             let (lo, hi) = min_max(
                 b.points
                     .iter()
@@ -92,18 +114,9 @@ impl Draw for BifurcationFig<'_> {
             );
             let (lo, hi) = padded(lo, hi, 0.05);
             let ydesc = format!("Peaks of {} (µm)", axis.name());
-            let ch = chart(
-                &parts[k],
-                th,
-                &Panel {
-                    caption: Some(caption),
-                    x: xr.clone(),
-                    y: lo..hi,
-                    xdesc: &b.parameter.label(),
-                    ydesc: &ydesc,
-                    y_integer: false,
-                },
-            )?;
+            let ch = Panel::new(xr.clone(), lo..hi, &xdesc, &ydesc)
+                .caption(axis.panel_caption())
+                .on(part, th)?;
             // Consecutive points usually share a parameter: look its class up once.
             let mut last = (f64::NAN, 0u8);
             let pts = b.points.iter().filter(|p| p.axis == axis).map(|p| {
@@ -133,24 +146,9 @@ pub fn render_bifurcation(
     opts: &FigureOptions,
     path: impl AsRef<Path>,
 ) -> Result<(), PlotError> {
-    let name = Figure::Bifurcation.name();
-    for axis in [Axis::X, Axis::Y] {
-        if !b.points.iter().any(|p| p.axis == axis) {
-            return Err(PlotError::invalid(
-                name,
-                "points",
-                format!("has no {}-peaks", axis.name()),
-            ));
-        }
-    }
     let mut classes = b.classes.clone();
     classes.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
-    render(
-        &BifurcationFig { b, classes },
-        Figure::Bifurcation,
-        opts,
-        path.as_ref(),
-    )
+    BifurcationFig { b, classes }.render(opts, path)
 }
 
 // ---------------------------------------------------------------- peak-to-peak
@@ -183,18 +181,11 @@ fn curve_panel<DB: DrawingBackend>(
             0.0f64.min(lo)..hi
         }
     };
-    let mut ch = chart(
-        area,
-        th,
-        &Panel {
-            caption: Some(caption),
-            x: xr,
-            y: yr,
-            xdesc: &param.label(),
-            ydesc,
-            y_integer: y_integer.is_some(),
-        },
-    )?;
+    let xdesc = param.label();
+    let mut ch = Panel::new(xr, yr, &xdesc, ydesc)
+        .caption(caption)
+        .integer_y(y_integer.is_some())
+        .on(area, th)?;
     let (pw, _) = ch.plotting_area().dim_in_pixel();
     let line = color.stroke_width(th.line);
     if y_integer.is_some() {
@@ -220,42 +211,48 @@ fn curve_panel<DB: DrawingBackend>(
     close_box(&ch, th)
 }
 
-impl Draw for PeakToPeakFig<'_> {
+impl ChartSpec for PeakToPeakFig<'_> {
+    fn figure(&self) -> Figure {
+        Figure::PeakToPeak
+    }
+    fn title(&self) -> Cow<'static, str> {
+        "Peak-to-peak response".into()
+    }
     fn grid(&self) -> (u32, u32) {
         (1, 2)
     }
+    fn check(&self) -> Result<(), Rejected> {
+        Rejected::if_empty(self.0.points.is_empty(), "points")
+    }
     fn draw<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
         ctx: &Ctx,
     ) -> Result<(), PlotError> {
         let p = self.0;
-        let area = titled(root, ctx, "Peak-to-peak response")?;
         let parts = area.split_evenly((2, 1));
-        let mut px: Vec<(f64, f64)> = p.points.iter().map(|q| (q.parameter, q.x * UM)).collect();
-        let mut py: Vec<(f64, f64)> = p.points.iter().map(|q| (q.parameter, q.y * UM)).collect();
-        px.sort_by(|a, b| a.0.total_cmp(&b.0));
-        py.sort_by(|a, b| a.0.total_cmp(&b.0));
-        curve_panel(
-            &parts[0],
-            ctx,
-            "(a) x-direction",
-            &p.parameter,
-            &px,
-            X_COLOR,
-            "Peak-to-peak x (µm)",
-            None,
-        )?;
-        curve_panel(
-            &parts[1],
-            ctx,
-            "(b) y-direction",
-            &p.parameter,
-            &py,
-            Y_COLOR,
-            "Peak-to-peak y (µm)",
-            None,
-        )
+        for (part, axis) in parts.iter().zip(BOTH_AXES) {
+            let mut pts: Vec<(f64, f64)> = p
+                .points
+                .iter()
+                .map(|q| match axis {
+                    Axis::X => (q.parameter, q.x * UM),
+                    Axis::Y => (q.parameter, q.y * UM),
+                })
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            curve_panel(
+                part,
+                ctx,
+                axis.panel_caption(),
+                &p.parameter,
+                &pts,
+                axis.color(),
+                &format!("Peak-to-peak {} (µm)", axis.name()),
+                None,
+            )?;
+        }
+        Ok(())
     }
 }
 
@@ -265,30 +262,29 @@ pub fn render_peak_to_peak(
     opts: &FigureOptions,
     path: impl AsRef<Path>,
 ) -> Result<(), PlotError> {
-    if p.points.is_empty() {
-        return Err(PlotError::invalid(
-            Figure::PeakToPeak.name(),
-            "points",
-            "is empty",
-        ));
-    }
-    render(&PeakToPeakFig(p), Figure::PeakToPeak, opts, path.as_ref())
+    PeakToPeakFig(p).render(opts, path)
 }
 
 // ---------------------------------------------------------------- elastoplastic balls
 
 struct BallsFig<'a>(&'a ElastoplasticBalls);
-impl Draw for BallsFig<'_> {
-    fn grid(&self) -> (u32, u32) {
-        (1, 1)
+
+impl ChartSpec for BallsFig<'_> {
+    fn figure(&self) -> Figure {
+        Figure::ElastoplasticBalls
+    }
+    fn title(&self) -> Cow<'static, str> {
+        "Balls in elastoplastic contact".into()
+    }
+    fn check(&self) -> Result<(), Rejected> {
+        Rejected::if_empty(self.0.points.is_empty(), "points")
     }
     fn draw<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
         ctx: &Ctx,
     ) -> Result<(), PlotError> {
         let e = self.0;
-        let area = titled(root, ctx, "Balls in elastoplastic contact")?;
         let mut pts: Vec<(f64, f64)> = e
             .points
             .iter()
@@ -301,7 +297,7 @@ impl Draw for BallsFig<'_> {
             None => "Maximum number over the steady window".to_string(),
         };
         curve_panel(
-            &area,
+            area,
             ctx,
             &caption,
             &e.parameter,
@@ -319,19 +315,7 @@ pub fn render_elastoplastic_balls(
     opts: &FigureOptions,
     path: impl AsRef<Path>,
 ) -> Result<(), PlotError> {
-    if e.points.is_empty() {
-        return Err(PlotError::invalid(
-            Figure::ElastoplasticBalls.name(),
-            "points",
-            "is empty",
-        ));
-    }
-    render(
-        &BallsFig(e),
-        Figure::ElastoplasticBalls,
-        opts,
-        path.as_ref(),
-    )
+    BallsFig(e).render(opts, path)
 }
 
 // ---------------------------------------------------------------- regime map
@@ -364,19 +348,26 @@ fn unique_sorted(v: impl Iterator<Item = f64>) -> Vec<f64> {
 }
 
 struct RegimeFig<'a>(&'a RegimeMap);
-impl Draw for RegimeFig<'_> {
-    fn grid(&self) -> (u32, u32) {
-        (1, 1)
+
+impl ChartSpec for RegimeFig<'_> {
+    fn figure(&self) -> Figure {
+        Figure::RegimeMap
+    }
+    fn title(&self) -> Cow<'static, str> {
+        "Regime map".into()
+    }
+    fn legend(&self) -> Vec<LegendEntry> {
+        class_legend(&self.0.cells.iter().map(|c| c.class).collect())
+    }
+    fn check(&self) -> Result<(), Rejected> {
+        Rejected::if_empty(self.0.cells.is_empty(), "cells")
     }
     fn draw<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
         ctx: &Ctx,
     ) -> Result<(), PlotError> {
         let (r, th) = (self.0, &ctx.theme);
-        let area = titled(root, ctx, "Regime map")?;
-        let present: BTreeSet<MotionClass> = r.cells.iter().map(|c| c.class).collect();
-        let area = legend_row(&area, th, &class_legend(&present))?;
         let av = unique_sorted(r.cells.iter().map(|c| c.a));
         let bv = unique_sorted(r.cells.iter().map(|c| c.b));
         let (ae, be) = (edges(&av), edges(&bv));
@@ -384,18 +375,8 @@ impl Draw for RegimeFig<'_> {
             Some((a, b)) => a..b,
             None => ae[0]..ae[ae.len() - 1],
         };
-        let mut ch = chart(
-            &area,
-            th,
-            &Panel {
-                caption: None,
-                x: xr,
-                y: be[0]..be[be.len() - 1],
-                xdesc: &r.parameter_a.label(),
-                ydesc: &r.parameter_b.label(),
-                y_integer: false,
-            },
-        )?;
+        let (xdesc, ydesc) = (r.parameter_a.label(), r.parameter_b.label());
+        let mut ch = Panel::new(xr, be[0]..be[be.len() - 1], &xdesc, &ydesc).on(area, th)?;
         let locate =
             |v: &[f64], x: f64| v.partition_point(|&q| q < x - 1e-12 * x.abs().max(1e-300));
         ch.draw_series(r.cells.iter().map(|c| {
@@ -418,7 +399,6 @@ impl Draw for RegimeFig<'_> {
             }))
             .map_err(de)?;
         }
-        let _ = FONT;
         close_box(&ch, th)
     }
 }
@@ -429,14 +409,7 @@ pub fn render_regime_map(
     opts: &FigureOptions,
     path: impl AsRef<Path>,
 ) -> Result<(), PlotError> {
-    if r.cells.is_empty() {
-        return Err(PlotError::invalid(
-            Figure::RegimeMap.name(),
-            "cells",
-            "is empty",
-        ));
-    }
-    render(&RegimeFig(r), Figure::RegimeMap, opts, path.as_ref())
+    RegimeFig(r).render(opts, path)
 }
 
 #[cfg(test)]

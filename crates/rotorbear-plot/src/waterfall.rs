@@ -1,5 +1,6 @@
 //! Waterfalls (Figs. 5, 10): stacked spectra as a 3-D line plot, and as a heat map.
 
+use std::borrow::Cow;
 use std::ops::Range;
 use std::path::Path;
 
@@ -7,14 +8,14 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::render::{chart, close_box, de, render, titled, Ctx, Draw, Panel};
-use crate::style::{fmt_tick, min_max, step_decimals, Theme, FONT, INK, UM, X_COLOR, Y_COLOR};
+use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::render::{close_box, de, Chart, Panel};
+use crate::style::{fmt_tick, min_max, step_decimals, Theme, BOTH_AXES, FONT, INK, UM};
 use crate::{Axis, Figure, FigureOptions, Format, PlotError, Waterfall, WaterfallSlice};
 
-fn check(w: &Waterfall, figure: &str) -> Result<(), PlotError> {
+fn check(w: &Waterfall) -> Result<(), Rejected> {
     if w.slices.len() < 2 {
-        return Err(PlotError::invalid(
-            figure,
+        return Err(Rejected::invalid(
             "slices",
             format!("has {} spectra, needs at least 2", w.slices.len()),
         ));
@@ -22,21 +23,13 @@ fn check(w: &Waterfall, figure: &str) -> Result<(), PlotError> {
     for (i, s) in w.slices.iter().enumerate() {
         let n = s.spectrum.frequency_hz.len();
         if n < 2 || s.spectrum.amplitude_x.len() != n || s.spectrum.amplitude_y.len() != n {
-            return Err(PlotError::invalid(
-                figure,
-                &format!("slices[{i}].spectrum"),
+            return Err(Rejected::invalid(
+                format!("slices[{i}].spectrum"),
                 "needs ≥ 2 bins and as many x and y amplitudes as frequencies",
             ));
         }
     }
     Ok(())
-}
-
-fn amplitudes(s: &WaterfallSlice, axis: Axis) -> &[f64] {
-    match axis {
-        Axis::X => &s.spectrum.amplitude_x,
-        Axis::Y => &s.spectrum.amplitude_y,
-    }
 }
 
 /// Frequency range: `fmax`, else the common data range.
@@ -54,7 +47,12 @@ fn freq_range(w: &Waterfall, opts: &FigureOptions) -> Range<f64> {
 fn binned(s: &WaterfallSlice, axis: Axis, fr: &Range<f64>, bins: usize) -> Vec<f64> {
     let mut out = vec![0.0f64; bins];
     let w = (fr.end - fr.start) / bins as f64;
-    for (f, a) in s.spectrum.frequency_hz.iter().zip(amplitudes(s, axis)) {
+    for (f, a) in s
+        .spectrum
+        .frequency_hz
+        .iter()
+        .zip(s.spectrum.amplitude(axis))
+    {
         if *f < fr.start || *f > fr.end || !a.is_finite() {
             continue;
         }
@@ -135,17 +133,9 @@ fn ticks_formatter(ticks: &[f64]) -> impl Fn(&f64) -> String {
     move |v: &f64| fmt_tick(*v, d)
 }
 
-fn waterfall_3d_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    th: &Theme,
-    caption: &str,
-    w: &Waterfall,
-    axis: Axis,
-    opts: &FigureOptions,
-    color: RGBColor,
-) -> Result<(), PlotError> {
-    let fr = freq_range(w, opts);
-    let pr = param_range(w, opts);
+/// The slices of `w` inside the parameter range `pr`, sorted by parameter; an error when
+/// `xlim` leaves none.
+fn slices_in<'w>(w: &'w Waterfall, pr: &Range<f64>) -> Result<Vec<&'w WaterfallSlice>, PlotError> {
     let mut slices: Vec<&WaterfallSlice> = w
         .slices
         .iter()
@@ -159,15 +149,261 @@ fn waterfall_3d_panel<DB: DrawingBackend>(
             reason: "leaves no spectrum to draw".into(),
         });
     }
+    Ok(slices)
+}
+
+/// The ticks of one axis of the oblique box: a short line and a label at each tick.
+struct ObliqueTicks {
+    /// The tick line, as offsets from the tick's point (drawn in this order).
+    line: [(i32, i32); 2],
+    /// Where the label sits, as an offset from the tick's point.
+    label: (i32, i32),
+    /// How the label is anchored there.
+    anchor: Pos,
+}
+
+impl ObliqueTicks {
+    /// Draws the axis from `from` to `to` and a tick at each of `ticks` (panel pixel, label).
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        (from, to): ((i32, i32), (i32, i32)),
+        ticks: impl Iterator<Item = ((i32, i32), String)>,
+        style: ShapeStyle,
+        font: &TextStyle,
+    ) -> Result<(), PlotError> {
+        area.draw(&PathElement::new(vec![from, to], style))
+            .map_err(de)?;
+        let shift = |(x, y): (i32, i32), (dx, dy): (i32, i32)| (x + dx, y + dy);
+        for (at, label) in ticks {
+            area.draw(&PathElement::new(
+                vec![shift(at, self.line[0]), shift(at, self.line[1])],
+                style,
+            ))
+            .map_err(de)?;
+            area.draw(&Text::new(
+                label,
+                shift(at, self.label),
+                font.clone().pos(self.anchor),
+            ))
+            .map_err(de)?;
+        }
+        Ok(())
+    }
+}
+
+/// One direction's 3-D waterfall: the oblique box, slices back to front, three axes.
+struct Waterfall3dPanel<'a> {
+    w: &'a Waterfall,
+    axis: Axis,
+    /// Shown frequency and parameter ranges.
+    fr: Range<f64>,
+    pr: Range<f64>,
+    /// The projection onto the panel.
+    pj: Oblique,
+    /// Largest amplitude shown (µm), the top of the box.
+    amax: f64,
+}
+
+impl Waterfall3dPanel<'_> {
+    fn fnorm(&self, f: f64) -> f64 {
+        (f - self.fr.start) / (self.fr.end - self.fr.start)
+    }
+
+    fn pnorm(&self, p: f64) -> f64 {
+        (p - self.pr.start) / (self.pr.end - self.pr.start)
+    }
+
+    /// Back wall and side wall, with the amplitude and frequency grid lines.
+    fn draw_walls<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        aticks: &[f64],
+        fticks: &[f64],
+    ) -> Result<(), PlotError> {
+        let pj = &self.pj;
+        let grid = RGBColor(215, 215, 215);
+        let wall = vec![
+            pj.at(0.0, 0.0, 1.0),
+            pj.at(1.0, 0.0, 1.0),
+            pj.at(1.0, 1.0, 1.0),
+            pj.at(0.0, 1.0, 1.0),
+        ];
+        area.draw(&Polygon::new(wall, RGBColor(247, 247, 247).filled()))
+            .map_err(de)?;
+        let side = vec![
+            pj.at(0.0, 0.0, 0.0),
+            pj.at(0.0, 0.0, 1.0),
+            pj.at(0.0, 1.0, 1.0),
+            pj.at(0.0, 1.0, 0.0),
+        ];
+        area.draw(&Polygon::new(side, RGBColor(250, 250, 250).filled()))
+            .map_err(de)?;
+        for a in aticks {
+            let an = a / self.amax;
+            area.draw(&PathElement::new(
+                vec![
+                    pj.at(0.0, an, 0.0),
+                    pj.at(0.0, an, 1.0),
+                    pj.at(1.0, an, 1.0),
+                ],
+                grid.stroke_width(1),
+            ))
+            .map_err(de)?;
+        }
+        for f in fticks {
+            area.draw(&PathElement::new(
+                vec![
+                    pj.at(self.fnorm(*f), 0.0, 1.0),
+                    pj.at(self.fnorm(*f), 1.0, 1.0),
+                ],
+                grid.stroke_width(1),
+            ))
+            .map_err(de)?;
+        }
+        Ok(())
+    }
+
+    /// Slices back to front; each white curtain hides what lies behind it.
+    fn draw_slices<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        curves: &[(f64, Vec<f64>)],
+        bins: usize,
+        line: ShapeStyle,
+    ) -> Result<(), PlotError> {
+        let pj = &self.pj;
+        for (p, a) in curves.iter().rev() {
+            let pn = self.pnorm(*p);
+            let mut pts: Vec<(i32, i32)> = Vec::with_capacity(bins + 2);
+            pts.push(pj.at(0.0, 0.0, pn));
+            pts.extend(
+                a.iter()
+                    .enumerate()
+                    .map(|(k, v)| pj.at((k as f64 + 0.5) / bins as f64, v / self.amax, pn)),
+            );
+            pts.push(pj.at(1.0, 0.0, pn));
+            area.draw(&Polygon::new(pts.clone(), WHITE.filled()))
+                .map_err(de)?;
+            area.draw(&PathElement::new(pts, line)).map_err(de)?;
+        }
+        Ok(())
+    }
+
+    /// Axes: frequency along the front, parameter along the right, amplitude at the front left.
+    fn draw_axes<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        th: &Theme,
+        aticks: &[f64],
+        fticks: &[f64],
+    ) -> Result<(), PlotError> {
+        let pj = &self.pj;
+        let aw = area.dim_in_pixel().0 as f64;
+        let tick_font: TextStyle = (FONT, th.tick).into_font().color(&INK);
+        let label_font = (FONT, th.label).into_font().color(&INK);
+        let axis_style = INK.stroke_width(th.line.div_ceil(2).max(1));
+        let tk = (th.tick * 0.4) as i32;
+        let ff = ticks_formatter(fticks);
+        ObliqueTicks {
+            line: [(0, 0), (0, tk)],
+            label: (0, tk + 2),
+            anchor: Pos::new(HPos::Center, VPos::Top),
+        }
+        .draw(
+            area,
+            (pj.at(0.0, 0.0, 0.0), pj.at(1.0, 0.0, 0.0)),
+            fticks
+                .iter()
+                .map(|f| (pj.at(self.fnorm(*f), 0.0, 0.0), ff(f))),
+            axis_style,
+            &tick_font,
+        )?;
+        let (mx, my) = pj.at(0.5, 0.0, 0.0);
+        area.draw(&Text::new(
+            "Frequency f (Hz)",
+            (mx, my + tk + (th.tick * 1.6) as i32),
+            label_font.clone().pos(Pos::new(HPos::Center, VPos::Top)),
+        ))
+        .map_err(de)?;
+
+        let pticks = nice_ticks(&self.pr, 5);
+        let fp = ticks_formatter(&pticks);
+        ObliqueTicks {
+            line: [(0, 0), (tk, 0)],
+            label: (tk + 3, 0),
+            anchor: Pos::new(HPos::Left, VPos::Center),
+        }
+        .draw(
+            area,
+            (pj.at(1.0, 0.0, 0.0), pj.at(1.0, 0.0, 1.0)),
+            pticks
+                .iter()
+                .map(|p| (pj.at(1.0, 0.0, self.pnorm(*p)), fp(p))),
+            axis_style,
+            &tick_font,
+        )?;
+        let (_, my) = pj.at(1.0, 0.0, 0.5);
+        area.draw(&Text::new(
+            self.w.parameter.label(),
+            ((aw - th.label * 1.5) as i32, my),
+            label_font
+                .clone()
+                .transform(FontTransform::Rotate90)
+                .pos(Pos::new(HPos::Center, VPos::Top)),
+        ))
+        .map_err(de)?;
+
+        let fa = ticks_formatter(aticks);
+        ObliqueTicks {
+            line: [(-tk, 0), (0, 0)],
+            label: (-tk - 3, 0),
+            anchor: Pos::new(HPos::Right, VPos::Center),
+        }
+        .draw(
+            area,
+            (pj.at(0.0, 0.0, 0.0), pj.at(0.0, 1.0, 0.0)),
+            aticks
+                .iter()
+                .map(|a| (pj.at(0.0, a / self.amax, 0.0), fa(a))),
+            axis_style,
+            &tick_font,
+        )?;
+        let (x0, y0) = pj.at(0.0, 0.5, 0.0);
+        area.draw(&Text::new(
+            format!("Amplitude of {} (µm)", self.axis.name()),
+            (
+                x0 - tk - (th.tick * 2.4) as i32 - (th.label * 1.3) as i32,
+                y0,
+            ),
+            label_font
+                .transform(FontTransform::Rotate270)
+                .pos(Pos::new(HPos::Center, VPos::Top)),
+        ))
+        .map_err(de)?;
+        Ok(())
+    }
+}
+
+fn waterfall_3d_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    th: &Theme,
+    w: &Waterfall,
+    axis: Axis,
+    opts: &FigureOptions,
+) -> Result<(), PlotError> {
+    let fr = freq_range(w, opts);
+    let pr = param_range(w, opts);
+    let slices = slices_in(w, &pr)?;
     let idx = pick(slices.len(), 60);
     let area = area
-        .titled(caption, (FONT, th.caption).into_font().color(&INK))
+        .titled(
+            axis.panel_caption(),
+            (FONT, th.caption).into_font().color(&INK),
+        )
         .map_err(de)?;
     let (aw, ah) = area.dim_in_pixel();
     let (aw, ah) = (aw as f64, ah as f64);
-    let tick_font = (FONT, th.tick).into_font().color(&INK);
-    let label_font = (FONT, th.label).into_font().color(&INK);
-    let ptitle = w.parameter.label();
     let left = th.tick * 3.0 + th.label * 1.6;
     let bottom = th.tick * 1.8 + th.label * 2.2;
     let top = th.tick * 1.0;
@@ -193,184 +429,45 @@ fn waterfall_3d_panel<DB: DrawingBackend>(
         .flat_map(|c| c.1.iter().copied())
         .fold(0.0f64, f64::max);
     let amax = if amax > 0.0 { amax * 1.05 } else { 1.0 };
-    let fnorm = |f: f64| (f - fr.start) / (fr.end - fr.start);
-    let pnorm = |p: f64| (p - pr.start) / (pr.end - pr.start);
-    let grid = RGBColor(215, 215, 215);
-
-    // Back wall (amplitude grid) and floor outline.
-    let wall = vec![
-        pj.at(0.0, 0.0, 1.0),
-        pj.at(1.0, 0.0, 1.0),
-        pj.at(1.0, 1.0, 1.0),
-        pj.at(0.0, 1.0, 1.0),
-    ];
-    area.draw(&Polygon::new(wall, RGBColor(247, 247, 247).filled()))
-        .map_err(de)?;
-    let side = vec![
-        pj.at(0.0, 0.0, 0.0),
-        pj.at(0.0, 0.0, 1.0),
-        pj.at(0.0, 1.0, 1.0),
-        pj.at(0.0, 1.0, 0.0),
-    ];
-    area.draw(&Polygon::new(side, RGBColor(250, 250, 250).filled()))
-        .map_err(de)?;
-    let aticks = nice_ticks(&(0.0..amax), 4);
-    let fa = ticks_formatter(&aticks);
-    for a in &aticks {
-        let an = a / amax;
-        area.draw(&PathElement::new(
-            vec![
-                pj.at(0.0, an, 0.0),
-                pj.at(0.0, an, 1.0),
-                pj.at(1.0, an, 1.0),
-            ],
-            grid.stroke_width(1),
-        ))
-        .map_err(de)?;
-    }
     let fticks = nice_ticks(&fr, ((width / (th.tick * 3.5)) as usize).clamp(4, 10));
-    for f in &fticks {
-        area.draw(&PathElement::new(
-            vec![pj.at(fnorm(*f), 0.0, 1.0), pj.at(fnorm(*f), 1.0, 1.0)],
-            grid.stroke_width(1),
-        ))
-        .map_err(de)?;
-    }
-
-    // Slices back to front; each white curtain hides what lies behind it.
-    let line = color.stroke_width(th.line.div_ceil(2));
-    for (p, a) in curves.iter().rev() {
-        let pn = pnorm(*p);
-        let mut pts: Vec<(i32, i32)> = Vec::with_capacity(bins + 2);
-        pts.push(pj.at(0.0, 0.0, pn));
-        pts.extend(
-            a.iter()
-                .enumerate()
-                .map(|(k, v)| pj.at((k as f64 + 0.5) / bins as f64, v / amax, pn)),
-        );
-        pts.push(pj.at(1.0, 0.0, pn));
-        area.draw(&Polygon::new(pts.clone(), WHITE.filled()))
-            .map_err(de)?;
-        area.draw(&PathElement::new(pts, line)).map_err(de)?;
-    }
-
-    // Axes: frequency along the front, parameter along the right, amplitude at the front left.
-    let axis_style = INK.stroke_width(th.line.div_ceil(2).max(1));
-    let tk = (th.tick * 0.4) as i32;
-    area.draw(&PathElement::new(
-        vec![pj.at(0.0, 0.0, 0.0), pj.at(1.0, 0.0, 0.0)],
-        axis_style,
-    ))
-    .map_err(de)?;
-    let ff = ticks_formatter(&fticks);
-    for f in &fticks {
-        let (x, y) = pj.at(fnorm(*f), 0.0, 0.0);
-        area.draw(&PathElement::new(vec![(x, y), (x, y + tk)], axis_style))
-            .map_err(de)?;
-        area.draw(&Text::new(
-            ff(f),
-            (x, y + tk + 2),
-            tick_font.clone().pos(Pos::new(HPos::Center, VPos::Top)),
-        ))
-        .map_err(de)?;
-    }
-    let (mx, my) = pj.at(0.5, 0.0, 0.0);
-    area.draw(&Text::new(
-        "Frequency f (Hz)",
-        (mx, my + tk + (th.tick * 1.6) as i32),
-        label_font.clone().pos(Pos::new(HPos::Center, VPos::Top)),
-    ))
-    .map_err(de)?;
-
-    area.draw(&PathElement::new(
-        vec![pj.at(1.0, 0.0, 0.0), pj.at(1.0, 0.0, 1.0)],
-        axis_style,
-    ))
-    .map_err(de)?;
-    let pticks = nice_ticks(&pr, 5);
-    let fp = ticks_formatter(&pticks);
-    for p in &pticks {
-        let (x, y) = pj.at(1.0, 0.0, pnorm(*p));
-        area.draw(&PathElement::new(vec![(x, y), (x + tk, y)], axis_style))
-            .map_err(de)?;
-        area.draw(&Text::new(
-            fp(p),
-            (x + tk + 3, y),
-            tick_font.clone().pos(Pos::new(HPos::Left, VPos::Center)),
-        ))
-        .map_err(de)?;
-    }
-    let (_, my) = pj.at(1.0, 0.0, 0.5);
-    area.draw(&Text::new(
-        ptitle,
-        ((aw - th.label * 1.5) as i32, my),
-        label_font
-            .clone()
-            .transform(FontTransform::Rotate90)
-            .pos(Pos::new(HPos::Center, VPos::Top)),
-    ))
-    .map_err(de)?;
-
-    area.draw(&PathElement::new(
-        vec![pj.at(0.0, 0.0, 0.0), pj.at(0.0, 1.0, 0.0)],
-        axis_style,
-    ))
-    .map_err(de)?;
-    for a in &aticks {
-        let (x, y) = pj.at(0.0, a / amax, 0.0);
-        area.draw(&PathElement::new(vec![(x - tk, y), (x, y)], axis_style))
-            .map_err(de)?;
-        area.draw(&Text::new(
-            fa(a),
-            (x - tk - 3, y),
-            tick_font.clone().pos(Pos::new(HPos::Right, VPos::Center)),
-        ))
-        .map_err(de)?;
-    }
-    let (x0, y0) = pj.at(0.0, 0.5, 0.0);
-    area.draw(&Text::new(
-        format!("Amplitude of {} (µm)", axis.name()),
-        (
-            x0 - tk - (th.tick * 2.4) as i32 - (th.label * 1.3) as i32,
-            y0,
-        ),
-        label_font
-            .transform(FontTransform::Rotate270)
-            .pos(Pos::new(HPos::Center, VPos::Top)),
-    ))
-    .map_err(de)?;
-    Ok(())
+    let panel = Waterfall3dPanel {
+        w,
+        axis,
+        fr,
+        pr,
+        pj,
+        amax,
+    };
+    let aticks = nice_ticks(&(0.0..amax), 4);
+    panel.draw_walls(&area, &aticks, &fticks)?;
+    let line = axis.color().stroke_width(th.line.div_ceil(2));
+    panel.draw_slices(&area, &curves, bins, line)?;
+    panel.draw_axes(&area, th, &aticks, &fticks)
 }
 
-impl Draw for Waterfall3d<'_> {
+impl ChartSpec for Waterfall3d<'_> {
+    fn figure(&self) -> Figure {
+        Figure::Waterfall
+    }
+    fn title(&self) -> Cow<'static, str> {
+        "Waterfall diagram".into()
+    }
     fn grid(&self) -> (u32, u32) {
         (2, 1)
     }
+    fn check(&self) -> Result<(), Rejected> {
+        check(self.0)
+    }
     fn draw<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
         ctx: &Ctx,
     ) -> Result<(), PlotError> {
-        let area = titled(root, ctx, "Waterfall diagram")?;
         let parts = area.split_evenly((1, 2));
-        waterfall_3d_panel(
-            &parts[0],
-            &ctx.theme,
-            "(a) x-direction",
-            self.0,
-            Axis::X,
-            ctx.opts,
-            X_COLOR,
-        )?;
-        waterfall_3d_panel(
-            &parts[1],
-            &ctx.theme,
-            "(b) y-direction",
-            self.0,
-            Axis::Y,
-            ctx.opts,
-            Y_COLOR,
-        )
+        for (part, axis) in parts.iter().zip(BOTH_AXES) {
+            waterfall_3d_panel(part, &ctx.theme, self.0, axis, ctx.opts)?;
+        }
+        Ok(())
     }
 }
 
@@ -382,8 +479,7 @@ pub fn render_waterfall(
     opts: &FigureOptions,
     path: impl AsRef<Path>,
 ) -> Result<(), PlotError> {
-    check(w, Figure::Waterfall.name())?;
-    render(&Waterfall3d(w), Figure::Waterfall, opts, path.as_ref())
+    Waterfall3d(w).render(opts, path)
 }
 
 // ---------------------------------------------------------------- heat map
@@ -396,7 +492,6 @@ struct Heatmap<'a>(&'a Waterfall);
 fn heatmap_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     th: &Theme,
-    caption: &str,
     w: &Waterfall,
     axis: Axis,
     opts: &FigureOptions,
@@ -405,38 +500,18 @@ fn heatmap_panel<DB: DrawingBackend>(
     let pr = param_range(w, opts);
     let (aw, _) = area.dim_in_pixel();
     let (main, bar) = area.split_horizontally(aw - (th.tick * 8.5) as u32);
-    let mut ch = chart(
-        &main,
-        th,
-        &Panel {
-            caption: Some(caption),
-            x: pr.clone(),
-            y: fr.clone(),
-            xdesc: &w.parameter.label(),
-            ydesc: "Frequency f (Hz)",
-            y_integer: false,
-        },
-    )?;
+    let xdesc = w.parameter.label();
+    let mut ch = Panel::new(pr.clone(), fr.clone(), &xdesc, "Frequency f (Hz)")
+        .caption(axis.panel_caption())
+        .on(&main, th)?;
     let (pw, ph) = ch.plotting_area().dim_in_pixel();
     let (max_cols, max_rows) = match opts.format {
         Format::Png => (pw as usize, (ph as usize / 2).max(1)),
         Format::Svg => (400.min(pw as usize), 200.min(ph as usize)),
     };
-    let mut slices: Vec<&WaterfallSlice> = w
-        .slices
-        .iter()
-        .filter(|s| s.parameter >= pr.start && s.parameter <= pr.end)
-        .collect();
-    slices.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
+    let slices = slices_in(w, &pr)?;
     let rows = max_rows;
     // Columns: one per slice when they fit, else slices merged by max.
-    if slices.is_empty() {
-        return Err(PlotError::InvalidOption {
-            option: "xlim".into(),
-            value: format!("{},{}", pr.start, pr.end),
-            reason: "leaves no spectrum to draw".into(),
-        });
-    }
     let pars: Vec<f64> = slices.iter().map(|s| s.parameter).collect();
     let n = pars.len();
     let half = |i: usize, j: usize| 0.5 * (pars[j] - pars[i]).abs();
@@ -491,7 +566,21 @@ fn heatmap_panel<DB: DrawingBackend>(
     .map_err(de)?;
     close_box(&ch, th)?;
 
-    // Colour bar with log ticks in µm, aligned with the plot box.
+    colour_bar(&main, &bar, &ch, th, axis, lo..hi)
+}
+
+/// The colour bar right of a heat map's `main` area, log ticks in µm, aligned with the plot
+/// box of `ch`; `log_range` is the log10 amplitude range of the colour scale.
+fn colour_bar<DB: DrawingBackend>(
+    main: &DrawingArea<DB, Shift>,
+    bar: &DrawingArea<DB, Shift>,
+    ch: &Chart<DB>,
+    th: &Theme,
+    axis: Axis,
+    log_range: Range<f64>,
+) -> Result<(), PlotError> {
+    let (lo, hi) = (log_range.start, log_range.end);
+    let cmap = ViridisRGB;
     let (_, yr) = ch.plotting_area().get_pixel_range();
     let base = main.get_base_pixel();
     let (top, bottom) = (
@@ -553,33 +642,29 @@ fn heatmap_panel<DB: DrawingBackend>(
     Ok(())
 }
 
-impl Draw for Heatmap<'_> {
+impl ChartSpec for Heatmap<'_> {
+    fn figure(&self) -> Figure {
+        Figure::WaterfallHeatmap
+    }
+    fn title(&self) -> Cow<'static, str> {
+        "Waterfall heat map (amplitude, log scale)".into()
+    }
     fn grid(&self) -> (u32, u32) {
         (1, 2)
     }
+    fn check(&self) -> Result<(), Rejected> {
+        check(self.0)
+    }
     fn draw<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
         ctx: &Ctx,
     ) -> Result<(), PlotError> {
-        let area = titled(root, ctx, "Waterfall heat map (amplitude, log scale)")?;
         let parts = area.split_evenly((2, 1));
-        heatmap_panel(
-            &parts[0],
-            &ctx.theme,
-            "(a) x-direction",
-            self.0,
-            Axis::X,
-            ctx.opts,
-        )?;
-        heatmap_panel(
-            &parts[1],
-            &ctx.theme,
-            "(b) y-direction",
-            self.0,
-            Axis::Y,
-            ctx.opts,
-        )
+        for (part, axis) in parts.iter().zip(BOTH_AXES) {
+            heatmap_panel(part, &ctx.theme, self.0, axis, ctx.opts)?;
+        }
+        Ok(())
     }
 }
 
@@ -590,8 +675,7 @@ pub fn render_waterfall_heatmap(
     opts: &FigureOptions,
     path: impl AsRef<Path>,
 ) -> Result<(), PlotError> {
-    check(w, Figure::WaterfallHeatmap.name())?;
-    render(&Heatmap(w), Figure::WaterfallHeatmap, opts, path.as_ref())
+    Heatmap(w).render(opts, path)
 }
 
 #[cfg(test)]

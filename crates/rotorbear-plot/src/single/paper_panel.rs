@@ -1,0 +1,180 @@
+//! The paper's panels (Figs. 8, 9, 13–15): orbit, phase portrait, Poincaré map and spectrum of
+//! one run, or of several runs in rows.
+
+use std::borrow::Cow;
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::input::{check_poincare, check_series, check_spectrum, freq_range};
+use super::panels::{orbit_panel, phase_panel, poincare_panel, spectrum_panel};
+use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::style::BOTH_AXES;
+use crate::{Axis, Figure, FigureOptions, PlotError, PoincareSet, Spectrum, TimeSeries};
+
+/// One row of a multi-case panel: a labelled run.
+#[derive(Debug, Clone, Copy)]
+pub struct PanelCase<'a> {
+    /// Row label naming what differs, e.g. `M = 1.46 kg`.
+    pub label: &'a str,
+    /// The run's response (orbit and phase portrait use its steady window).
+    pub timeseries: &'a TimeSeries,
+    /// One Poincaré section of the run.
+    pub poincare: &'a PoincareSet,
+    /// The run's spectrum.
+    pub spectrum: &'a Spectrum,
+}
+
+impl PanelCase<'_> {
+    fn check(&self) -> Result<(), Rejected> {
+        check_series(self.timeseries)?;
+        check_poincare(self.poincare)?;
+        check_spectrum(self.spectrum)
+    }
+
+    /// Phase portrait, Poincaré map and spectrum of one direction in three cells, with
+    /// the captions `captions`.
+    fn draw_direction<DB: DrawingBackend>(
+        &self,
+        cells: &[DrawingArea<DB, Shift>],
+        ctx: &Ctx,
+        axis: Axis,
+        captions: [String; 3],
+    ) -> Result<(), PlotError> {
+        let th = &ctx.theme;
+        let [phase, section, spectrum] = &captions;
+        phase_panel(&cells[0], th, phase, self.timeseries, axis)?;
+        poincare_panel(&cells[1], th, section, self.poincare, axis)?;
+        let fr = freq_range(self.spectrum, ctx.opts);
+        spectrum_panel(
+            &cells[2],
+            th,
+            spectrum,
+            self.spectrum,
+            axis,
+            &fr,
+            "Amplitude (µm)",
+        )
+    }
+}
+
+struct PanelFig<'a>(PanelCase<'a>);
+
+impl ChartSpec for PanelFig<'_> {
+    fn figure(&self) -> Figure {
+        Figure::Panel
+    }
+    fn title(&self) -> Cow<'static, str> {
+        "Orbit, phase portrait, Poincaré map and spectrum".into()
+    }
+    fn grid(&self) -> (u32, u32) {
+        (4, 2)
+    }
+    fn check(&self) -> Result<(), Rejected> {
+        self.0.check()
+    }
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
+        let run = &self.0;
+        let (w, _) = area.dim_in_pixel();
+        let (left, right) = area.split_horizontally(w / 4);
+        // The orbit gets the middle of the left column, square-ish.
+        let (_, h) = left.dim_in_pixel();
+        let pad = h.saturating_sub(w / 4 + w / 40) / 2;
+        let orbit_area = left.margin(pad, pad, 0, 0);
+        orbit_panel(&orbit_area, &ctx.theme, "(a) Orbit", run.timeseries)?;
+        let cells = right.split_evenly((2, 3));
+        let clock = &run.poincare.clock;
+        for (row, axis) in BOTH_AXES.into_iter().enumerate() {
+            let (k, a) = (row + 1, axis.name());
+            let captions = [
+                format!("(b{k}) Phase portrait, {a}"),
+                format!("(c{k}) Poincaré map, {a} ({clock})"),
+                format!("(d{k}) Spectrum, {a}"),
+            ];
+            run.draw_direction(&cells[3 * row..3 * row + 3], ctx, axis, captions)?;
+        }
+        Ok(())
+    }
+}
+
+/// The paper's panel (Figs. 8, 9, 13–15): (a) orbit; (b) phase portraits, (c) Poincaré maps
+/// of one clock and (d) spectra, for x (top row) and y (bottom row).
+pub fn render_panel(
+    ts: &TimeSeries,
+    poincare: &PoincareSet,
+    spectrum: &Spectrum,
+    opts: &FigureOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), PlotError> {
+    let run = PanelCase {
+        label: "",
+        timeseries: ts,
+        poincare,
+        spectrum,
+    };
+    PanelFig(run).render(opts, path)
+}
+
+struct PanelCasesFig<'a> {
+    cases: &'a [PanelCase<'a>],
+    axis: Axis,
+}
+
+impl ChartSpec for PanelCasesFig<'_> {
+    fn figure(&self) -> Figure {
+        Figure::PanelCases
+    }
+    fn title(&self) -> Cow<'static, str> {
+        let a = self.axis.name();
+        format!("Orbit, phase portrait, Poincaré map and spectrum, {a}-direction").into()
+    }
+    fn grid(&self) -> (u32, u32) {
+        (4, self.cases.len() as u32)
+    }
+    fn default_height(&self) -> Option<u32> {
+        Some(120 + 560 * self.cases.len() as u32)
+    }
+    fn check(&self) -> Result<(), Rejected> {
+        if self.cases.is_empty() {
+            return Err(Rejected::missing("at least one case"));
+        }
+        self.cases.iter().try_for_each(PanelCase::check)
+    }
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        ctx: &Ctx,
+    ) -> Result<(), PlotError> {
+        let cells = area.split_evenly((self.cases.len(), 4));
+        for (r, case) in self.cases.iter().enumerate() {
+            let (k, l) = (r + 1, case.label);
+            let c = &cells[4 * r..4 * r + 4];
+            let orbit = format!("(a{k}) {l}, orbit");
+            orbit_panel(&c[0], &ctx.theme, &orbit, case.timeseries)?;
+            let captions = [
+                format!("(b{k}) phase portrait"),
+                format!("(c{k}) Poincaré map ({})", case.poincare.clock),
+                format!("(d{k}) spectrum"),
+            ];
+            case.draw_direction(&c[1..], ctx, self.axis, captions)?;
+        }
+        Ok(())
+    }
+}
+
+/// The paper's multi-case panels (Figs. 8, 9, 13–15): one row per case with (a) orbit,
+/// (b) phase portrait, (c) Poincaré map and (d) spectrum of one direction.
+/// The default height grows by 560 px per row.
+pub fn render_panel_cases(
+    cases: &[PanelCase],
+    axis: Axis,
+    opts: &FigureOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), PlotError> {
+    PanelCasesFig { cases, axis }.render(opts, path)
+}
