@@ -1,15 +1,11 @@
 //! Load–unload curves of contact laws (`rotorbear contact`).
 
-use std::borrow::Cow;
-use std::path::Path;
-
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::figure::{Area, ChartSpec, Ctx, Rejected, Sheet};
 use crate::render::{close_box, de, LegendEntry, Panel};
 use crate::style::{min_max, padded, UM};
-use crate::{Figure, FigureOptions, PlotError};
+use crate::{Figure, PlotError};
 
 /// The loading and unloading curve of one contact law.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,18 +29,15 @@ const LAW_COLORS: [RGBColor; 6] = [
     RGBColor(230, 159, 0),
 ];
 
-struct ContactFig<'a>(&'a [ContactCurve]);
+pub(crate) struct ContactFig<'a>(pub(crate) &'a [ContactCurve]);
 
 fn law_color(i: usize) -> RGBColor {
     LAW_COLORS[i % LAW_COLORS.len()]
 }
 
 impl ChartSpec for ContactFig<'_> {
-    fn figure(&self) -> Figure {
-        Figure::Contact
-    }
-    fn title(&self) -> Cow<'static, str> {
-        "Contact law: loading and unloading".into()
+    fn sheet(&self) -> Sheet {
+        Sheet::new(Figure::Contact, "Contact law: loading and unloading")
     }
     fn legend(&self) -> Vec<LegendEntry> {
         self.0
@@ -56,11 +49,7 @@ impl ChartSpec for ContactFig<'_> {
     fn check(&self) -> Result<(), Rejected> {
         Rejected::if_empty(self.0.iter().all(|c| c.loading.is_empty()), "curves")
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let th = &ctx.theme;
         let all = || {
             self.0
@@ -92,13 +81,4 @@ impl ChartSpec for ContactFig<'_> {
         }
         close_box(&ch, th)
     }
-}
-
-/// Force against interference of one or more contact laws, loading and unloading.
-pub fn render_contact_curves(
-    curves: &[ContactCurve],
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    ContactFig(curves).render(opts, path)
 }

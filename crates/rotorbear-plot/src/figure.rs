@@ -75,25 +75,56 @@ impl Rejected {
     }
 }
 
+/// A drawing area in pixel coordinates.
+pub(crate) type Area<DB> = DrawingArea<DB, Shift>;
+
+/// What every figure states about its page: which figure it is, its title and its grid of
+/// panels.
+pub(crate) struct Sheet {
+    /// The figure in the catalogue: its name in errors, its default size.
+    figure: Figure,
+    /// The title's first part; the case from [`FigureOptions::title`] follows it.
+    title: Cow<'static, str>,
+    /// Panels across and down, to scale fonts.
+    grid: (u32, u32),
+    /// Default height (px) for figures that grow with their input; `None` for
+    /// [`Figure::default_size`]. An explicit [`FigureOptions::height`] wins.
+    default_height: Option<u32>,
+}
+
+impl Sheet {
+    /// The page of `figure`, titled `title`, one panel.
+    pub fn new(figure: Figure, title: impl Into<Cow<'static, str>>) -> Self {
+        Sheet {
+            figure,
+            title: title.into(),
+            grid: (1, 1),
+            default_height: None,
+        }
+    }
+
+    /// The same page holding `cols` × `rows` panels.
+    pub fn grid(self, cols: u32, rows: u32) -> Self {
+        Sheet {
+            grid: (cols, rows),
+            ..self
+        }
+    }
+
+    /// The same page, `height` px high unless the options say otherwise.
+    pub fn default_height(self, height: Option<u32>) -> Self {
+        Sheet {
+            default_height: height,
+            ..self
+        }
+    }
+}
+
 /// One figure: what it shows and what its input must satisfy. The provided
 /// [`ChartSpec::render`] does the rest, identically for every figure.
 pub(crate) trait ChartSpec {
-    /// The figure in the catalogue: its name in errors, its default size.
-    fn figure(&self) -> Figure;
-
-    /// The title's first part; the case from [`FigureOptions::title`] follows it.
-    fn title(&self) -> Cow<'static, str>;
-
-    /// Panels across and down, to scale fonts.
-    fn grid(&self) -> (u32, u32) {
-        (1, 1)
-    }
-
-    /// Default height (px) for figures that grow with their input; `None` for
-    /// [`Figure::default_size`]. An explicit [`FigureOptions::height`] wins.
-    fn default_height(&self) -> Option<u32> {
-        None
-    }
+    /// Which figure, its title and its panel grid.
+    fn sheet(&self) -> Sheet;
 
     /// The legend strip drawn under the title; none when empty.
     fn legend(&self) -> Vec<LegendEntry> {
@@ -105,11 +136,7 @@ pub(crate) trait ChartSpec {
     fn check(&self) -> Result<(), Rejected>;
 
     /// Draws the panels in `area`, what is left below the title and legend.
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError>;
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError>;
 
     /// Checks the input, draws the figure and writes it to `path` in `opts.format`; nothing is
     /// left at `path` on error.
@@ -117,16 +144,17 @@ pub(crate) trait ChartSpec {
     where
         Self: Sized,
     {
-        let figure = self.figure();
+        let sheet = self.sheet();
+        let figure = sheet.figure;
         self.check().map_err(|r| r.into_error(figure))?;
-        let opts = match self.default_height() {
+        let opts = match sheet.default_height {
             Some(h) if opts.height.is_none() => Cow::Owned(FigureOptions {
                 height: Some(h),
                 ..opts.clone()
             }),
             _ => Cow::Borrowed(opts),
         };
-        render(self, &opts, path.as_ref()).map_err(|mut e| {
+        render(self, &sheet, &opts, path.as_ref()).map_err(|mut e| {
             if let PlotError::Drawing { figure: f, .. } = &mut e {
                 if f.is_empty() {
                     *f = figure.name().to_string();
@@ -140,23 +168,29 @@ pub(crate) trait ChartSpec {
 /// Title, legend and panels of `spec` on a white `root`.
 fn draw_all<S: ChartSpec, DB: DrawingBackend>(
     spec: &S,
-    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    root: &Area<DB>,
     ctx: &Ctx,
 ) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(de)?;
-    let area = titled(root, ctx, &spec.title())?;
+    let area = titled(root, ctx, title)?;
     let area = legend_row(&area, &ctx.theme, &spec.legend())?;
     spec.draw(&area, ctx)?;
     root.present().map_err(de)
 }
 
 /// Draws `spec` and writes it to `path` in `opts.format`; nothing is left at `path` on error.
-fn render<S: ChartSpec>(spec: &S, opts: &FigureOptions, path: &Path) -> Result<(), PlotError> {
+fn render<S: ChartSpec>(
+    spec: &S,
+    sheet: &Sheet,
+    opts: &FigureOptions,
+    path: &Path,
+) -> Result<(), PlotError> {
     opts.validate()?;
     ensure_font()?;
-    let (dw, dh) = spec.figure().default_size();
+    let (dw, dh) = sheet.figure.default_size();
     let (w, h) = (opts.width.unwrap_or(dw), opts.height.unwrap_or(dh));
-    let (cols, rows) = spec.grid();
+    let (cols, rows) = sheet.grid;
     let ctx = Ctx {
         opts,
         theme: Theme::new(w, h, cols, rows),
@@ -167,7 +201,7 @@ fn render<S: ChartSpec>(spec: &S, opts: &FigureOptions, path: &Path) -> Result<(
             let mut buf = vec![255u8; w as usize * h as usize * 3];
             {
                 let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-                draw_all(spec, &root, &ctx)?;
+                draw_all(spec, &sheet.title, &root, &ctx)?;
             }
             let png = encode_png(&buf, w, h, path)?;
             pixels = Some(buf);
@@ -177,7 +211,7 @@ fn render<S: ChartSpec>(spec: &S, opts: &FigureOptions, path: &Path) -> Result<(
             let mut s = String::new();
             {
                 let root = SVGBackend::with_string(&mut s, (w, h)).into_drawing_area();
-                draw_all(spec, &root, &ctx)?;
+                draw_all(spec, &sheet.title, &root, &ctx)?;
             }
             s.into_bytes()
         }

@@ -52,6 +52,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod api;
 mod contact;
 pub mod data;
 mod error;
@@ -70,21 +71,14 @@ mod sweep;
 mod thumbnail;
 mod waterfall;
 
-pub use contact::{render_contact_curves, ContactCurve};
+pub use api::*;
+pub use contact::ContactCurve;
 pub use data::*;
 pub use error::PlotError;
-pub use modes::{render_campbell, render_natural_frequencies};
 pub use options::{case_title, Figure, FigureOptions, Format};
-pub use order::{render_order_waterfall, OrderWaterfall};
-pub use race::{render_race_profiles, RaceProfiles};
-pub use runup::{render_run_up, RunUp, RunUpPoint};
-pub use single::{
-    render_envelope_spectrum, render_orbit, render_panel, render_panel_cases, render_phase,
-    render_poincare, render_spectrum, render_timeseries, PanelCase,
-};
+pub use order::OrderWaterfall;
+pub use race::RaceProfiles;
+pub use runup::{RunUp, RunUpPoint};
+pub use single::PanelCase;
 pub use style::class_color;
-pub use sweep::{
-    render_bifurcation, render_elastoplastic_balls, render_peak_to_peak, render_regime_map,
-};
 pub use thumbnail::{keep_thumbnails, move_thumbnail, png_thumbnail, take_thumbnail};
-pub use waterfall::{render_waterfall, render_waterfall_heatmap};

@@ -1,35 +1,29 @@
 //! Linearised-mode figures: the Campbell diagram (natural frequencies and excitation lines
 //! against speed) and natural frequencies against rotor mass, crossings marked.
 
-use std::borrow::Cow;
 use std::ops::Range;
-use std::path::Path;
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::figure::{Area, ChartSpec, Ctx, Rejected, Sheet};
 use crate::render::{close_box, de, Chart, LegendEntry, Panel};
 use crate::style::{min_max, padded, Theme, FONT, INK, MARK};
-use crate::{Crossing, Excitation, Figure, FigureOptions, ModeLine, NaturalFrequencies, PlotError};
+use crate::{Crossing, Excitation, Figure, ModeLine, NaturalFrequencies, PlotError};
 
-struct ModesFig<'a> {
-    d: &'a NaturalFrequencies,
+pub(crate) struct ModesFig<'a> {
+    pub(crate) d: &'a NaturalFrequencies,
     /// [`Figure::Campbell`] or [`Figure::NaturalFrequencies`].
-    figure: Figure,
+    pub(crate) figure: Figure,
 }
 
 impl ChartSpec for ModesFig<'_> {
-    fn figure(&self) -> Figure {
-        self.figure
-    }
-    fn title(&self) -> Cow<'static, str> {
-        match self.figure {
+    fn sheet(&self) -> Sheet {
+        let title = match self.figure {
             Figure::Campbell => "Campbell diagram",
             _ => "Natural frequencies",
-        }
-        .into()
+        };
+        Sheet::new(self.figure, title)
     }
     fn legend(&self) -> Vec<LegendEntry> {
         let d = self.d;
@@ -52,11 +46,7 @@ impl ChartSpec for ModesFig<'_> {
         }
         Ok(())
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let (d, th) = (self.d, &ctx.theme);
         let xr = match ctx.opts.xlim {
             Some((a, b)) => a..b,
@@ -226,27 +216,4 @@ fn mark_crossings<DB: DrawingBackend>(
         .map_err(de)?;
     }
     Ok(())
-}
-
-/// Campbell diagram: natural frequencies (with their range over the ball positions shaded)
-/// against shaft speed, the excitation lines (1X, BPF, 2BPF) and their crossings, the
-/// predicted critical speeds.
-pub fn render_campbell(
-    d: &NaturalFrequencies,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    let figure = Figure::Campbell;
-    ModesFig { d, figure }.render(opts, path)
-}
-
-/// Natural frequencies against rotor mass with the ball-pass line and the predicted resonance
-/// masses where they cross.
-pub fn render_natural_frequencies(
-    d: &NaturalFrequencies,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    let figure = Figure::NaturalFrequencies;
-    ModesFig { d, figure }.render(opts, path)
 }

@@ -9,17 +9,13 @@
 //! direct DFT. A natural frequency f_n (fixed in Hz) lies at order 60 f_n / N, a hyperbola that
 //! meets order 1 at the critical speed N = 60 f_n; both are drawn.
 
-use std::borrow::Cow;
-use std::path::Path;
-
-use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
-use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::figure::{Area, ChartSpec, Ctx, Rejected, Sheet};
 use crate::render::{close_box, de, LegendEntry, Panel};
 use crate::style::{MARK, UM};
-use crate::{Figure, FigureOptions, PlotError};
+use crate::{Figure, PlotError};
 
 /// Order spectra of x against the mean shaft speed of each window.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -108,14 +104,11 @@ impl OrderWaterfall {
     }
 }
 
-struct OrderFig<'a>(&'a OrderWaterfall);
+pub(crate) struct OrderFig<'a>(pub(crate) &'a OrderWaterfall);
 
 impl ChartSpec for OrderFig<'_> {
-    fn figure(&self) -> Figure {
-        Figure::OrderWaterfall
-    }
-    fn title(&self) -> Cow<'static, str> {
-        "Order-tracked waterfall of x".into()
+    fn sheet(&self) -> Sheet {
+        Sheet::new(Figure::OrderWaterfall, "Order-tracked waterfall of x")
     }
     fn legend(&self) -> Vec<LegendEntry> {
         self.0
@@ -136,11 +129,7 @@ impl ChartSpec for OrderFig<'_> {
         }
         Ok(())
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let th = &ctx.theme;
         let w = self.0;
         let (s0, s1) = w
@@ -231,14 +220,4 @@ impl ChartSpec for OrderFig<'_> {
         }
         close_box(&ch, th)
     }
-}
-
-/// Order-tracked waterfall: x spectra over windows of shaft revolutions, orders against speed,
-/// natural frequencies as the curves order = 60 f/N (circles where they cross 1X).
-pub fn render_order_waterfall(
-    w: &OrderWaterfall,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    OrderFig(w).render(opts, path)
 }

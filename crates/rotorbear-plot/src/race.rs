@@ -1,15 +1,11 @@
 //! Residual-depth profiles of the races (`contact.race_memory`, `race.csv`).
 
-use std::borrow::Cow;
-use std::path::Path;
-
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::figure::{Area, ChartSpec, Ctx, Rejected, Sheet};
 use crate::render::{close_box, de, LegendEntry, Panel};
 use crate::style::{min_max, padded, UM};
-use crate::{Figure, FigureOptions, PlotError};
+use crate::{Figure, PlotError};
 
 /// Residual depth against angle of both races.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -23,14 +19,11 @@ pub struct RaceProfiles {
 const INNER: RGBColor = RGBColor(0, 114, 178);
 const OUTER: RGBColor = RGBColor(213, 94, 0);
 
-struct RaceFig<'a>(&'a RaceProfiles);
+pub(crate) struct RaceFig<'a>(pub(crate) &'a RaceProfiles);
 
 impl ChartSpec for RaceFig<'_> {
-    fn figure(&self) -> Figure {
-        Figure::Race
-    }
-    fn title(&self) -> Cow<'static, str> {
-        "Race memory: residual depth of the races".into()
+    fn sheet(&self) -> Sheet {
+        Sheet::new(Figure::Race, "Race memory: residual depth of the races")
     }
     fn legend(&self) -> Vec<LegendEntry> {
         vec![
@@ -44,11 +37,7 @@ impl ChartSpec for RaceFig<'_> {
             "profiles",
         )
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let th = &ctx.theme;
         let all = || self.0.inner.iter().chain(self.0.outer.iter());
         let (_, d_hi) = min_max(all().map(|p| p.1 * UM));
@@ -73,13 +62,4 @@ impl ChartSpec for RaceFig<'_> {
         }
         close_box(&ch, th)
     }
-}
-
-/// Residual depth against angle of the inner and outer race.
-pub fn render_race_profiles(
-    profiles: &RaceProfiles,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    RaceFig(profiles).render(opts, path)
 }

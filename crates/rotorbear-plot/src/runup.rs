@@ -1,17 +1,13 @@
 //! Run-up / coast-down: per-revolution response amplitude against the instantaneous shaft
 //! speed, with the 1X crossings of the linearised natural frequencies marked.
 
-use std::borrow::Cow;
-use std::path::Path;
-
-use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
-use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::figure::{Area, ChartSpec, Ctx, Rejected, Sheet};
 use crate::render::{close_box, de, LegendEntry, Panel};
 use crate::style::{min_max, padded, MARK, UM, X_COLOR, Y_COLOR};
-use crate::{Figure, FigureOptions, PlotError};
+use crate::{Figure, PlotError};
 
 /// One revolution of a ramp run: its mean shaft speed and half its peak-to-peak in x and y.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,14 +65,14 @@ impl RunUp {
     }
 }
 
-struct RunUpFig<'a>(&'a RunUp);
+pub(crate) struct RunUpFig<'a>(pub(crate) &'a RunUp);
 
 impl ChartSpec for RunUpFig<'_> {
-    fn figure(&self) -> Figure {
-        Figure::RunUp
-    }
-    fn title(&self) -> Cow<'static, str> {
-        "Run-up: response amplitude against shaft speed".into()
+    fn sheet(&self) -> Sheet {
+        Sheet::new(
+            Figure::RunUp,
+            "Run-up: response amplitude against shaft speed",
+        )
     }
     fn legend(&self) -> Vec<LegendEntry> {
         let mut items = vec![
@@ -97,11 +93,7 @@ impl ChartSpec for RunUpFig<'_> {
         }
         Ok(())
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let th = &ctx.theme;
         let p = &self.0.points;
         let x = match ctx.opts.xlim {
@@ -149,14 +141,4 @@ impl ChartSpec for RunUpFig<'_> {
         }
         close_box(&ch, th)
     }
-}
-
-/// Run-up (or coast-down) figure: per-revolution amplitude of x and y against the
-/// instantaneous shaft speed, critical speeds dashed.
-pub fn render_run_up(
-    run_up: &RunUp,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    RunUpFig(run_up).render(opts, path)
 }

@@ -1,14 +1,12 @@
 //! Sweep figures: bifurcation diagram, peak-to-peak curves, elastoplastic balls, regime map.
 
-use std::borrow::Cow;
 use std::collections::BTreeSet;
 use std::ops::Range;
-use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::figure::{Area, ChartSpec, Ctx, Rejected, Sheet};
 use crate::render::{close_box, de, draw_dots, LegendEntry, Panel};
 use crate::style::{class_color, min_max, padded, BOTH_AXES, INK, UM};
 use crate::{
@@ -53,27 +51,28 @@ fn class_near(classes: &[ClassAt], p: f64) -> MotionClass {
 
 // ---------------------------------------------------------------- bifurcation
 
-struct BifurcationFig<'a> {
+pub(crate) struct BifurcationFig<'a> {
     b: &'a Bifurcation,
     /// `b.classes` sorted by parameter.
     classes: Vec<ClassAt>,
 }
 
-impl BifurcationFig<'_> {
+impl<'a> BifurcationFig<'a> {
+    /// The figure of `b`, its classes sorted by parameter.
+    pub(crate) fn new(b: &'a Bifurcation) -> Self {
+        let mut classes = b.classes.clone();
+        classes.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
+        BifurcationFig { b, classes }
+    }
+
     fn present(&self) -> BTreeSet<MotionClass> {
         self.classes.iter().map(|c| c.class).collect()
     }
 }
 
 impl ChartSpec for BifurcationFig<'_> {
-    fn figure(&self) -> Figure {
-        Figure::Bifurcation
-    }
-    fn title(&self) -> Cow<'static, str> {
-        "Bifurcation diagram".into()
-    }
-    fn grid(&self) -> (u32, u32) {
-        (1, 2)
+    fn sheet(&self) -> Sheet {
+        Sheet::new(Figure::Bifurcation, "Bifurcation diagram").grid(1, 2)
     }
     fn legend(&self) -> Vec<LegendEntry> {
         class_legend(&self.present())
@@ -89,11 +88,7 @@ impl ChartSpec for BifurcationFig<'_> {
         }
         Ok(())
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let (b, th) = (self.b, &ctx.theme);
         let present = self.present();
         let palette: Vec<RGBColor> = if self.classes.is_empty() {
@@ -138,22 +133,9 @@ impl ChartSpec for BifurcationFig<'_> {
     }
 }
 
-/// Bifurcation diagram (Figs. 7, 12): peak dots of x and y against the sweep parameter,
-/// coloured by motion class when `b.classes` is given. Dots are merged per pixel, so a
-/// 2000-value sweep with 200 peaks each draws in well under a second.
-pub fn render_bifurcation(
-    b: &Bifurcation,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    let mut classes = b.classes.clone();
-    classes.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
-    BifurcationFig { b, classes }.render(opts, path)
-}
-
 // ---------------------------------------------------------------- peak-to-peak
 
-struct PeakToPeakFig<'a>(&'a PeakToPeak);
+pub(crate) struct PeakToPeakFig<'a>(pub(crate) &'a PeakToPeak);
 
 // Panel helpers take the panel's data and labels flat; a struct would only rename them.
 #[allow(clippy::too_many_arguments)]
@@ -212,23 +194,13 @@ fn curve_panel<DB: DrawingBackend>(
 }
 
 impl ChartSpec for PeakToPeakFig<'_> {
-    fn figure(&self) -> Figure {
-        Figure::PeakToPeak
-    }
-    fn title(&self) -> Cow<'static, str> {
-        "Peak-to-peak response".into()
-    }
-    fn grid(&self) -> (u32, u32) {
-        (1, 2)
+    fn sheet(&self) -> Sheet {
+        Sheet::new(Figure::PeakToPeak, "Peak-to-peak response").grid(1, 2)
     }
     fn check(&self) -> Result<(), Rejected> {
         Rejected::if_empty(self.0.points.is_empty(), "points")
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let p = self.0;
         let parts = area.split_evenly((2, 1));
         for (part, axis) in parts.iter().zip(BOTH_AXES) {
@@ -256,34 +228,18 @@ impl ChartSpec for PeakToPeakFig<'_> {
     }
 }
 
-/// Peak-to-peak amplitude of x and y against the sweep parameter (Figs. 6, 11).
-pub fn render_peak_to_peak(
-    p: &PeakToPeak,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    PeakToPeakFig(p).render(opts, path)
-}
-
 // ---------------------------------------------------------------- elastoplastic balls
 
-struct BallsFig<'a>(&'a ElastoplasticBalls);
+pub(crate) struct BallsFig<'a>(pub(crate) &'a ElastoplasticBalls);
 
 impl ChartSpec for BallsFig<'_> {
-    fn figure(&self) -> Figure {
-        Figure::ElastoplasticBalls
-    }
-    fn title(&self) -> Cow<'static, str> {
-        "Balls in elastoplastic contact".into()
+    fn sheet(&self) -> Sheet {
+        Sheet::new(Figure::ElastoplasticBalls, "Balls in elastoplastic contact")
     }
     fn check(&self) -> Result<(), Rejected> {
         Rejected::if_empty(self.0.points.is_empty(), "points")
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let e = self.0;
         let mut pts: Vec<(f64, f64)> = e
             .points
@@ -307,15 +263,6 @@ impl ChartSpec for BallsFig<'_> {
             Some(top),
         )
     }
-}
-
-/// Largest number of balls in elastoplastic contact against the sweep parameter (Fig. 16).
-pub fn render_elastoplastic_balls(
-    e: &ElastoplasticBalls,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    BallsFig(e).render(opts, path)
 }
 
 // ---------------------------------------------------------------- regime map
@@ -347,14 +294,11 @@ fn unique_sorted(v: impl Iterator<Item = f64>) -> Vec<f64> {
     v
 }
 
-struct RegimeFig<'a>(&'a RegimeMap);
+pub(crate) struct RegimeFig<'a>(pub(crate) &'a RegimeMap);
 
 impl ChartSpec for RegimeFig<'_> {
-    fn figure(&self) -> Figure {
-        Figure::RegimeMap
-    }
-    fn title(&self) -> Cow<'static, str> {
-        "Regime map".into()
+    fn sheet(&self) -> Sheet {
+        Sheet::new(Figure::RegimeMap, "Regime map")
     }
     fn legend(&self) -> Vec<LegendEntry> {
         class_legend(&self.0.cells.iter().map(|c| c.class).collect())
@@ -362,11 +306,7 @@ impl ChartSpec for RegimeFig<'_> {
     fn check(&self) -> Result<(), Rejected> {
         Rejected::if_empty(self.0.cells.is_empty(), "cells")
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let (r, th) = (self.0, &ctx.theme);
         let av = unique_sorted(r.cells.iter().map(|c| c.a));
         let bv = unique_sorted(r.cells.iter().map(|c| c.b));
@@ -401,15 +341,6 @@ impl ChartSpec for RegimeFig<'_> {
         }
         close_box(&ch, th)
     }
-}
-
-/// Motion class over two swept parameters, one coloured cell per grid point.
-pub fn render_regime_map(
-    r: &RegimeMap,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    RegimeFig(r).render(opts, path)
 }
 
 #[cfg(test)]

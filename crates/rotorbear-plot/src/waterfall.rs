@@ -1,14 +1,12 @@
 //! Waterfalls (Figs. 5, 10): stacked spectra as a 3-D line plot, and as a heat map.
 
-use std::borrow::Cow;
 use std::ops::Range;
-use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::figure::{Area, ChartSpec, Ctx, Rejected, Sheet};
 use crate::render::{close_box, de, Chart, Panel};
 use crate::style::{fmt_tick, min_max, step_decimals, Theme, BOTH_AXES, FONT, INK, UM};
 use crate::{Axis, Figure, FigureOptions, Format, PlotError, Waterfall, WaterfallSlice};
@@ -86,7 +84,7 @@ fn param_range(w: &Waterfall, opts: &FigureOptions) -> Range<f64> {
 
 // ---------------------------------------------------------------- 3-D
 
-struct Waterfall3d<'a>(&'a Waterfall);
+pub(crate) struct Waterfall3d<'a>(pub(crate) &'a Waterfall);
 
 /// Oblique projection of (frequency, amplitude, parameter), each normalised to [0, 1],
 /// onto the panel: frequency to the right, parameter receding up-right, amplitude up.
@@ -446,23 +444,13 @@ fn waterfall_3d_panel<DB: DrawingBackend>(
 }
 
 impl ChartSpec for Waterfall3d<'_> {
-    fn figure(&self) -> Figure {
-        Figure::Waterfall
-    }
-    fn title(&self) -> Cow<'static, str> {
-        "Waterfall diagram".into()
-    }
-    fn grid(&self) -> (u32, u32) {
-        (2, 1)
+    fn sheet(&self) -> Sheet {
+        Sheet::new(Figure::Waterfall, "Waterfall diagram").grid(2, 1)
     }
     fn check(&self) -> Result<(), Rejected> {
         check(self.0)
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let parts = area.split_evenly((1, 2));
         for (part, axis) in parts.iter().zip(BOTH_AXES) {
             waterfall_3d_panel(part, &ctx.theme, self.0, axis, ctx.opts)?;
@@ -471,23 +459,12 @@ impl ChartSpec for Waterfall3d<'_> {
     }
 }
 
-/// Waterfall diagram (Figs. 5, 10): amplitude spectra of x and y stacked along the sweep
-/// parameter as 3-D lines with hidden parts removed; at most 60 slices are drawn, evenly
-/// spread. `opts.xlim` limits the parameter, `opts.fmax` the frequency.
-pub fn render_waterfall(
-    w: &Waterfall,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    Waterfall3d(w).render(opts, path)
-}
-
 // ---------------------------------------------------------------- heat map
 
 /// Decades of amplitude the colour scale spans below the maximum.
 const DECADES: f64 = 4.0;
 
-struct Heatmap<'a>(&'a Waterfall);
+pub(crate) struct Heatmap<'a>(pub(crate) &'a Waterfall);
 
 fn heatmap_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -643,39 +620,23 @@ fn colour_bar<DB: DrawingBackend>(
 }
 
 impl ChartSpec for Heatmap<'_> {
-    fn figure(&self) -> Figure {
-        Figure::WaterfallHeatmap
-    }
-    fn title(&self) -> Cow<'static, str> {
-        "Waterfall heat map (amplitude, log scale)".into()
-    }
-    fn grid(&self) -> (u32, u32) {
-        (1, 2)
+    fn sheet(&self) -> Sheet {
+        Sheet::new(
+            Figure::WaterfallHeatmap,
+            "Waterfall heat map (amplitude, log scale)",
+        )
+        .grid(1, 2)
     }
     fn check(&self) -> Result<(), Rejected> {
         check(self.0)
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let parts = area.split_evenly((2, 1));
         for (part, axis) in parts.iter().zip(BOTH_AXES) {
             heatmap_panel(part, &ctx.theme, self.0, axis, ctx.opts)?;
         }
         Ok(())
     }
-}
-
-/// Waterfall as a heat map: frequency against the sweep parameter, colour = amplitude
-/// on a log scale spanning four decades below the maximum (viridis).
-pub fn render_waterfall_heatmap(
-    w: &Waterfall,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    Heatmap(w).render(opts, path)
 }
 
 #[cfg(test)]

@@ -1,17 +1,14 @@
 //! The paper's panels (Figs. 8, 9, 13–15): orbit, phase portrait, Poincaré map and spectrum of
 //! one run, or of several runs in rows.
 
-use std::borrow::Cow;
-use std::path::Path;
-
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::input::{check_poincare, check_series, check_spectrum, freq_range};
 use super::panels::{orbit_panel, phase_panel, poincare_panel, spectrum_panel};
-use crate::figure::{ChartSpec, Ctx, Rejected};
+use crate::figure::{Area, ChartSpec, Ctx, Rejected, Sheet};
 use crate::style::BOTH_AXES;
-use crate::{Axis, Figure, FigureOptions, PlotError, PoincareSet, Spectrum, TimeSeries};
+use crate::{Axis, Figure, PlotError, PoincareSet, Spectrum, TimeSeries};
 
 /// One row of a multi-case panel: a labelled run.
 #[derive(Debug, Clone, Copy)]
@@ -59,26 +56,20 @@ impl PanelCase<'_> {
     }
 }
 
-struct PanelFig<'a>(PanelCase<'a>);
+pub(crate) struct PanelFig<'a>(pub(crate) PanelCase<'a>);
 
 impl ChartSpec for PanelFig<'_> {
-    fn figure(&self) -> Figure {
-        Figure::Panel
-    }
-    fn title(&self) -> Cow<'static, str> {
-        "Orbit, phase portrait, Poincaré map and spectrum".into()
-    }
-    fn grid(&self) -> (u32, u32) {
-        (4, 2)
+    fn sheet(&self) -> Sheet {
+        Sheet::new(
+            Figure::Panel,
+            "Orbit, phase portrait, Poincaré map and spectrum",
+        )
+        .grid(4, 2)
     }
     fn check(&self) -> Result<(), Rejected> {
         self.0.check()
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let run = &self.0;
         let (w, _) = area.dim_in_pixel();
         let (left, right) = area.split_horizontally(w / 4);
@@ -102,42 +93,18 @@ impl ChartSpec for PanelFig<'_> {
     }
 }
 
-/// The paper's panel (Figs. 8, 9, 13–15): (a) orbit; (b) phase portraits, (c) Poincaré maps
-/// of one clock and (d) spectra, for x (top row) and y (bottom row).
-pub fn render_panel(
-    ts: &TimeSeries,
-    poincare: &PoincareSet,
-    spectrum: &Spectrum,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    let run = PanelCase {
-        label: "",
-        timeseries: ts,
-        poincare,
-        spectrum,
-    };
-    PanelFig(run).render(opts, path)
-}
-
-struct PanelCasesFig<'a> {
-    cases: &'a [PanelCase<'a>],
-    axis: Axis,
+pub(crate) struct PanelCasesFig<'a> {
+    pub(crate) cases: &'a [PanelCase<'a>],
+    pub(crate) axis: Axis,
 }
 
 impl ChartSpec for PanelCasesFig<'_> {
-    fn figure(&self) -> Figure {
-        Figure::PanelCases
-    }
-    fn title(&self) -> Cow<'static, str> {
-        let a = self.axis.name();
-        format!("Orbit, phase portrait, Poincaré map and spectrum, {a}-direction").into()
-    }
-    fn grid(&self) -> (u32, u32) {
-        (4, self.cases.len() as u32)
-    }
-    fn default_height(&self) -> Option<u32> {
-        Some(120 + 560 * self.cases.len() as u32)
+    fn sheet(&self) -> Sheet {
+        let (a, rows) = (self.axis.name(), self.cases.len() as u32);
+        let title = format!("Orbit, phase portrait, Poincaré map and spectrum, {a}-direction");
+        Sheet::new(Figure::PanelCases, title)
+            .grid(4, rows)
+            .default_height(Some(120 + 560 * rows))
     }
     fn check(&self) -> Result<(), Rejected> {
         if self.cases.is_empty() {
@@ -145,11 +112,7 @@ impl ChartSpec for PanelCasesFig<'_> {
         }
         self.cases.iter().try_for_each(PanelCase::check)
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let cells = area.split_evenly((self.cases.len(), 4));
         for (r, case) in self.cases.iter().enumerate() {
             let (k, l) = (r + 1, case.label);
@@ -165,16 +128,4 @@ impl ChartSpec for PanelCasesFig<'_> {
         }
         Ok(())
     }
-}
-
-/// The paper's multi-case panels (Figs. 8, 9, 13–15): one row per case with (a) orbit,
-/// (b) phase portrait, (c) Poincaré map and (d) spectrum of one direction.
-/// The default height grows by 560 px per row.
-pub fn render_panel_cases(
-    cases: &[PanelCase],
-    axis: Axis,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    PanelCasesFig { cases, axis }.render(opts, path)
 }
