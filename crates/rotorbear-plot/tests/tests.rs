@@ -229,17 +229,7 @@ struct Rgb {
 }
 
 fn read_png(path: &Path) -> Rgb {
-    let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
-    let mut reader = dec.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!(info.color_type, png::ColorType::Rgb, "{}", path.display());
-    buf.truncate(info.buffer_size());
-    Rgb {
-        w: info.width as usize,
-        h: info.height as usize,
-        data: buf,
-    }
+    decode_rgb(&std::fs::read(path).unwrap())
 }
 
 /// Luminance variance and distinct colours inside the central region (where the plots are).
@@ -339,14 +329,23 @@ fn svg_tags(svg: &str) -> Vec<(String, usize)> {
     m.into_iter().collect()
 }
 
+/// The SVG text of `fig` drawn from `f` with `opts` (as SVG) into `dir`.
+fn svg_of(f: &Fixture, fig: Figure, opts: FigureOptions, dir: &Path) -> String {
+    let path = dir.join(fig.file_name(Format::Svg));
+    let opts = FigureOptions {
+        format: Format::Svg,
+        ..opts
+    };
+    draw(f, fig, &opts, &path).unwrap_or_else(|e| panic!("{fig}: {e}"));
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(svg.starts_with("<svg"), "{fig}");
+    svg
+}
+
 #[test]
 fn every_svg_carries_its_axis_labels_and_units() {
     let f = fixture();
     let dir = out_dir("svg");
-    let opts = FigureOptions {
-        format: Format::Svg,
-        ..Default::default()
-    };
     let expect: &[(Figure, &[&str])] = &[
         (Figure::Timeseries, &["Time t (s)", "x (µm)", "y (µm)"]),
         (Figure::Orbit, &["x (µm)", "y (µm)"]),
@@ -466,11 +465,7 @@ fn every_svg_carries_its_axis_labels_and_units() {
     ];
     assert_eq!(expect.len(), Figure::ALL.len());
     for (fig, labels) in expect {
-        let path = dir.join(fig.file_name(Format::Svg));
-        draw(&f, *fig, &opts, &path).unwrap_or_else(|e| panic!("{fig}: {e}"));
-        let svg = std::fs::read_to_string(&path).unwrap();
-        assert!(svg.starts_with("<svg"), "{fig}");
-        let texts = svg_texts(&svg);
+        let texts = svg_texts(&svg_of(&f, *fig, FigureOptions::default(), &dir));
         for l in *labels {
             assert!(
                 texts.iter().any(|t| t.contains(l)),
@@ -483,47 +478,38 @@ fn every_svg_carries_its_axis_labels_and_units() {
 #[test]
 fn displacements_are_drawn_in_micrometres() {
     // The fixture's x sits near -6 µm: its ticks must read like -6, not -6e-6 or -0.000006.
-    let f = fixture();
-    let path = out_dir("units").join("t.svg");
-    let opts = FigureOptions {
-        format: Format::Svg,
-        ..Default::default()
-    };
-    render_timeseries(&f.ts, &opts, &path).unwrap();
-    let texts = svg_texts(&std::fs::read_to_string(&path).unwrap());
+    let svg = svg_of(
+        &fixture(),
+        Figure::Timeseries,
+        FigureOptions::default(),
+        &out_dir("units"),
+    );
+    let texts = svg_texts(&svg);
     assert!(texts.iter().any(|t| t == "\u{2212}6"), "{texts:?}");
     assert!(!texts.iter().any(|t| t.contains("e-")), "{texts:?}");
 }
 
-#[test]
-fn snapshot_spectrum_svg_structure() {
-    let f = fixture();
-    let path = out_dir("snap-spectrum").join("s.svg");
+/// The texts and element counts of `fig`'s SVG (titled, `fmax`) match the stored snapshots
+/// `{name}_texts` and `{name}_tags`.
+fn assert_svg_structure(fig: Figure, fmax: Option<f64>, name: &str) {
     let opts = FigureOptions {
-        format: Format::Svg,
         title: Some("fixture, N = 2500 rpm".into()),
-        fmax: Some(800.0),
+        fmax,
         ..Default::default()
     };
-    render_spectrum(&f.spectrum, &opts, &path).unwrap();
-    let svg = std::fs::read_to_string(&path).unwrap();
-    insta::assert_debug_snapshot!("spectrum_texts", svg_texts(&svg));
-    insta::assert_debug_snapshot!("spectrum_tags", svg_tags(&svg));
+    let svg = svg_of(&fixture(), fig, opts, &out_dir(&format!("snap-{name}")));
+    insta::assert_debug_snapshot!(format!("{name}_texts"), svg_texts(&svg));
+    insta::assert_debug_snapshot!(format!("{name}_tags"), svg_tags(&svg));
+}
+
+#[test]
+fn snapshot_spectrum_svg_structure() {
+    assert_svg_structure(Figure::Spectrum, Some(800.0), "spectrum");
 }
 
 #[test]
 fn snapshot_peak_to_peak_svg_structure() {
-    let f = fixture();
-    let path = out_dir("snap-p2p").join("p.svg");
-    let opts = FigureOptions {
-        format: Format::Svg,
-        title: Some("fixture, N = 2500 rpm".into()),
-        ..Default::default()
-    };
-    render_peak_to_peak(&f.p2p, &opts, &path).unwrap();
-    let svg = std::fs::read_to_string(&path).unwrap();
-    insta::assert_debug_snapshot!("peak_to_peak_texts", svg_texts(&svg));
-    insta::assert_debug_snapshot!("peak_to_peak_tags", svg_tags(&svg));
+    assert_svg_structure(Figure::PeakToPeak, None, "peak_to_peak");
 }
 
 #[test]
@@ -663,15 +649,12 @@ fn output_is_deterministic() {
 
 #[test]
 fn xlim_and_fmax_narrow_the_axes() {
-    let f = fixture();
-    let path = out_dir("ranges").join("s.svg");
     let opts = FigureOptions {
-        format: Format::Svg,
         xlim: Some((150.0, 250.0)),
         ..Default::default()
     };
-    render_spectrum(&f.spectrum, &opts, &path).unwrap();
-    let texts = svg_texts(&std::fs::read_to_string(&path).unwrap());
+    let svg = svg_of(&fixture(), Figure::Spectrum, opts, &out_dir("ranges"));
+    let texts = svg_texts(&svg);
     // Only the ball-pass line lies in 150–250 Hz; 1X and the harmonics are not labelled.
     assert!(texts.iter().any(|t| t == "BPF"), "{texts:?}");
     assert!(
