@@ -27,22 +27,15 @@ impl Samples {
 
     /// Every single-run and sweep figure in `format`, at the default size.
     fn catalogue(&self, format: Format) -> Result<(), PlotError> {
-        let Samples {
-            dir,
-            run,
-            sweep,
-            ts,
-            sp,
-            pc,
-            ..
-        } = self;
+        let (ts, sp, pc) = (&self.ts, &self.sp, &self.pc);
+        let (run, sweep) = (&self.run, &self.sweep);
         let want = |f: Figure| self.want(f);
         let o = |t: &str| FigureOptions {
             format,
             title: Some(t.to_string()),
             ..Default::default()
         };
-        let p = |f: Figure| dir.join(f.file_name(format));
+        let p = |f: Figure| self.dir.join(f.file_name(format));
         if want(Figure::Timeseries) {
             render_timeseries(ts, &o(run), p(Figure::Timeseries))?;
         }

@@ -8,41 +8,42 @@ use crate::{FigureOptions, PoincareSet, Spectrum, TimeSeries};
 
 /// At least two samples, and as many of each state variable as of `t`.
 pub(super) fn check_series(ts: &TimeSeries) -> Result<(), Rejected> {
-    let n = ts.t.len();
-    if n < 2 {
-        return Err(Rejected::invalid(
-            "t",
-            format!("has {n} samples, needs at least 2"),
-        ));
-    }
-    for (name, v) in [("x", &ts.x), ("vx", &ts.vx), ("y", &ts.y), ("vy", &ts.vy)] {
-        if v.len() != n {
-            return Err(Rejected::invalid(
-                name,
-                format!("has {} samples but t has {n}", v.len()),
-            ));
-        }
-    }
-    Ok(())
+    let columns = [("x", &ts.x), ("vx", &ts.vx), ("y", &ts.y), ("vy", &ts.vy)];
+    check_columns(("t", &ts.t, "samples"), &columns, "samples")
 }
 
 /// At least two bins, and as many amplitudes of x and y as frequencies.
 pub(super) fn check_spectrum(s: &Spectrum) -> Result<(), Rejected> {
-    let n = s.frequency_hz.len();
-    if n < 2 {
-        return Err(Rejected::invalid(
-            "frequency_hz",
-            format!("has {n} bins, needs at least 2"),
-        ));
-    }
-    for (name, v) in [
+    let columns = [
         ("amplitude_x", &s.amplitude_x),
         ("amplitude_y", &s.amplitude_y),
-    ] {
+    ];
+    check_columns(
+        ("frequency_hz", &s.frequency_hz, "bins"),
+        &columns,
+        "values",
+    )
+}
+
+/// The column `base` (name, values, what its values are called) holds at least two values,
+/// and each of `columns` (called `unit`) as many.
+fn check_columns(
+    (base, values, base_unit): (&str, &[f64], &str),
+    columns: &[(&str, &Vec<f64>)],
+    unit: &str,
+) -> Result<(), Rejected> {
+    let n = values.len();
+    if n < 2 {
+        return Err(Rejected::invalid(
+            base,
+            format!("has {n} {base_unit}, needs at least 2"),
+        ));
+    }
+    for (name, v) in columns {
         if v.len() != n {
             return Err(Rejected::invalid(
-                name,
-                format!("has {} values but frequency_hz has {n}", v.len()),
+                *name,
+                format!("has {} {unit} but {base} has {n}", v.len()),
             ));
         }
     }
