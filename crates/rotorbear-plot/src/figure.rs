@@ -1,12 +1,30 @@
 //! The chart-spec trait every figure implements, and the one pipeline that checks, titles,
 //! draws and writes it.
 //!
-//! A figure is a small struct borrowing its input that implements [`ChartSpec`]: it names its
-//! [`Figure`], its title, its panel grid, its legend (if any) and the check its input must
-//! pass, and draws its panels in the area left below the title and legend. Its public
-//! `render_*` function is then one line, `Spec(input).render(opts, path)`; everything else
-//! (the empty-data check first, option validation, the font, title, legend, PNG or SVG
-//! backend, atomic write, thumbnail) happens here, the same way for every figure.
+//! A figure is a small struct borrowing its input that implements [`ChartSpec`]: its
+//! [`Sheet`] (which [`Figure`], the title, the grid of panels), its legend (if any), the check
+//! its input must pass, and the drawing of its panels in the area left below the title and
+//! legend. Its public `render_*` function (in `api.rs`) is one line,
+//! `Spec(input).render(opts, path)`; everything else (the input check first, option
+//! validation, the font, title, legend, PNG or SVG backend, atomic write, thumbnail) happens
+//! here, the same way for every figure.
+//!
+//! ```text
+//! pub(crate) struct RaceFig<'a>(pub(crate) &'a RaceProfiles);
+//!
+//! impl ChartSpec for RaceFig<'_> {
+//!     fn sheet(&self) -> Sheet {
+//!         Sheet::new(Figure::Race, "Race memory: residual depth of the races")
+//!     }
+//!     fn legend(&self) -> Vec<LegendEntry> { /* optional */ }
+//!     fn check(&self) -> Result<(), Rejected> {
+//!         Rejected::if_empty(self.0.inner.is_empty() && self.0.outer.is_empty(), "profiles")
+//!     }
+//!     fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
+//!         /* the panels: Panel::new(x, y, xdesc, ydesc).caption(…).on(area, &ctx.theme)? … */
+//!     }
+//! }
+//! ```
 
 use std::borrow::Cow;
 use std::path::Path;
