@@ -221,22 +221,24 @@ impl Waterfall3dPanel<'_> {
     ) -> Result<(), PlotError> {
         let pj = &self.pj;
         let grid = RGBColor(215, 215, 215);
-        let wall = vec![
-            pj.at(0.0, 0.0, 1.0),
-            pj.at(1.0, 0.0, 1.0),
-            pj.at(1.0, 1.0, 1.0),
-            pj.at(0.0, 1.0, 1.0),
+        // The back wall (parameter 1) and the left side wall (frequency 0), as (f, a, p) corners.
+        let back = [
+            (0.0, 0.0, 1.0),
+            (1.0, 0.0, 1.0),
+            (1.0, 1.0, 1.0),
+            (0.0, 1.0, 1.0),
         ];
-        area.draw(&Polygon::new(wall, RGBColor(247, 247, 247).filled()))
-            .map_err(de)?;
-        let side = vec![
-            pj.at(0.0, 0.0, 0.0),
-            pj.at(0.0, 0.0, 1.0),
-            pj.at(0.0, 1.0, 1.0),
-            pj.at(0.0, 1.0, 0.0),
+        let left = [
+            (0.0, 0.0, 0.0),
+            (0.0, 0.0, 1.0),
+            (0.0, 1.0, 1.0),
+            (0.0, 1.0, 0.0),
         ];
-        area.draw(&Polygon::new(side, RGBColor(250, 250, 250).filled()))
-            .map_err(de)?;
+        for (corners, grey) in [(back, 247), (left, 250)] {
+            let pts: Vec<(i32, i32)> = corners.iter().map(|&(f, a, p)| pj.at(f, a, p)).collect();
+            area.draw(&Polygon::new(pts, RGBColor(grey, grey, grey).filled()))
+                .map_err(de)?;
+        }
         for a in aticks {
             let an = a / self.amax;
             area.draw(&PathElement::new(
@@ -467,12 +469,12 @@ const DECADES: f64 = 4.0;
 pub(crate) struct Heatmap<'a>(pub(crate) &'a Waterfall);
 
 fn heatmap_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    th: &Theme,
+    area: &Area<DB>,
+    ctx: &Ctx,
     w: &Waterfall,
     axis: Axis,
-    opts: &FigureOptions,
 ) -> Result<(), PlotError> {
+    let (th, opts) = (&ctx.theme, ctx.opts);
     let fr = freq_range(w, opts);
     let pr = param_range(w, opts);
     let (aw, _) = area.dim_in_pixel();
@@ -633,7 +635,7 @@ impl ChartSpec for Heatmap<'_> {
     fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let parts = area.split_evenly((2, 1));
         for (part, axis) in parts.iter().zip(BOTH_AXES) {
-            heatmap_panel(part, &ctx.theme, self.0, axis, ctx.opts)?;
+            heatmap_panel(part, ctx, self.0, axis)?;
         }
         Ok(())
     }
