@@ -172,7 +172,7 @@ pub(crate) trait ChartSpec {
             }),
             _ => Cow::Borrowed(opts),
         };
-        render(self, &sheet, &opts, path.as_ref()).map_err(|mut e| {
+        draw_and_write(self, &sheet, &opts, path.as_ref()).map_err(|mut e| {
             if let PlotError::Drawing { figure: f, .. } = &mut e {
                 if f.is_empty() {
                     *f = figure.name().to_string();
@@ -198,7 +198,7 @@ fn draw_all<S: ChartSpec, DB: DrawingBackend>(
 }
 
 /// Draws `spec` and writes it to `path` in `opts.format`; nothing is left at `path` on error.
-fn render<S: ChartSpec>(
+fn draw_and_write<S: ChartSpec>(
     spec: &S,
     sheet: &Sheet,
     opts: &FigureOptions,
