@@ -1,15 +1,11 @@
 //! Residual-depth profiles of the races (`contact.race_memory`, `race.csv`).
 
-use std::path::Path;
-
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::render::{
-    chart, close_box, de, legend_row, render, titled, Ctx, Draw, LegendMark, Panel,
-};
+use crate::figure::{Area, ChartSpec, Ctx, Rejected, Sheet};
+use crate::render::{close_box, de, LegendEntry, Panel};
 use crate::style::{min_max, padded, UM};
-use crate::{Figure, FigureOptions, PlotError};
+use crate::{Figure, PlotError};
 
 /// Residual depth against angle of both races.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -23,35 +19,26 @@ pub struct RaceProfiles {
 const INNER: RGBColor = RGBColor(0, 114, 178);
 const OUTER: RGBColor = RGBColor(213, 94, 0);
 
-struct RaceFig<'a>(&'a RaceProfiles);
+pub(crate) struct RaceFig<'a>(pub(crate) &'a RaceProfiles);
 
-impl Draw for RaceFig<'_> {
-    fn grid(&self) -> (u32, u32) {
-        (1, 1)
+impl ChartSpec for RaceFig<'_> {
+    fn sheet(&self) -> Sheet {
+        Sheet::new(Figure::Race, "Race memory: residual depth of the races")
     }
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        ctx: &Ctx,
-    ) -> Result<(), PlotError> {
+    fn legend(&self) -> Vec<LegendEntry> {
+        vec![
+            LegendEntry::line("inner race (rotating frame)", INNER),
+            LegendEntry::line("outer race (stationary)", OUTER),
+        ]
+    }
+    fn check(&self) -> Result<(), Rejected> {
+        Rejected::if_empty(
+            self.0.inner.is_empty() && self.0.outer.is_empty(),
+            "profiles",
+        )
+    }
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
         let th = &ctx.theme;
-        let area = titled(root, ctx, "Race memory: residual depth of the races")?;
-        let area = legend_row(
-            &area,
-            th,
-            &[
-                (
-                    "inner race (rotating frame)".to_string(),
-                    INNER,
-                    LegendMark::Line,
-                ),
-                (
-                    "outer race (stationary)".to_string(),
-                    OUTER,
-                    LegendMark::Line,
-                ),
-            ],
-        )?;
         let all = || self.0.inner.iter().chain(self.0.outer.iter());
         let (_, d_hi) = min_max(all().map(|p| p.1 * UM));
         let y_hi = if d_hi > 0.0 {
@@ -63,18 +50,9 @@ impl Draw for RaceFig<'_> {
             Some((a, b)) => a..b,
             None => 0.0..360.0,
         };
-        let mut ch = chart(
-            &area,
-            th,
-            &Panel {
-                caption: Some("depth a plastic contact left; later balls meet δ reduced by it"),
-                x,
-                y: 0.0..y_hi,
-                xdesc: "Race angle (deg)",
-                ydesc: "Residual depth (µm)",
-                y_integer: false,
-            },
-        )?;
+        let mut ch = Panel::new(x, 0.0..y_hi, "Race angle (deg)", "Residual depth (µm)")
+            .caption("depth a plastic contact left; later balls meet δ reduced by it")
+            .on(area, th)?;
         for (profile, col) in [(&self.0.inner, INNER), (&self.0.outer, OUTER)] {
             ch.draw_series(LineSeries::new(
                 profile.iter().map(|p| (p.0, p.1 * UM)),
@@ -84,20 +62,4 @@ impl Draw for RaceFig<'_> {
         }
         close_box(&ch, th)
     }
-}
-
-/// Residual depth against angle of the inner and outer race.
-pub fn render_race_profiles(
-    profiles: &RaceProfiles,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    if profiles.inner.is_empty() && profiles.outer.is_empty() {
-        return Err(PlotError::invalid(
-            Figure::Race.name(),
-            "profiles",
-            "is empty",
-        ));
-    }
-    render(&RaceFig(profiles), Figure::Race, opts, path.as_ref())
 }
