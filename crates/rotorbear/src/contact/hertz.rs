@@ -1,6 +1,8 @@
 //! Hertz point contact.
 
-use super::{plasticity_index, ContactEval, ContactFault, ContactLaw, Regime, Unloading};
+use super::{
+    plasticity_index, when_loaded, ContactEval, ContactFault, ContactLaw, Regime, Unloading,
+};
 
 /// Hertz point contact `F = K δ^{3/2}` (purely elastic; the regime is always `elastic`).
 ///
@@ -60,22 +62,12 @@ impl Hertz {
 impl ContactLaw for Hertz {
     #[inline]
     fn evaluate(&self, delta: f64) -> Result<ContactEval, ContactFault> {
-        if !delta.is_finite() {
-            return Err(ContactFault::NonFinite);
-        }
-        if delta <= 0.0 {
-            return Ok(ContactEval::default());
-        }
-        if delta > self.equivalent_radius {
-            return Err(ContactFault::InterferenceTooLarge {
-                interference: delta,
-                limit: self.equivalent_radius,
-            });
-        }
-        Ok(ContactEval {
-            force: self.force_at(delta),
-            regime: Regime::Elastic,
-            q: plasticity_index(delta, self.equivalent_radius, self.modulus_over_yield),
+        when_loaded(delta, self.equivalent_radius, |delta| {
+            Ok(ContactEval {
+                force: self.force_at(delta),
+                regime: Regime::Elastic,
+                q: plasticity_index(delta, self.equivalent_radius, self.modulus_over_yield),
+            })
         })
     }
 

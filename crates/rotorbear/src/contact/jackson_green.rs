@@ -1,6 +1,9 @@
 //! Jackson–Green elasto-plastic hemispherical contact with the Jackson–Chusoipin–Green residual.
 
-use super::{plasticity_index, regime_of_ratio, ContactEval, ContactFault, ContactLaw, Unloading};
+use super::{
+    hertz_sphere_force, plasticity_index, regime_of_ratio, when_loaded, ContactEval, ContactFault,
+    ContactLaw, Unloading,
+};
 use std::f64::consts::PI;
 
 /// Interference ratio ω* below which Jackson–Green's load is Hertz's.
@@ -104,28 +107,18 @@ impl JacksonGreen {
 impl ContactLaw for JacksonGreen {
     #[inline]
     fn evaluate(&self, delta: f64) -> Result<ContactEval, ContactFault> {
-        if !delta.is_finite() {
-            return Err(ContactFault::NonFinite);
-        }
-        if delta <= 0.0 {
-            return Ok(ContactEval::default());
-        }
-        if delta > self.radius {
-            return Err(ContactFault::InterferenceTooLarge {
-                interference: delta,
-                limit: self.radius,
-            });
-        }
-        let ratio = delta / self.critical_interference;
-        let force = if ratio <= JG_HERTZ_LIMIT {
-            4.0 / 3.0 * self.modulus * self.radius.sqrt() * delta * delta.sqrt()
-        } else {
-            self.critical_load * self.dimensionless_load(ratio)
-        };
-        Ok(ContactEval {
-            force,
-            regime: regime_of_ratio(ratio),
-            q: plasticity_index(delta, self.radius, self.modulus / self.yield_stress),
+        when_loaded(delta, self.radius, |delta| {
+            let ratio = delta / self.critical_interference;
+            let force = if ratio <= JG_HERTZ_LIMIT {
+                hertz_sphere_force(self.modulus, self.radius, delta)
+            } else {
+                self.critical_load * self.dimensionless_load(ratio)
+            };
+            Ok(ContactEval {
+                force,
+                regime: regime_of_ratio(ratio),
+                q: plasticity_index(delta, self.radius, self.modulus / self.yield_stress),
+            })
         })
     }
 

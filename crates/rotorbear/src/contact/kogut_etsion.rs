@@ -1,6 +1,9 @@
 //! Kogut–Etsion elastic–plastic sphere-on-flat contact with Etsion–Kligerman–Kadin unloading.
 
-use super::{plasticity_index, regime_of_ratio, ContactEval, ContactFault, ContactLaw, Unloading};
+use super::{
+    hertz_sphere_force, plasticity_index, regime_of_ratio, when_loaded, ContactEval, ContactFault,
+    ContactLaw, Unloading,
+};
 use std::f64::consts::PI;
 
 /// Kogut & Etsion, "Elastic–plastic contact analysis of a sphere and a rigid flat",
@@ -102,29 +105,19 @@ impl KogutEtsion {
 impl ContactLaw for KogutEtsion {
     #[inline]
     fn evaluate(&self, delta: f64) -> Result<ContactEval, ContactFault> {
-        if !delta.is_finite() {
-            return Err(ContactFault::NonFinite);
-        }
-        if delta <= 0.0 {
-            return Ok(ContactEval::default());
-        }
-        if delta > self.radius {
-            return Err(ContactFault::InterferenceTooLarge {
-                interference: delta,
-                limit: self.radius,
-            });
-        }
-        let ratio = delta / self.critical_interference;
-        let force = if ratio <= 1.0 {
-            // Hertz written directly, so it is exact far below yield.
-            4.0 / 3.0 * self.modulus * self.radius.sqrt() * delta * delta.sqrt()
-        } else {
-            self.critical_load * self.dimensionless_load(ratio)
-        };
-        Ok(ContactEval {
-            force,
-            regime: regime_of_ratio(ratio),
-            q: plasticity_index(delta, self.radius, self.modulus / self.yield_stress),
+        when_loaded(delta, self.radius, |delta| {
+            let ratio = delta / self.critical_interference;
+            let force = if ratio <= 1.0 {
+                // Hertz written directly, so it is exact far below yield.
+                hertz_sphere_force(self.modulus, self.radius, delta)
+            } else {
+                self.critical_load * self.dimensionless_load(ratio)
+            };
+            Ok(ContactEval {
+                force,
+                regime: regime_of_ratio(ratio),
+                q: plasticity_index(delta, self.radius, self.modulus / self.yield_stress),
+            })
         })
     }
 

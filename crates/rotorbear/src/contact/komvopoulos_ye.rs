@@ -1,6 +1,8 @@
 //! Komvopoulos–Ye elastoplastic sphere-on-flat contact, as the source paper states it.
 
-use super::{plasticity_index, ContactEval, ContactFault, ContactLaw, Regime, Unloading};
+use super::{
+    plasticity_index, when_loaded, ContactEval, ContactFault, ContactLaw, Regime, Unloading,
+};
 use std::f64::consts::{PI, SQRT_2};
 
 /// Upper bound of the elastic range of Q (Eq. 4).
@@ -91,21 +93,10 @@ fn eq8_area_divisor(ln_q: f64) -> f64 {
 impl ContactLaw for KomvopoulosYe {
     #[inline]
     fn evaluate(&self, delta: f64) -> Result<ContactEval, ContactFault> {
-        if !delta.is_finite() {
-            return Err(ContactFault::NonFinite);
-        }
-        if delta <= 0.0 {
-            return Ok(ContactEval::default());
-        }
-        let r = self.radius;
-        if delta > r {
-            return Err(ContactFault::InterferenceTooLarge {
-                interference: delta,
-                limit: r,
-            });
-        }
-        let (_, force, regime, q) = self.area_force(delta);
-        Ok(ContactEval { force, regime, q })
+        when_loaded(delta, self.radius, |delta| {
+            let (_, force, regime, q) = self.area_force(delta);
+            Ok(ContactEval { force, regime, q })
+        })
     }
 
     fn max_interference(&self) -> f64 {

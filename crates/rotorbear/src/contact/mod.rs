@@ -119,6 +119,38 @@ pub trait ContactLaw {
     fn unloading(&self, delta_max: f64) -> Result<Unloading, ContactFault>;
 }
 
+/// The guard every law applies before its formula: a non-finite interference `delta` (m) is a
+/// fault, `delta ≤ 0` leaves the contact unloaded (`T::default()`: zero force, `no-contact`),
+/// and beyond `limit` (m) it is too large; only `0 < delta ≤ limit` reaches `loaded`.
+#[inline(always)]
+pub(crate) fn when_loaded<T: Default>(
+    delta: f64,
+    limit: f64,
+    loaded: impl FnOnce(f64) -> Result<T, ContactFault>,
+) -> Result<T, ContactFault> {
+    if !delta.is_finite() {
+        return Err(ContactFault::NonFinite);
+    }
+    if delta <= 0.0 {
+        return Ok(T::default());
+    }
+    if delta > limit {
+        return Err(ContactFault::InterferenceTooLarge {
+            interference: delta,
+            limit,
+        });
+    }
+    loaded(delta)
+}
+
+/// Hertz's force `(4/3) E' √R δ^{3/2}` (N) of a sphere of radius `radius` (m) on a flat at
+/// interference `delta` (m), effective modulus `modulus` (Pa): the elastic branch of the laws
+/// written in δ/δ_c (Johnson, *Contact Mechanics*, Eq. 4.23).
+#[inline(always)]
+pub(crate) fn hertz_sphere_force(modulus: f64, radius: f64, delta: f64) -> f64 {
+    4.0 / 3.0 * modulus * radius.sqrt() * delta * delta.sqrt()
+}
+
 /// Regime label of the laws written in δ/δ_c (Kogut–Etsion's stages): `elastic` up to 1,
 /// `elastoplastic-small` up to 6 (plastic zone still below the surface), `-medium` up to 110,
 /// `-large` beyond (fully plastic).

@@ -1,6 +1,7 @@
 //! Inner and outer contacts of one ball in series (Eq. 11).
 
-use super::{ContactEval, ContactFault, ContactLaw, Law};
+use super::{when_loaded, ContactEval, ContactFault, ContactLaw, Law};
+use crate::solver::Illinois;
 
 /// The two contacts of one ball, loaded in series: `δ = δ_i + δ_o` (Eq. 11) with equal force.
 ///
@@ -141,19 +142,21 @@ impl BallContact {
 }
 
 fn evaluate_series(inner: &Law, outer: &Law, delta: f64) -> Result<BallEval, ContactFault> {
-    if !delta.is_finite() {
-        return Err(ContactFault::NonFinite);
-    }
-    if delta <= 0.0 {
-        return Ok(BallEval::default());
-    }
     let (ri, ro) = (inner.max_interference(), outer.max_interference());
-    if delta > ri + ro {
-        return Err(ContactFault::InterferenceTooLarge {
-            interference: delta,
-            limit: ri + ro,
-        });
-    }
+    when_loaded(delta, ri + ro, |delta| {
+        solve_series(inner, outer, delta, ri, ro)
+    })
+}
+
+/// The inner share of a loaded ball's interference `delta` (m), `0 < delta ≤ ri + ro`, at which
+/// both contacts carry the same force (`ri`, `ro`: their largest interferences, m).
+fn solve_series(
+    inner: &Law,
+    outer: &Law,
+    delta: f64,
+    ri: f64,
+    ro: f64,
+) -> Result<BallEval, ContactFault> {
     if let (Law::Hertz(hi), Law::Hertz(ho)) = (inner, outer) {
         // F = K_i δ_i^{3/2} = K_o δ_o^{3/2} ⇒ δ_i/δ = K_i^{-2/3} / (K_i^{-2/3} + K_o^{-2/3}).
         let ci = hi.stiffness.powf(-2.0 / 3.0);
@@ -162,34 +165,31 @@ fn evaluate_series(inner: &Law, outer: &Law, delta: f64) -> Result<BallEval, Con
         return finish(inner.evaluate(di)?, outer.evaluate(delta - di)?, di);
     }
     // g(s) = F_i(s) − F_o(δ − s) rises from ≤ 0 to ≥ 0 over the admissible s.
-    let mut lo = (delta - ro).max(0.0);
-    let mut hi = delta.min(ri);
+    let lo = (delta - ro).max(0.0);
+    let hi = delta.min(ri);
     let g = |s: f64| -> Result<(f64, ContactEval, ContactEval), ContactFault> {
         let ei = inner.evaluate(s)?;
         let eo = outer.evaluate(delta - s)?;
         Ok((ei.force - eo.force, ei, eo))
     };
-    let (mut g_lo, ei, eo) = g(lo)?;
+    let (g_lo, ei, eo) = g(lo)?;
     if g_lo >= 0.0 {
         return finish(ei, eo, lo);
     }
-    let (mut g_hi, ei, eo) = g(hi)?;
+    let (g_hi, ei, eo) = g(hi)?;
     if g_hi <= 0.0 {
         return finish(ei, eo, hi);
     }
-    let mut last_side = 0i8;
+    let mut bracket = Illinois::new(lo, g_lo, hi, g_hi);
     let mut best = (lo, ei, eo);
     let mut balanced = false;
     for iteration in 0..200 {
         // Illinois false position, with a bisection every fourth step to guarantee shrinking.
-        let mut s = if iteration % 4 == 3 {
-            0.5 * (lo + hi)
+        let s = if iteration % 4 == 3 {
+            bracket.midpoint()
         } else {
-            (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
+            bracket.secant()
         };
-        if !(s > lo && s < hi) {
-            s = 0.5 * (lo + hi);
-        }
         let (gs, ei, eo) = g(s)?;
         best = (s, ei, eo);
         let scale = ei.force.max(eo.force).max(f64::MIN_POSITIVE);
@@ -197,25 +197,12 @@ fn evaluate_series(inner: &Law, outer: &Law, delta: f64) -> Result<BallEval, Con
             balanced = true;
             break;
         }
-        if hi - lo <= 1e-15 * delta {
+        if bracket.b - bracket.a <= 1e-15 * delta {
             break;
         }
-        if gs < 0.0 {
-            lo = s;
-            g_lo = gs;
-            if last_side == -1 {
-                g_hi *= 0.5;
-            }
-            last_side = -1;
-        } else {
-            hi = s;
-            g_hi = gs;
-            if last_side == 1 {
-                g_lo *= 0.5;
-            }
-            last_side = 1;
-        }
+        bracket.shrink(s, gs, gs < 0.0);
     }
+    let (lo, hi) = (bracket.a, bracket.b);
     if balanced {
         return finish(best.1, best.2, best.0);
     }

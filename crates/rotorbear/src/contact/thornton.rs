@@ -1,6 +1,9 @@
 //! Thornton elastic–perfectly plastic sphere contact.
 
-use super::{plasticity_index, regime_of_ratio, ContactEval, ContactFault, ContactLaw, Unloading};
+use super::{
+    hertz_sphere_force, plasticity_index, regime_of_ratio, when_loaded, ContactEval, ContactFault,
+    ContactLaw, Unloading,
+};
 use std::f64::consts::PI;
 
 /// Thornton, "Coefficient of restitution for collinear collisions of elastic–perfectly plastic
@@ -70,28 +73,18 @@ impl Thornton {
 impl ContactLaw for Thornton {
     #[inline]
     fn evaluate(&self, delta: f64) -> Result<ContactEval, ContactFault> {
-        if !delta.is_finite() {
-            return Err(ContactFault::NonFinite);
-        }
-        if delta <= 0.0 {
-            return Ok(ContactEval::default());
-        }
-        if delta > self.radius {
-            return Err(ContactFault::InterferenceTooLarge {
-                interference: delta,
-                limit: self.radius,
-            });
-        }
-        let force = if delta <= self.yield_interference {
-            4.0 / 3.0 * self.modulus * self.radius.sqrt() * delta * delta.sqrt()
-        } else {
-            self.yield_force
-                + PI * self.limiting_pressure * self.radius * (delta - self.yield_interference)
-        };
-        Ok(ContactEval {
-            force,
-            regime: regime_of_ratio(delta / self.yield_interference),
-            q: plasticity_index(delta, self.radius, self.modulus / self.yield_stress),
+        when_loaded(delta, self.radius, |delta| {
+            let force = if delta <= self.yield_interference {
+                hertz_sphere_force(self.modulus, self.radius, delta)
+            } else {
+                self.yield_force
+                    + PI * self.limiting_pressure * self.radius * (delta - self.yield_interference)
+            };
+            Ok(ContactEval {
+                force,
+                regime: regime_of_ratio(delta / self.yield_interference),
+                q: plasticity_index(delta, self.radius, self.modulus / self.yield_stress),
+            })
         })
     }
 

@@ -166,19 +166,9 @@ fn regime_levels(contact: &BallContact) -> Vec<f64> {
         ] {
             // out-of-range evaluations count as beyond every boundary
             let above = |d: f64| contact.evaluate(d).map_or(true, |e| race(&e) >= regime);
-            if !above(top) || above(f64::MIN_POSITIVE) {
-                continue;
+            if let Some(level) = last_below(top, above) {
+                levels.push(level);
             }
-            let (mut lo, mut hi) = (f64::MIN_POSITIVE.to_bits(), top.to_bits());
-            while hi - lo > 1 {
-                let mid = lo + (hi - lo) / 2;
-                if above(f64::from_bits(mid)) {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            levels.push(f64::from_bits(lo));
         }
     }
     if let BallContact::Series { inner, outer } = contact {

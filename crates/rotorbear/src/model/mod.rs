@@ -275,6 +275,27 @@ impl RotorBearing {
         }
     }
 
+    /// The equations of motion: `dydt` of the state `y` at `t` under the bearing force
+    /// `force` = (F_x, F_y) (N), with the shaft phase `phase` = (cos φ, sin φ); returns 1/M.
+    #[inline(always)]
+    fn equations_of_motion(
+        &self,
+        t: f64,
+        phase: (f64, f64),
+        y: &[f64; 4],
+        force: (f64, f64),
+        dydt: &mut [f64; 4],
+    ) -> f64 {
+        let ((cw, sw), (fx, fy)) = (phase, force);
+        let inv_m = 1.0 / self.mass;
+        let (ux, uy) = self.unbalance(t, cw, sw);
+        dydt[0] = y[1];
+        dydt[1] = self.gravity + ux - (fx + self.damping * y[1]) * inv_m;
+        dydt[2] = y[3];
+        dydt[3] = uy - (fy + self.damping * y[3]) * inv_m;
+        inv_m
+    }
+
     /// Cage speed ω_c at `t` (rad/s).
     #[inline]
     fn cage_speed_at(&self, t: f64) -> f64 {
@@ -381,12 +402,7 @@ impl OdeSystem<4> for RotorBearing {
         } else {
             ball_loop::forces(offsets, balls, contact, clearance, phase, position)?
         };
-        let inv_m = 1.0 / self.mass;
-        let (ux, uy) = self.unbalance(t, cw, sw);
-        dydt[0] = y[1];
-        dydt[1] = self.gravity + ux - (fx + self.damping * y[1]) * inv_m;
-        dydt[2] = y[3];
-        dydt[3] = uy - (fy + self.damping * y[3]) * inv_m;
+        self.equations_of_motion(t, (cw, sw), y, (fx, fy), dydt);
         Ok(())
     }
 
@@ -567,12 +583,7 @@ impl Variational<4> for RotorBearing {
                 });
             }
         }
-        let inv_m = 1.0 / self.mass;
-        let (ux, uy) = self.unbalance(t, cw, sw);
-        dydt[0] = y[1];
-        dydt[1] = self.gravity + ux - (fx + self.damping * y[1]) * inv_m;
-        dydt[2] = y[3];
-        dydt[3] = uy - (fy + self.damping * y[3]) * inv_m;
+        let inv_m = self.equations_of_motion(t, (cw, sw), y, (fx, fy), dydt);
         let c = self.damping * inv_m;
         *jacobian = [
             [0.0, 1.0, 0.0, 0.0],

@@ -1,6 +1,8 @@
 //! Adaptive Dormand–Prince 5(4) with dense output.
 
-use super::{Integrator, Interpolant, OdeSystem, SolveError, SolverStats, StepSink, StepView};
+use super::{
+    Illinois, Integrator, Interpolant, OdeSystem, SolveError, SolverStats, StepSink, StepView,
+};
 
 /// Dormand–Prince 5(4) ("DOPRI5") with Hairer's step-size control and fourth-order dense output.
 ///
@@ -197,41 +199,24 @@ impl Dopri5 {
             // Rising: the level just above the start's band; falling: the one just below.
             let (level, sign) = if b1 > b0 { (b0, 1.0) } else { (b0 - 1, -1.0) };
             let mut g = |t: f64| sign * sys.switch_distance(i, level, t, &step.interpolate(t));
-            let (mut a, mut b) = (step.t0, step.t1);
-            let (mut ga, mut gb) = (g(a), g(b));
-            if !(ga <= 0.0 && gb > 0.0) {
+            let (a, b) = (step.t0, step.t1);
+            let (ga, gb) = (g(a), g(b));
+            let mut bracket = if ga <= 0.0 && gb > 0.0 {
+                Illinois::new(a, ga, b, gb)
+            } else {
                 // the interpolant misses this crossing (a band skipped over): bisect on time
-                ga = -1.0;
-                gb = 1.0;
-            }
-            let mut side = 0;
+                Illinois::new(a, -1.0, b, 1.0)
+            };
             for _ in 0..200 {
-                if b - a <= tol || a >= first.0 {
+                if bracket.b - bracket.a <= tol || bracket.a >= first.0 {
                     break;
                 }
-                let mut t = (a * gb - b * ga) / (gb - ga);
-                if !(t > a && t < b) {
-                    t = 0.5 * (a + b);
-                }
+                let t = bracket.secant();
                 let gt = g(t);
-                if gt <= 0.0 {
-                    a = t;
-                    ga = gt;
-                    if side == -1 {
-                        gb *= 0.5;
-                    }
-                    side = -1;
-                } else {
-                    b = t;
-                    gb = gt;
-                    if side == 1 {
-                        ga *= 0.5;
-                    }
-                    side = 1;
-                }
+                bracket.shrink(t, gt, gt <= 0.0);
             }
-            if a < first.0 {
-                first = (a, b);
+            if bracket.a < first.0 {
+                first = (bracket.a, bracket.b);
             }
         }
         first

@@ -10,10 +10,12 @@
 #![allow(clippy::needless_range_loop)]
 
 mod dopri5;
+mod illinois;
 mod rk4;
 mod variational;
 
 pub use dopri5::Dopri5;
+pub(crate) use illinois::Illinois;
 pub use rk4::Rk4;
 pub(crate) use variational::mat_vec;
 pub use variational::{TangentRk4, Variational};
@@ -196,17 +198,26 @@ pub enum SolveError<F> {
 }
 
 /// Receives the accepted steps of an integration.
+///
+/// Both methods default to doing nothing, so a sink states only what it uses: `impl StepSink<N,
+/// S> for Discard {}` keeps nothing (the integrator's final state is the answer).
 pub trait StepSink<const N: usize, S: OdeSystem<N>> {
-    /// Called once with the initial point and `f(t0, y0)` (the system's last call).
+    /// Called once with the initial point and `f(t0, y0)` (the system's last call). The default
+    /// does nothing.
     fn start(
         &mut self,
-        sys: &mut S,
-        t0: f64,
-        y0: &[f64; N],
-        f0: &[f64; N],
-    ) -> Result<(), SolveError<S::Fault>>;
-    /// Called after each accepted step.
-    fn step(&mut self, sys: &mut S, step: &StepView<N>) -> Result<(), SolveError<S::Fault>>;
+        _sys: &mut S,
+        _t0: f64,
+        _y0: &[f64; N],
+        _f0: &[f64; N],
+    ) -> Result<(), SolveError<S::Fault>> {
+        Ok(())
+    }
+
+    /// Called after each accepted step. The default does nothing.
+    fn step(&mut self, _sys: &mut S, _step: &StepView<N>) -> Result<(), SolveError<S::Fault>> {
+        Ok(())
+    }
 }
 
 /// A time integrator.
@@ -355,35 +366,19 @@ pub fn locate_crossing<const N: usize>(
     if !(g0 < 0.0 && g1 >= 0.0) {
         return None;
     }
-    let (mut a, mut b, mut ga, mut gb) = (step.t0, step.t1, g0, g1);
-    let mut side = 0;
-    let tol =
-        1e-14 * (step.t1 - step.t0).abs().max(f64::MIN_POSITIVE) + 4.0 * f64::EPSILON * b.abs();
+    let mut bracket = Illinois::new(step.t0, g0, step.t1, g1);
+    let tol = 1e-14 * (step.t1 - step.t0).abs().max(f64::MIN_POSITIVE)
+        + 4.0 * f64::EPSILON * step.t1.abs();
     for _ in 0..100 {
-        let t = (a * gb - b * ga) / (gb - ga);
-        let t = if t > a && t < b { t } else { 0.5 * (a + b) };
+        let t = bracket.secant();
         let y = step.interpolate(t);
         let gt = sign * g(t, &y);
-        if gt < 0.0 {
-            a = t;
-            ga = gt;
-            if side == -1 {
-                gb *= 0.5;
-            }
-            side = -1;
-        } else {
-            b = t;
-            gb = gt;
-            if side == 1 {
-                ga *= 0.5;
-            }
-            side = 1;
-        }
-        if b - a <= tol || gt == 0.0 {
+        bracket.shrink(t, gt, gt < 0.0);
+        if bracket.b - bracket.a <= tol || gt == 0.0 {
             break;
         }
     }
-    Some((b, step.interpolate(b)))
+    Some((bracket.b, step.interpolate(bracket.b)))
 }
 
 #[cfg(test)]

@@ -2,20 +2,7 @@ use super::*;
 use crate::test_problems::{LinearOscillator, Lorenz};
 
 struct FinalOnly;
-impl<const N: usize, S: OdeSystem<N>> StepSink<N, S> for FinalOnly {
-    fn start(
-        &mut self,
-        _: &mut S,
-        _: f64,
-        _: &[f64; N],
-        _: &[f64; N],
-    ) -> Result<(), SolveError<S::Fault>> {
-        Ok(())
-    }
-    fn step(&mut self, _: &mut S, _: &StepView<N>) -> Result<(), SolveError<S::Fault>> {
-        Ok(())
-    }
-}
+impl<const N: usize, S: OdeSystem<N>> StepSink<N, S> for FinalOnly {}
 
 fn rk4_error(h: f64) -> f64 {
     let mut sys = LinearOscillator::free(2.0 * std::f64::consts::PI);
@@ -93,15 +80,6 @@ fn crossings_are_located_on_the_interpolant() {
     // x = cos(2πt) crosses zero falling at t = 1/4 + k.
     struct Crossings(Vec<f64>);
     impl StepSink<2, LinearOscillator> for Crossings {
-        fn start(
-            &mut self,
-            _: &mut LinearOscillator,
-            _: f64,
-            _: &[f64; 2],
-            _: &[f64; 2],
-        ) -> Result<(), SolveError<std::convert::Infallible>> {
-            Ok(())
-        }
         fn step(
             &mut self,
             _: &mut LinearOscillator,

@@ -412,24 +412,7 @@ fn physical_cases_finish_finite_everywhere_or_stop_with_a_typed_error() {
 
 /// A sink that keeps nothing (the final state is the integrator's answer).
 struct Discard;
-impl<S: rotorbear::solver::OdeSystem<4>> rotorbear::solver::StepSink<4, S> for Discard {
-    fn start(
-        &mut self,
-        _: &mut S,
-        _: f64,
-        _: &[f64; 4],
-        _: &[f64; 4],
-    ) -> Result<(), rotorbear::solver::SolveError<S::Fault>> {
-        Ok(())
-    }
-    fn step(
-        &mut self,
-        _: &mut S,
-        _: &rotorbear::solver::StepView<4>,
-    ) -> Result<(), rotorbear::solver::SolveError<S::Fault>> {
-        Ok(())
-    }
-}
+impl<S: rotorbear::solver::OdeSystem<4>> rotorbear::solver::StepSink<4, S> for Discard {}
 
 /// Physical case #113 of the long run (seed 61): groove geometry, Komvopoulos–Ye, DOPRI5. Its
 /// inner contacts cross Q = 21, where Eq. 9's force is ≈ 4 % above Eq. 7's; the series solve
