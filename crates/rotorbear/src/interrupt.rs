@@ -2,10 +2,15 @@
 //!
 //! Like the SIGINT it usually stands for, the request is process-wide: [`request`] stops every
 //! simulation running in the process at its next sample (within microseconds), including the
-//! points of a sweep and the trials of a calibration, which then fail with
-//! [`Error::Interrupted`](crate::Error::Interrupted). The caller that requested the stop
-//! [`clear`]s the flag once its computation has returned. The Python package sets it when
-//! Ctrl-C arrives; the command-line tool never needs it (the signal ends the process).
+//! points of a sweep, the lanes of an ensemble and the trials of a calibration, which then fail
+//! with [`Error::Interrupted`](crate::Error::Interrupted). The caller that requested the stop
+//! [`clear`]s the flag once its computation has returned.
+//!
+//! It is public for a host that keeps its process alive across a Ctrl-C: the Python package
+//! (`rotorbear-py`) calls [`request`] when Python's signal check raises `KeyboardInterrupt`
+//! and [`clear`] after the worker returned. The command-line tool does not use it: SIGINT's
+//! default action ends the process, and an interrupted sweep resumes from the rows it wrote.
+//! Only the library reads the flag.
 //!
 //! ```
 //! use rotorbear::{case::Case, interrupt, simulate, Error};
@@ -32,6 +37,6 @@ pub fn clear() {
 
 /// Whether a stop has been requested.
 #[inline]
-pub fn is_requested() -> bool {
+pub(crate) fn is_requested() -> bool {
     REQUESTED.load(Ordering::Relaxed)
 }

@@ -1,5 +1,8 @@
 //! Small problems with known answers, shared by the tests and the benchmarks.
 //!
+//! Behind the cargo feature `test-problems` (and the crate's own `cfg(test)`): fixtures, not
+//! part of the default public API.
+//!
 //! Each returns the problem together with its exact or published solution, after diffsol's
 //! `test_models`: a linear oscillator with a closed-form solution, a forced damped oscillator
 //! with its analytic steady state, the Lorenz system and the Hénon and logistic maps with their
@@ -126,6 +129,10 @@ impl Henon {
     /// One iteration.
     pub fn map(&self, p: [f64; 2]) -> [f64; 2] {
         [1.0 - self.a * p[0] * p[0] + p[1], self.b * p[0]]
+    }
+    /// Jacobian of the map at p.
+    pub fn jacobian(&self, p: [f64; 2]) -> [[f64; 2]; 2] {
+        [[-2.0 * self.a * p[0], 1.0], [self.b, 0.0]]
     }
 }
 

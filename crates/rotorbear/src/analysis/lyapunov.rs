@@ -22,10 +22,7 @@
 use crate::case::Case;
 use crate::model::RotorBearing;
 use crate::solver::mat_vec;
-use crate::solver::{
-    Integrator, OdeSystem, Rk4, SolveError, StepSink, StepView, TangentRk4, Variational,
-};
-use crate::test_problems::Henon;
+use crate::solver::{Integrator, OdeSystem, Rk4, SolveError, StepSink, TangentRk4, Variational};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 
@@ -94,24 +91,7 @@ pub struct BenettinSettings {
 }
 
 struct NoSink;
-impl<const N: usize, S: OdeSystem<N>> StepSink<N, S> for NoSink {
-    fn start(
-        &mut self,
-        _: &mut S,
-        _: f64,
-        _: &[f64; N],
-        _: &[f64; N],
-    ) -> std::result::Result<(), SolveError<S::Fault>> {
-        Ok(())
-    }
-    fn step(
-        &mut self,
-        _: &mut S,
-        _: &StepView<N>,
-    ) -> std::result::Result<(), SolveError<S::Fault>> {
-        Ok(())
-    }
-}
+impl<const N: usize, S: OdeSystem<N>> StepSink<N, S> for NoSink {}
 
 fn scaled_distance<const N: usize>(a: &[f64; N], b: &[f64; N], scale: &[f64; N]) -> f64 {
     (0..N)
@@ -367,13 +347,6 @@ pub fn tangent_map<const N: usize>(
         iterations,
         history,
     ))
-}
-
-impl Henon {
-    /// Jacobian of the map at p.
-    pub fn jacobian(&self, p: [f64; 2]) -> [[f64; 2]; 2] {
-        [[-2.0 * self.a * p[0], 1.0], [self.b, 0.0]]
-    }
 }
 
 /// Settings of [`rotor_largest_exponent`], from the case's `analysis.*` keys.
