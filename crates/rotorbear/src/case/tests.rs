@@ -99,32 +99,36 @@ fn validation_names_field_value_and_rule() {
         c.set("contact.geometry", "sphere-on-flat").unwrap();
         c.validate().unwrap();
     }
-    check("rotor.mass", "-1", "rotor.mass");
-    check("rotor.mass", "nan", "rotor.mass");
-    check("bearing.ball_count", "2", "bearing.ball_count");
-    check("bearing.ball_count", "40", "bearing.ball_count");
-    check("bearing.ball_diameter", "7e-3", "bearing.bore_diameter");
-    check("speed.rpm", "inf", "speed.rpm");
-    check(
-        "analysis.steady_fraction",
-        "1.5",
-        "analysis.steady_fraction",
-    );
-    check("solver.dt", "5", "solver.dt");
-    check("analysis.max_period", "0", "analysis.max_period");
-    check(
-        "analysis.period_tolerance",
-        "2",
-        "analysis.period_tolerance",
-    );
-    check(
-        "analysis.lyapunov_interval",
-        "1e-6",
-        "analysis.lyapunov_interval",
-    );
-    check(
-        "analysis.steady_revolutions",
-        "1e5",
-        "analysis.steady_revolutions",
-    );
+    for (key, value, field) in [
+        ("rotor.mass", "-1", "rotor.mass"),
+        ("rotor.mass", "nan", "rotor.mass"),
+        ("bearing.ball_count", "2", "bearing.ball_count"),
+        ("bearing.ball_count", "40", "bearing.ball_count"),
+        ("bearing.ball_diameter", "7e-3", "bearing.bore_diameter"),
+        ("speed.rpm", "inf", "speed.rpm"),
+        (
+            "analysis.steady_fraction",
+            "1.5",
+            "analysis.steady_fraction",
+        ),
+        ("solver.dt", "5", "solver.dt"),
+        ("analysis.max_period", "0", "analysis.max_period"),
+        (
+            "analysis.period_tolerance",
+            "2",
+            "analysis.period_tolerance",
+        ),
+        (
+            "analysis.lyapunov_interval",
+            "1e-6",
+            "analysis.lyapunov_interval",
+        ),
+        (
+            "analysis.steady_revolutions",
+            "1e5",
+            "analysis.steady_revolutions",
+        ),
+    ] {
+        check(key, value, field);
+    }
 }

@@ -1,9 +1,6 @@
 //! Jackson–Green elasto-plastic hemispherical contact with the Jackson–Chusoipin–Green residual.
 
-use super::{
-    hertz_sphere_force, plasticity_index, regime_of_ratio, when_loaded, ContactEval, ContactFault,
-    ContactLaw, Unloading,
-};
+use super::ratio_law::InterferenceRatioLaw;
 use std::f64::consts::PI;
 
 /// Interference ratio ω* below which Jackson–Green's load is Hertz's.
@@ -104,39 +101,29 @@ impl JacksonGreen {
     }
 }
 
-impl ContactLaw for JacksonGreen {
-    #[inline]
-    fn evaluate(&self, delta: f64) -> Result<ContactEval, ContactFault> {
-        when_loaded(delta, self.radius, |delta| {
-            let ratio = delta / self.critical_interference;
-            let force = if ratio <= JG_HERTZ_LIMIT {
-                hertz_sphere_force(self.modulus, self.radius, delta)
-            } else {
-                self.critical_load * self.dimensionless_load(ratio)
-            };
-            Ok(ContactEval {
-                force,
-                regime: regime_of_ratio(ratio),
-                q: plasticity_index(delta, self.radius, self.modulus / self.yield_stress),
-            })
-        })
+impl InterferenceRatioLaw for JacksonGreen {
+    const HERTZ_LIMIT: f64 = JG_HERTZ_LIMIT;
+
+    #[inline(always)]
+    fn sphere(&self) -> (f64, f64, f64) {
+        (self.radius, self.modulus, self.yield_stress)
     }
 
-    fn max_interference(&self) -> f64 {
-        self.radius
+    #[inline(always)]
+    fn critical(&self) -> (f64, f64) {
+        (self.critical_interference, self.critical_load)
     }
 
-    fn unloading(&self, delta_max: f64) -> Result<Unloading, ContactFault> {
-        let f_max = self.evaluate(delta_max)?.force;
-        let ratio = delta_max / self.critical_interference;
-        if ratio <= 1.0 {
-            return Ok(Unloading::elastic(delta_max, f_max));
-        }
-        Ok(Unloading::plastic(
-            delta_max,
-            f_max,
-            delta_max * Self::residual_ratio(ratio),
-            1.5,
-        ))
+    #[inline(always)]
+    fn dimensionless_load(&self, ratio: f64) -> f64 {
+        JacksonGreen::dimensionless_load(self, ratio)
+    }
+
+    fn residual_ratio(ratio_max: f64) -> f64 {
+        JacksonGreen::residual_ratio(ratio_max)
+    }
+
+    fn unloading_exponent(_ratio_max: f64) -> f64 {
+        1.5
     }
 }

@@ -11,6 +11,7 @@ mod kogut_etsion;
 mod komvopoulos_ye;
 #[cfg(test)]
 mod law_tests;
+mod ratio_law;
 mod series;
 mod thornton;
 mod unloading;
