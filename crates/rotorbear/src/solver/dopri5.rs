@@ -176,6 +176,24 @@ struct Switches {
 }
 
 impl Switches {
+    /// Band buffers for the switching functions of `sys`, the start's bands those at `(t, y)`
+    /// when `switching`.
+    fn at<const N: usize, S: OdeSystem<N>>(
+        sys: &mut S,
+        t: f64,
+        y: &[f64; N],
+        switching: bool,
+    ) -> Self {
+        let mut sw = Switches {
+            at_start: vec![0; sys.switch_count()],
+            trial: vec![0; sys.switch_count()],
+        };
+        if switching {
+            sys.switch_bands(t, y, &mut sw.at_start);
+        }
+        sw
+    }
+
     fn changed(&self) -> bool {
         self.at_start != self.trial
     }
@@ -308,6 +326,185 @@ impl Dopri5 {
     }
 }
 
+impl Dopri5 {
+    /// The start of an integration from `(t0, y0)` over `span` (s): `f(t0, y0)` into `k1`,
+    /// handed to the sink, and the first step (None for an empty span).
+    fn start<const N: usize, S: OdeSystem<N>, K: StepSink<N, S>>(
+        &self,
+        sys: &mut S,
+        sink: &mut K,
+        (t0, y0): (f64, &[f64; N]),
+        span: f64,
+        stats: &mut SolverStats,
+        k1: &mut [f64; N],
+    ) -> Result<Option<f64>, SolveError<S::Fault>> {
+        sys.rhs(t0, y0, k1)
+            .map_err(|fault| SolveError::Rhs { time: t0, fault })?;
+        stats.rhs_evaluations += 1;
+        sink.start(sys, t0, y0, k1)?;
+        if span <= 0.0 {
+            return Ok(None);
+        }
+        let h = if self.initial_step > 0.0 {
+            self.initial_step.min(span)
+        } else {
+            stats.rhs_evaluations += 1;
+            self.initial_step(sys, t0, y0, k1, span)?
+        };
+        Ok(Some(h))
+    }
+
+    /// The controller's step after an accepted step of size `h` with factor `fac`, at most
+    /// `max_step`: a step shortened to meet a switch (`aimed`) says nothing against the
+    /// planned one `h_plan`.
+    fn next_step(&self, h: f64, fac: f64, aimed: bool, h_plan: f64) -> f64 {
+        if aimed && fac >= 1.0 {
+            (h * fac).max(h_plan)
+        } else {
+            h * fac
+        }
+        .min(self.max_step)
+    }
+
+    /// The step budget: restarts count too, so that no sequence of them can run without bound.
+    fn check_budget<F>(&self, stats: &SolverStats, t: f64, h: f64) -> Result<(), SolveError<F>> {
+        let taken = stats.steps + stats.rejected_steps + stats.events;
+        if self.max_steps > 0 && taken >= self.max_steps {
+            return Err(SolveError::StepBudget {
+                time: t,
+                step: h,
+                steps: taken,
+            });
+        }
+        Ok(())
+    }
+
+    /// One trial step of size `h` from `(t, y)` with `k1 = f(t, y)`, ending at `t1`: the step
+    /// (its end `f(t1, y1)` the system's last call), its dense output `rcont` and its error
+    /// norm.
+    #[allow(clippy::type_complexity)]
+    #[inline(always)]
+    fn trial_step<const N: usize, S: OdeSystem<N>>(
+        &self,
+        sys: &mut S,
+        (t, y, k1): (f64, &[f64; N], &[f64; N]),
+        h: f64,
+        t1: f64,
+    ) -> Result<(StepView<N>, [[f64; N]; 5], f64), SolveError<S::Fault>> {
+        let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) =
+            ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+        let mut tmp = [0.0; N];
+        let mut y1 = [0.0; N];
+        let err_at = |time| move |fault| SolveError::Rhs { time, fault };
+        macro_rules! stage {
+            ($out:ident, $c:expr, $($a:expr, $k:ident),+) => {{
+                for i in 0..N {
+                    tmp[i] = y[i] + h * (0.0 $(+ $a * $k[i])+);
+                }
+                let ts = t + $c * h;
+                sys.rhs(ts, &tmp, &mut $out).map_err(err_at(ts))?;
+            }};
+        }
+        stage!(k2, C2, A21, k1);
+        stage!(k3, C3, A31, k1, A32, k2);
+        stage!(k4, C4, A41, k1, A42, k2, A43, k3);
+        stage!(k5, C5, A51, k1, A52, k2, A53, k3, A54, k4);
+        stage!(k6, 1.0, A61, k1, A62, k2, A63, k3, A64, k4, A65, k5);
+        for i in 0..N {
+            y1[i] =
+                y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+        }
+        sys.rhs(t1, &y1, &mut k7).map_err(err_at(t1))?;
+        let mut err = 0.0;
+        for i in 0..N {
+            let e =
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            err += (e / self.error_weight(y[i], y1[i])).powi(2);
+        }
+        let err = (err / N as f64).sqrt();
+        let mut rcont = [[0.0; N]; 5];
+        for i in 0..N {
+            let ydiff = y1[i] - y[i];
+            let bspl = h * k1[i] - ydiff;
+            rcont[0][i] = y[i];
+            rcont[1][i] = ydiff;
+            rcont[2][i] = bspl;
+            rcont[3][i] = ydiff - h * k7[i] - bspl;
+            rcont[4][i] =
+                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+        }
+        let view = StepView {
+            t0: t,
+            y0: *y,
+            f0: *k1,
+            t1,
+            y1,
+            f1: k7,
+            interpolant: Interpolant::Dopri5(rcont),
+        };
+        Ok((view, rcont, err))
+    }
+
+    /// ḟ at the end `y1` of an accepted step of size `h` (into `fdot`) from its dense output
+    /// `rcont`, and how far (s) a second-order Taylor move may go from there: its error
+    /// d³|y⃛|/6 stays below 10⁻³ of the tolerance, and at most a tenth of the step.
+    fn taylor_reach<const N: usize>(
+        &self,
+        rcont: &[[f64; N]; 5],
+        y1: &[f64; N],
+        h: f64,
+        fdot: &mut [f64; N],
+    ) -> f64 {
+        // ÿ(t1) = (−2 r2 − 4 r3 + 2 r4)/h² and y⃛(t1) = (−6 r3 + 12 r4)/h³, the
+        // interpolant's second and third derivatives at s = 1
+        let mut third = 0.0;
+        for i in 0..N {
+            fdot[i] = (-2.0 * rcont[2][i] - 4.0 * rcont[3][i] + 2.0 * rcont[4][i]) / (h * h);
+            let y3 = (-6.0 * rcont[3][i] + 12.0 * rcont[4][i]) / (h * h * h);
+            third += (y3 / self.error_weight(y1[i], y1[i])).powi(2);
+        }
+        let third = (third / N as f64).sqrt();
+        if third > 0.0 {
+            (6e-3 / third).cbrt().min(0.1 * h)
+        } else {
+            0.1 * h
+        }
+    }
+}
+
+/// The step after a rejected step of size `h` with error norm `err`: the error grows like
+/// h^{5/2} after or towards a switch (`steep`; F ∝ δ^{3/2} at contact), like h^5 elsewhere.
+fn rejected_step(h: f64, err: f64, steep: bool) -> f64 {
+    let exponent = if steep { 1.0 / 2.5 } else { 0.2 - 0.75 * BETA };
+    h * (0.9 * err.powf(-exponent)).max(0.2)
+}
+
+/// The factor of the next step after an accepted step of size `h` and error norm `err`:
+/// Hairer's stabilised (PI) controller of DOPRI5, β = 0.04, with `err_old` the error of the
+/// accepted step before; between two plain steps (`previous_plain`: the earlier one's step and
+/// error) no larger than Gustafsson's predictive control (Hairer & Wanner, Solving ODEs II,
+/// §IV.8, as in RADAU5), so a growing error, as on the approach to a contact loss where
+/// F ∝ δ^{3/2} stiffens, shrinks the step before it fails; bounded to [0.2, 5], and ≤ 1 right
+/// after a rejection.
+fn accepted_factor(
+    h: f64,
+    err: f64,
+    err_old: f64,
+    previous_plain: Option<(f64, f64)>,
+    last_rejected: bool,
+) -> f64 {
+    let mut fac = 0.9 * err.max(1e-10).powf(-(0.2 - 0.75 * BETA)) * err_old.powf(BETA);
+    if let Some((h_acc, err_acc)) = previous_plain {
+        let gustafsson = (h_acc / h) * (err * err / err_acc).powf(0.2) / 0.9;
+        fac = fac.min(1.0 / gustafsson.clamp(0.2, 5.0));
+    }
+    fac = fac.clamp(0.2, 5.0);
+    if last_rejected {
+        fac = fac.min(1.0);
+    }
+    fac
+}
+
 impl<const N: usize> Integrator<N> for Dopri5 {
     fn integrate<S: OdeSystem<N>, K: StepSink<N, S>>(
         &mut self,
@@ -318,34 +515,18 @@ impl<const N: usize> Integrator<N> for Dopri5 {
         sink: &mut K,
     ) -> Result<([f64; N], SolverStats), SolveError<S::Fault>> {
         let mut stats = SolverStats::default();
-        let mut t = t0;
-        let mut y = y0;
-        let mut k1 = [0.0; N];
-        sys.rhs(t, &y, &mut k1)
-            .map_err(|fault| SolveError::Rhs { time: t, fault })?;
-        stats.rhs_evaluations += 1;
-        sink.start(sys, t, &y, &k1)?;
+        let (mut t, mut y) = (t0, y0);
         let span = t_end - t0;
-        if span <= 0.0 {
-            return Ok((y, stats));
-        }
+        let mut k1 = [0.0; N];
+        let first_step = self.start(sys, sink, (t0, &y0), span, &mut stats, &mut k1)?;
         // the controller's step, kept across the shorter steps aimed at switches
-        let mut h_plan = if self.initial_step > 0.0 {
-            self.initial_step.min(span)
-        } else {
-            stats.rhs_evaluations += 1;
-            self.initial_step(sys, t, &y, &k1, span)?
+        let Some(mut h_plan) = first_step else {
+            return Ok((y, stats));
         };
         let mut h = h_plan;
         let h_min = 1e-14 * span.max(t_end.abs());
         let switching = self.locate_switches && sys.switch_count() > 0;
-        let mut sw = Switches {
-            at_start: vec![0; sys.switch_count()],
-            trial: vec![0; sys.switch_count()],
-        };
-        if switching {
-            sys.switch_bands(t, &y, &mut sw.at_start);
-        }
+        let mut sw = Switches::at(sys, t, &y, switching);
         // end of the located switch a rejected step stepped over (aim there next)
         let mut located: Option<f64> = None;
         // set when a restart found no band change: the next step may then cross the switch
@@ -353,11 +534,10 @@ impl<const N: usize> Integrator<N> for Dopri5 {
         let mut last_rejected = false;
         // error of the last accepted step, for the controller's stabilisation
         let mut err_old: f64 = 1e-4;
-        // ḟ at the current point from the last accepted step's interpolant, if there is one
+        // ḟ at the current point from the last accepted step's interpolant, and how far (s) a
+        // restart may move the state by the Taylor step with it (None: no such step yet)
         let mut fdot = [0.0; N];
-        let mut have_fdot = false;
-        // how far a restart may move the state by the Taylor step (s)
-        let mut move_reach: f64 = 0.0;
+        let mut move_reach: Option<f64> = None;
         // (h, err) of the last accepted step if it was a plain one (not aimed, not a restart)
         let mut previous_plain: Option<(f64, f64)> = None;
         // the first accepted step after the last restart across a falling / rising switch
@@ -366,20 +546,8 @@ impl<const N: usize> Integrator<N> for Dopri5 {
         // the current point is a switch (just restarted) or the step is aimed at one: the
         // local error may then grow like h^{5/2} (F ∝ δ^{3/2} at contact), not h^5
         let mut after_switch = false;
-        let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) =
-            ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
-        let mut tmp = [0.0; N];
-        let mut y1 = [0.0; N];
         while t < t_end {
-            // restarts count too, so that no sequence of them can run without bound
-            let taken = stats.steps + stats.rejected_steps + stats.events;
-            if self.max_steps > 0 && taken >= self.max_steps {
-                return Err(SolveError::StepBudget {
-                    time: t,
-                    step: h,
-                    steps: taken,
-                });
-            }
+            self.check_budget(&stats, t, h)?;
             h = h_plan;
             let mut aimed = false;
             if switching && !force_through {
@@ -389,11 +557,7 @@ impl<const N: usize> Integrator<N> for Dopri5 {
                     target = Some(target.map_or(tau, |p| p.min(tau)));
                 }
                 if let Some(tau) = target {
-                    let reach = if have_fdot {
-                        move_reach.min(0.5 * h_plan)
-                    } else {
-                        EULER_REACH * h_plan
-                    };
+                    let reach = move_reach.map_or(EULER_REACH * h_plan, |r| r.min(0.5 * h_plan));
                     if tau <= reach {
                         let state = (&mut t, &mut y, &mut k1);
                         if let Some(direction) = Self::restart_across(
@@ -407,7 +571,7 @@ impl<const N: usize> Integrator<N> for Dopri5 {
                                 h_plan = h_plan.min(h_known);
                             }
                             restart_direction = Some(direction);
-                            have_fdot = false;
+                            move_reach = None;
                             after_switch = true;
                             previous_plain = None;
                             // the new branch starts a new smooth problem: restart the
@@ -426,35 +590,10 @@ impl<const N: usize> Integrator<N> for Dopri5 {
             if last {
                 h = t_end - t;
             }
-            let err_at = |time| move |fault| SolveError::Rhs { time, fault };
-            macro_rules! stage {
-                ($out:ident, $c:expr, $($a:expr, $k:ident),+) => {{
-                    for i in 0..N {
-                        tmp[i] = y[i] + h * (0.0 $(+ $a * $k[i])+);
-                    }
-                    let ts = t + $c * h;
-                    sys.rhs(ts, &tmp, &mut $out).map_err(err_at(ts))?;
-                }};
-            }
-            stage!(k2, C2, A21, k1);
-            stage!(k3, C3, A31, k1, A32, k2);
-            stage!(k4, C4, A41, k1, A42, k2, A43, k3);
-            stage!(k5, C5, A51, k1, A52, k2, A53, k3, A54, k4);
-            stage!(k6, 1.0, A61, k1, A62, k2, A63, k3, A64, k4, A65, k5);
-            for i in 0..N {
-                y1[i] = y[i]
-                    + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-            }
             let t1 = if last { t_end } else { t + h };
-            sys.rhs(t1, &y1, &mut k7).map_err(err_at(t1))?;
+            let (view, rcont, err) = self.trial_step(sys, (t, &y, &k1), h, t1)?;
             stats.rhs_evaluations += 6;
-            let mut err = 0.0;
-            for i in 0..N {
-                let e = h
-                    * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-                err += (e / self.error_weight(y[i], y1[i])).powi(2);
-            }
-            let err = (err / N as f64).sqrt();
+            let (y1, k7) = (view.y1, view.f1);
             if !err.is_finite() || !y1.iter().all(|v| v.is_finite()) {
                 // treat as a failed step; a system that keeps producing NaN ends in underflow
                 stats.rejected_steps += 1;
@@ -465,26 +604,6 @@ impl<const N: usize> Integrator<N> for Dopri5 {
                 }
                 continue;
             }
-            let mut rcont = [[0.0; N]; 5];
-            for i in 0..N {
-                let ydiff = y1[i] - y[i];
-                let bspl = h * k1[i] - ydiff;
-                rcont[0][i] = y[i];
-                rcont[1][i] = ydiff;
-                rcont[2][i] = bspl;
-                rcont[3][i] = ydiff - h * k7[i] - bspl;
-                rcont[4][i] = h
-                    * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-            }
-            let view = StepView {
-                t0: t,
-                y0: y,
-                f0: k1,
-                t1,
-                y1,
-                f1: k7,
-                interpolant: Interpolant::Dopri5(rcont),
-            };
             if switching {
                 sys.switch_bands(t1, &y1, &mut sw.trial);
                 if sw.changed() && !force_through {
@@ -499,30 +618,15 @@ impl<const N: usize> Integrator<N> for Dopri5 {
                 }
             }
             if err <= 1.0 {
-                sys.commit_step().map_err(err_at(t1))?;
+                sys.commit_step()
+                    .map_err(|fault| SolveError::Rhs { time: t1, fault })?;
                 stats.steps += 1;
                 sink.step(sys, &view)?;
                 if force_through {
                     std::mem::swap(&mut sw.at_start, &mut sw.trial);
                     force_through = false;
                 }
-                // ÿ(t1) = (−2 r2 − 4 r3 + 2 r4)/h² and y⃛(t1) = (−6 r3 + 12 r4)/h³, the
-                // interpolant's second and third derivatives at s = 1
-                let mut third = 0.0;
-                for i in 0..N {
-                    fdot[i] =
-                        (-2.0 * rcont[2][i] - 4.0 * rcont[3][i] + 2.0 * rcont[4][i]) / (h * h);
-                    let y3 = (-6.0 * rcont[3][i] + 12.0 * rcont[4][i]) / (h * h * h);
-                    third += (y3 / self.error_weight(y1[i], y1[i])).powi(2);
-                }
-                let third = (third / N as f64).sqrt();
-                // the Taylor move's error d³|y⃛|/6 stays below 10⁻³ of the tolerance
-                move_reach = if third > 0.0 {
-                    (6e-3 / third).cbrt().min(0.1 * h)
-                } else {
-                    0.1 * h
-                };
-                have_fdot = true;
+                move_reach = Some(self.taylor_reach(&rcont, &y1, h, &mut fdot));
                 let plain = !aimed && !after_switch;
                 if let Some(direction) = restart_direction.take() {
                     first_after_restart[direction] = Some(h);
@@ -531,37 +635,15 @@ impl<const N: usize> Integrator<N> for Dopri5 {
                 t = t1;
                 y = y1;
                 k1 = k7;
-                // Hairer's stabilised (PI) controller of DOPRI5, β = 0.04
-                let mut fac = 0.9 * err.max(1e-10).powf(-(0.2 - 0.75 * BETA)) * err_old.powf(BETA);
+                let previous = previous_plain.filter(|_| plain);
+                let fac = accepted_factor(h, err, err_old, previous, last_rejected);
                 err_old = err.max(1e-4);
-                // Gustafsson's predictive control (Hairer & Wanner, Solving ODEs II, §IV.8, as in
-                // RADAU5) between two plain steps: a growing error, as on the approach to a
-                // contact loss where F ∝ δ^{3/2} stiffens, shrinks the step before it fails
-                if let (true, Some((h_acc, err_acc))) = (plain, previous_plain) {
-                    let gustafsson = (h_acc / h) * (err * err / err_acc).powf(0.2) / 0.9;
-                    fac = fac.min(1.0 / gustafsson.clamp(0.2, 5.0));
-                }
                 previous_plain = plain.then_some((h, err.max(1e-2)));
-                fac = fac.clamp(0.2, 5.0);
-                if last_rejected {
-                    fac = fac.min(1.0);
-                }
-                h_plan = if aimed && fac >= 1.0 {
-                    // a step shortened to meet a switch says nothing against the planned one
-                    (h * fac).max(h_plan)
-                } else {
-                    h * fac
-                }
-                .min(self.max_step);
+                h_plan = self.next_step(h, fac, aimed, h_plan);
                 last_rejected = false;
             } else {
                 stats.rejected_steps += 1;
-                let exponent = if after_switch || aimed {
-                    1.0 / 2.5
-                } else {
-                    0.2 - 0.75 * BETA
-                };
-                h_plan = h * (0.9 * err.powf(-exponent)).max(0.2);
+                h_plan = rejected_step(h, err, after_switch || aimed);
                 last_rejected = true;
                 if h_plan < h_min {
                     return Err(SolveError::StepSizeUnderflow {
