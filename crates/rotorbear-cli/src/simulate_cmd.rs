@@ -130,7 +130,7 @@ impl Pending {
 
 /// [`run_into`] for each `(case, dir, files)`: the runs are simulated together
 /// (consecutive runs of one family in SIMD lanes, [`rotorbear::ensemble::run`]) and their
-/// variational equations integrated together ([`rotorbear::analysis::analyze_all`]); each
+/// variational equations integrated together ([`rotorbear::ensemble::analyze_all`]); each
 /// result, file and directory is what `run_into` alone gives, bit for bit (only the
 /// wall-time fields differ: a run's is its share of the batch). A run that fails leaves its
 /// directory untouched; the others are still written.
@@ -208,7 +208,7 @@ pub(crate) fn run_all_into(
                 s.as_ref().ok().map(|(p, _)| (case, &p.window.samples[..]))
             })
             .collect();
-        let mut done = rotorbear::analysis::analyze_all(&windows).into_iter();
+        let mut done = rotorbear::ensemble::analyze_all(&windows).into_iter();
         analysed
             .iter()
             .map(|a| a.then(|| done.next().expect("one analysis per run")))

@@ -204,81 +204,23 @@ pub use crate::simulate::steady_start as window_start;
 /// the largest exponent is computed by [`lyapunov::rotor_largest_exponent`] from the first
 /// sample over the window's span (cost: two model integrations of the window).
 pub fn analyze(case: &Case, samples: &[StoredSample]) -> Result<AnalysisReport> {
-    analyze_inner(case, samples, case.analysis.envelope, None)
+    analyze_given(case, samples, case.analysis.envelope, None)
 }
 
 /// [`analyze`] without the envelope spectrum whatever `analysis.envelope` says (a sweep's
 /// tables hold nothing of it): `envelope` is `None` and
 /// `characteristic.envelope_skipped` says why; everything else is the same bits.
 pub fn analyze_without_envelope(case: &Case, samples: &[StoredSample]) -> Result<AnalysisReport> {
-    analyze_inner(case, samples, false, None)
+    analyze_given(case, samples, false, None)
 }
 
-/// [`analyze`] of several runs: result `i` is what `analyze(runs[i].0, runs[i].1)` returns,
-/// bit for bit. The runs whose analyses integrate the variational equations (the alignment
-/// indices and tangent exponent) integrate them together, consecutive runs of one
-/// [`crate::ensemble::Family`] in SIMD lanes ([`crate::ensemble`]); the other analyses run
-/// one after the other.
-pub fn analyze_all(runs: &[(&Case, &[StoredSample])]) -> Vec<Result<AnalysisReport>> {
-    runs.iter()
-        .zip(alignment_all(runs))
-        .map(|((case, samples), given)| analyze_inner(case, samples, case.analysis.envelope, given))
-        .collect()
-}
-
-/// The alignment indices [`analyze`] would compute for each run (None where it computes none
-/// by the variational equations, or fails before integrating them: it meets that error again
-/// itself), integrated together, consecutive runs of one family in SIMD lanes
-/// ([`crate::ensemble`]).
-pub(crate) fn alignment_all(
-    runs: &[(&Case, &[StoredSample])],
-) -> Vec<Option<Result<AlignmentIndices>>> {
-    alignment_all_kept(runs, &vec![None; runs.len()])
-}
-
-/// [`alignment_all`] of runs whose lane simulation kept what their variational equations need
-/// (`kept[i]` for run i, [`crate::ensemble::run_keeping`]): those integrate only the deviation
-/// vectors, from the kept window; the same results, bit for bit.
-pub(crate) fn alignment_all_kept(
-    runs: &[(&Case, &[StoredSample])],
-    kept: &[Option<crate::ensemble::Kept>],
-) -> Vec<Option<Result<AlignmentIndices>>> {
-    let plans: Vec<Option<TangentPlan>> = runs
-        .iter()
-        .map(|(case, samples)| tangent_plan(case, samples).and_then(|p| p.ok()))
-        .collect();
-    let tangent_runs: Vec<crate::ensemble::TangentRun> = runs
-        .iter()
-        .zip(&plans)
-        .zip(kept)
-        .filter_map(|(((case, _), plan), kept)| {
-            plan.map(|plan| crate::ensemble::TangentRun {
-                case,
-                plan,
-                kept: kept.clone(),
-            })
-        })
-        .collect();
-    let mut computed = crate::ensemble::alignment(&tangent_runs).into_iter();
-    plans
-        .iter()
-        .map(|plan| plan.map(|_| computed.next().expect("one result per plan")))
-        .collect()
-}
-
-/// [`analyze_without_envelope`] with the alignment indices already computed by the caller
-/// (the SIMD lanes integrate several points' variational equations at once,
-/// [`crate::ensemble`]): `indices` must be what [`tangent_plan`]'s plan gives, or its error;
-/// None computes them here as [`analyze`] does.
-pub(crate) fn analyze_without_envelope_given(
-    case: &Case,
-    samples: &[StoredSample],
-    indices: Option<Result<AlignmentIndices>>,
-) -> Result<AnalysisReport> {
-    analyze_inner(case, samples, false, indices)
-}
-
-fn analyze_inner(
+/// [`analyze`] of `samples` with the envelope spectrum when `with_envelope` (and
+/// `analysis.envelope`) asks for it, and with the alignment indices already computed by the
+/// caller when `given` holds them (the SIMD lanes integrate several runs' variational
+/// equations at once): `given` must be what [`tangent_plan`]'s plan gives, or its error; None
+/// computes them here as [`analyze`] does. Without the envelope, `envelope` is `None` and
+/// `characteristic.envelope_skipped` says why; everything else is the same bits.
+pub(crate) fn analyze_given(
     case: &Case,
     samples: &[StoredSample],
     with_envelope: bool,
@@ -399,9 +341,8 @@ pub(crate) fn tangent_plan(case: &Case, samples: &[StoredSample]) -> Option<Resu
 /// The step of the first sample that a `Recorder::new(window_start(case), 1)` of a run of
 /// `case` keeps (the first step at or after the window start), when [`analyze`] of that
 /// run's samples would integrate the variational equations from it; None when it integrates
-/// none. A simulation in lanes keeps what they need from there on
-/// ([`crate::ensemble::run_keeping`]); the plan made from the samples decides whether it is
-/// used ([`TangentPlan`]'s `first_step` must be this step).
+/// none. A simulation in lanes keeps what they need from there on (`ensemble::run_keeping`,
+/// a layer above); the plan made from the samples decides whether it is used ([`TangentPlan`]'s `first_step` must be this step).
 pub(crate) fn tangent_first_step(case: &Case) -> Option<u64> {
     if !(case.analysis.lyapunov
         && effective_lyapunov_method(case) == crate::case::LyapunovMethod::Tangent)

@@ -52,6 +52,7 @@
 //! assert_eq!(reports[2].as_ref().unwrap().final_state, scalar.final_state);
 //! ```
 
+mod alignment_runs;
 #[cfg(target_arch = "x86_64")]
 mod avx512;
 mod kernel;
@@ -62,6 +63,8 @@ mod tangent;
 #[cfg(test)]
 mod tests;
 
+pub use alignment_runs::analyze_all;
+pub(crate) use alignment_runs::{alignment_all, alignment_all_kept};
 pub use kernel::Isa;
 pub(crate) use tangent::{alignment, Kept, TangentRun};
 
@@ -155,7 +158,7 @@ pub fn run_on(isa: Isa, runs: &mut [Run<'_>]) -> Vec<Result<RunReport>> {
 /// [`run`], and for each run simulated in lanes whose analysis integrates the variational
 /// equations (every run of its lane group does, from the same window step,
 /// [`crate::analysis::tangent_first_step`]), what they need of its steady window, kept as the
-/// lanes evaluate it ([`tangent::WindowStore`]): [`crate::analysis::alignment_all_kept`] then
+/// lanes evaluate it ([`tangent::WindowStore`]): [`alignment_all_kept`] then
 /// integrates only the deviation vectors. The reports are [`run`]'s, bit for bit.
 pub(crate) fn run_keeping(runs: &mut [Run<'_>]) -> (Vec<Result<RunReport>>, Vec<Option<Kept>>) {
     run_all(Isa::Auto, runs, true)

@@ -1663,7 +1663,7 @@ mod tests {
             .zip(&windows)
             .map(|(c, w)| (c, &w[..]))
             .collect();
-        let all = analysis::analyze_all(&runs);
+        let all = crate::ensemble::analyze_all(&runs);
         for (i, ((c, w), got)) in runs.iter().zip(&all).enumerate() {
             assert_eq!(text(got), text(&analysis::analyze(c, w)), "run {i}");
         }
@@ -1723,8 +1723,8 @@ mod tests {
             // a group of one and a partial group replay from the same store
             for (lo, hi) in [(0, windows.len()), (1, 2), (0, windows.len().min(3))] {
                 let (w, k) = (&windows[lo..hi], &kept[lo..hi]);
-                let from_store = analysis::alignment_all_kept(w, k);
-                let separate = analysis::alignment_all(w);
+                let from_store = crate::ensemble::alignment_all_kept(w, k);
+                let separate = crate::ensemble::alignment_all(w);
                 for (i, (a, b)) in from_store.iter().zip(&separate).enumerate() {
                     assert_eq!(format!("{a:?}"), format!("{b:?}"), "run {}", lo + i);
                 }

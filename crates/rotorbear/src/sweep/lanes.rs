@@ -78,7 +78,7 @@ pub(crate) fn run_point_block(spec: &SweepSpec, first: u64, end: u64) -> Vec<Vec
             Err(_) => (case, &[][..]),
         })
         .collect();
-    let mut given = analysis::alignment_all_kept(&windows, &kept).into_iter();
+    let mut given = ensemble::alignment_all_kept(&windows, &kept).into_iter();
     drop(kept);
     drop(windows);
     let simulation_share = started.elapsed().as_secs_f64() / indices.len() as f64;

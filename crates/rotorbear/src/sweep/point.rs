@@ -269,7 +269,7 @@ pub fn evaluate_point(
 /// The analyses and table rows of a point that `case` simulated into `report`, with the
 /// steady-window `samples` a [`Recorder`] from [`analysis::window_start`] kept; `indices` are
 /// the alignment indices when the caller computed them (see
-/// [`analysis::analyze_without_envelope_given`]).
+/// [`analysis::analyze_given`]).
 pub(crate) fn reduce_point(
     case: &Case,
     report: &simulate::RunReport,
@@ -278,7 +278,7 @@ pub(crate) fn reduce_point(
     indices: Option<Result<crate::analysis::alignment::AlignmentIndices>>,
 ) -> Result<PointResult> {
     // the envelope spectrum (4 FFTs and a bearing linearisation) reaches no table
-    let a = analysis::analyze_without_envelope_given(case, samples, indices)?;
+    let a = analysis::analyze_given(case, samples, false, indices)?;
     let c = &a.classification;
     let dominant = a.spectrum.dominant_lines.first();
     let mut peaks: Vec<(char, f64)> = last(&a.peaks.x, options.max_peaks)
