@@ -2,6 +2,7 @@
 
 use super::classify::{classify_map_orbit, ClassifySettings, Motion};
 use super::lyapunov::{benettin_flow, benettin_map, tangent_flow, tangent_map, BenettinSettings};
+use super::spectrum::Spectrum;
 use super::zero_one::{zero_one_test, ZeroOneSettings};
 use super::*;
 use crate::case::Case;

@@ -63,8 +63,8 @@ mod tangent;
 #[cfg(test)]
 mod tests;
 
+pub(crate) use alignment_runs::alignment_all_kept;
 pub use alignment_runs::analyze_all;
-pub(crate) use alignment_runs::{alignment_all, alignment_all_kept};
 pub use kernel::Isa;
 pub(crate) use tangent::{alignment, Kept, TangentRun};
 

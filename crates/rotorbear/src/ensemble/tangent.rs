@@ -1724,7 +1724,7 @@ mod tests {
             for (lo, hi) in [(0, windows.len()), (1, 2), (0, windows.len().min(3))] {
                 let (w, k) = (&windows[lo..hi], &kept[lo..hi]);
                 let from_store = crate::ensemble::alignment_all_kept(w, k);
-                let separate = crate::ensemble::alignment_all(w);
+                let separate = crate::ensemble::alignment_runs::alignment_all(w);
                 for (i, (a, b)) in from_store.iter().zip(&separate).enumerate() {
                     assert_eq!(format!("{a:?}"), format!("{b:?}"), "run {}", lo + i);
                 }

@@ -1,0 +1,88 @@
+//! The analysis's CSV tables: Poincaré sections, spectra and orbits.
+
+use super::AnalysisReport;
+use crate::simulate::StoredSample;
+use crate::{Error, Result};
+
+fn io_err(path: &str) -> impl Fn(std::io::Error) -> Error + '_ {
+    move |source| Error::Io {
+        path: path.to_string(),
+        source,
+    }
+}
+
+/// Writes `poincare.csv`: `clock,index,t,x,vx,y,vy` (s, m, m/s), every section in turn.
+/// `path` names the destination in errors.
+pub fn write_poincare_csv(
+    mut w: impl std::io::Write,
+    report: &AnalysisReport,
+    path: &str,
+) -> Result<()> {
+    writeln!(w, "clock,index,t,x,vx,y,vy").map_err(io_err(path))?;
+    for s in &report.sections {
+        for p in &s.points {
+            let [x, vx, y, vy] = p.state;
+            writeln!(
+                w,
+                "{},{},{},{x:e},{vx:e},{y:e},{vy:e}",
+                s.clock, p.index, p.t
+            )
+            .map_err(io_err(path))?;
+        }
+    }
+    w.flush().map_err(io_err(path))
+}
+
+/// Writes `spectrum.csv`: `frequency_hz,amplitude_x,amplitude_y` (Hz, m, m).
+pub fn write_spectrum_csv(
+    mut w: impl std::io::Write,
+    report: &AnalysisReport,
+    path: &str,
+) -> Result<()> {
+    writeln!(w, "frequency_hz,amplitude_x,amplitude_y").map_err(io_err(path))?;
+    let s = &report.spectrum_bins;
+    for ((f, ax), ay) in s.frequencies.iter().zip(&s.amplitude_x).zip(&s.amplitude_y) {
+        writeln!(w, "{f},{ax:e},{ay:e}").map_err(io_err(path))?;
+    }
+    w.flush().map_err(io_err(path))
+}
+
+/// Writes the envelope spectrum `frequency_hz,amplitude_x,amplitude_y` (m) from 0 to the pass
+/// band's width — the range a demodulated envelope can carry (its content above that is the
+/// band-pass's leakage). `Ok(false)` and nothing written when the report has no envelope.
+pub fn write_envelope_csv(
+    mut w: impl std::io::Write,
+    report: &AnalysisReport,
+    path: &str,
+) -> Result<bool> {
+    let Some(env) = &report.envelope else {
+        return Ok(false);
+    };
+    let top = env.band_hz[1] - env.band_hz[0];
+    writeln!(w, "frequency_hz,amplitude_x,amplitude_y").map_err(io_err(path))?;
+    let s = &env.bins;
+    for ((f, ax), ay) in s.frequencies.iter().zip(&s.amplitude_x).zip(&s.amplitude_y) {
+        if *f > top {
+            break;
+        }
+        writeln!(w, "{f},{ax:e},{ay:e}").map_err(io_err(path))?;
+    }
+    w.flush().map_err(io_err(path))?;
+    Ok(true)
+}
+
+/// Writes orbit and phase-portrait data `t,x,vx,y,vy` (x–y orbit, x–ẋ and y–ẏ portraits),
+/// every `stride`-th sample of the window.
+pub fn write_orbit_csv(
+    mut w: impl std::io::Write,
+    samples: &[StoredSample],
+    stride: usize,
+    path: &str,
+) -> Result<()> {
+    writeln!(w, "t,x,vx,y,vy").map_err(io_err(path))?;
+    for s in samples.iter().step_by(stride.max(1)) {
+        let [x, vx, y, vy] = s.state;
+        writeln!(w, "{},{x:e},{vx:e},{y:e},{vy:e}", s.t).map_err(io_err(path))?;
+    }
+    w.flush().map_err(io_err(path))
+}
