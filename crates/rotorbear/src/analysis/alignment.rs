@@ -19,7 +19,7 @@
 //! any other decay that has not yet reached the threshold is reported with the time at which
 //! its exponential trend would.
 
-use super::lyapunov::LyapunovEstimate;
+use super::lyapunov::{thin_history, GrowthAverage, LyapunovEstimate, RenormalisationSchedule};
 use crate::solver::{SolveError, TangentRk4, Variational};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -218,17 +218,6 @@ pub struct AlignmentIndices {
     pub span: f64,
 }
 
-fn thin(full: &[(f64, f64)]) -> Vec<(f64, f64)> {
-    let stride = (full.len() / 200).max(1);
-    let mut v: Vec<(f64, f64)> = full.iter().copied().step_by(stride).collect();
-    if let Some(last) = full.last() {
-        if v.last() != Some(last) {
-            v.push(*last);
-        }
-    }
-    v
-}
-
 /// Fixed-seed orthonormal start vectors in the scaled metric (SplitMix64 draws, Gram–Schmidt).
 fn start_vectors<const N: usize, const K: usize>(active: &[bool; N]) -> [[f64; N]; K] {
     let mut s: u64 = 0x5a11_0000_0000_0001;
@@ -260,9 +249,8 @@ fn start_vectors<const N: usize, const K: usize>(active: &[bool; N]) -> [[f64; N
 /// Collects per-interval values and finishes into [`AlignmentIndices`].
 pub(crate) struct Tracker<const N: usize> {
     metric: [f64; N],
-    sum: f64,
-    averaged: usize,
-    lyap_history: Vec<(f64, f64)>,
+    /// The first vector's growth, for the largest exponent.
+    growth: GrowthAverage,
     sali: Vec<(f64, f64)>,
     gali2: Vec<(f64, f64)>,
     gali3: Vec<(f64, f64)>,
@@ -273,18 +261,27 @@ impl<const N: usize> Tracker<N> {
     pub(crate) fn new(metric: [f64; N]) -> Self {
         Tracker {
             metric,
-            sum: 0.0,
-            averaged: 0,
-            lyap_history: Vec::new(),
+            growth: GrowthAverage::default(),
             sali: Vec::new(),
             gali2: Vec::new(),
             gali3: Vec::new(),
         }
     }
 
+    /// [`Tracker::new`] with room for `entries` records.
+    fn with_capacity(metric: [f64; N], entries: usize) -> Self {
+        Tracker {
+            metric,
+            growth: GrowthAverage::with_capacity(entries),
+            sali: Vec::with_capacity(entries),
+            gali2: Vec::with_capacity(entries),
+            gali3: Vec::new(),
+        }
+    }
+
     /// Normalises the vectors (scaled metric), records the indices at time `t` (since the
-    /// start) and, past the transient, the first vector's growth. Returns false when a vector
-    /// collapsed or overflowed.
+    /// start) and, past the transient, the first vector's growth (`averaging_time` after
+    /// averaging began). Returns false when a vector collapsed or overflowed.
     pub(crate) fn record<const K: usize>(
         &mut self,
         w: &mut [[f64; N]; K],
@@ -292,6 +289,17 @@ impl<const N: usize> Tracker<N> {
         averaging: bool,
         averaging_time: f64,
     ) -> bool {
+        self.record_checked(w, t, averaging, averaging_time).is_ok()
+    }
+
+    /// [`Tracker::record`], the failing vector's norm in the scaled metric as the error.
+    fn record_checked<const K: usize>(
+        &mut self,
+        w: &mut [[f64; N]; K],
+        t: f64,
+        averaging: bool,
+        averaging_time: f64,
+    ) -> std::result::Result<(), f64> {
         let mut unit = [[0.0; N]; K];
         for k in 0..K {
             for i in 0..N {
@@ -303,13 +311,10 @@ impl<const N: usize> Tracker<N> {
             }
             let n = unit[k].iter().map(|x| x * x).sum::<f64>().sqrt();
             if !(n > 0.0 && n.is_finite()) {
-                return false;
+                return Err(n);
             }
             if k == 0 && averaging {
-                self.sum += n.ln();
-                self.averaged += 1;
-                self.lyap_history
-                    .push((averaging_time, self.sum / averaging_time));
+                self.growth.add(n, averaging_time);
             }
             unit[k].iter_mut().for_each(|x| *x /= n);
             w[k].iter_mut().for_each(|x| *x /= n);
@@ -321,55 +326,20 @@ impl<const N: usize> Tracker<N> {
         if K >= 3 {
             self.gali3.push((t, gali(&unit[..3])));
         }
-        true
+        Ok(())
     }
 
     pub(crate) fn finish(self, span: f64) -> AlignmentIndices {
-        let lyapunov = finish_lyapunov(self.sum, span, self.averaged, &self.lyap_history);
         AlignmentIndices {
-            lyapunov,
+            lyapunov: self.growth.finish("tangent", span),
             sali_trend: trend(&self.sali),
             gali3_trend: trend(&self.gali3),
-            sali: thin(&self.sali),
-            gali2: thin(&self.gali2),
-            gali3: thin(&self.gali3),
+            sali: thin_history(&self.sali),
+            gali2: thin_history(&self.gali2),
+            gali3: thin_history(&self.gali3),
             span,
         }
     }
-}
-
-fn finish_lyapunov(
-    sum: f64,
-    span: f64,
-    renormalisations: usize,
-    history: &[(f64, f64)],
-) -> LyapunovEstimate {
-    let exponent = if span > 0.0 { sum / span } else { f64::NAN };
-    let half = history.len() / 2;
-    let spread_last_half = history[half..]
-        .iter()
-        .fold(0.0_f64, |m, (_, v)| m.max((v - exponent).abs()));
-    LyapunovEstimate {
-        exponent,
-        method: "tangent".into(),
-        averaging_span: span,
-        renormalisations,
-        history: thin(history),
-        spread_last_half,
-    }
-}
-
-/// Settings of [`flow_indices`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FlowIndexSettings {
-    /// RK4 step (time units of the system).
-    pub step: f64,
-    /// Steps between renormalisations (and index samples).
-    pub steps_per_renormalisation: u64,
-    /// Intervals before the exponent starts averaging (the indices are recorded throughout).
-    pub transient_renormalisations: usize,
-    /// Intervals averaged for the exponent.
-    pub renormalisations: usize,
 }
 
 /// SALI, GALI_2, GALI_3 and the largest exponent of a flow from `(t0, y0)`, by the variational
@@ -380,12 +350,12 @@ pub fn flow_indices<const N: usize, S: Variational<N>>(
     t0: f64,
     y0: [f64; N],
     metric: [f64; N],
-    settings: FlowIndexSettings,
+    schedule: RenormalisationSchedule,
 ) -> std::result::Result<AlignmentIndices, SolveError<S::Fault>> {
-    flow_indices_from_step(system, t0, 0, y0, metric, settings)
+    flow_indices_from_step(system, t0, 0, y0, metric, schedule)
 }
 
-/// [`flow_indices`] from step `first` of the grid `origin + n·settings.step` (time
+/// [`flow_indices`] from step `first` of the grid `origin + n·schedule.step` (time
 /// `origin + first·step`), one walk of that grid for all renormalisation intervals
 /// ([`TangentRk4::integrate_on_grid`], the system's grid state brought to step `first` by
 /// [`OdeSystem::set_time_grid_walked`]). From an RK4 run's state at its step `first`
@@ -399,13 +369,13 @@ pub fn flow_indices_from_step<const N: usize, S: Variational<N>>(
     first: u64,
     y0: [f64; N],
     metric: [f64; N],
-    settings: FlowIndexSettings,
+    schedule: RenormalisationSchedule,
 ) -> std::result::Result<AlignmentIndices, SolveError<S::Fault>> {
-    system.set_time_grid_walked(origin, 0.5 * settings.step, 2 * first);
+    system.set_time_grid_walked(origin, 0.5 * schedule.step, 2 * first);
     if vector_count(&metric) == 3 {
-        flow_indices_k::<N, 3, S>(system, origin, first, y0, metric, settings)
+        flow_indices_k::<N, 3, S>(system, origin, first, y0, metric, schedule)
     } else {
-        flow_indices_k::<N, 2, S>(system, origin, first, y0, metric, settings)
+        flow_indices_k::<N, 2, S>(system, origin, first, y0, metric, schedule)
     }
 }
 
@@ -441,20 +411,17 @@ fn flow_indices_k<const N: usize, const K: usize, S: Variational<N>>(
     first: u64,
     y0: [f64; N],
     metric: [f64; N],
-    settings: FlowIndexSettings,
+    schedule: RenormalisationSchedule,
 ) -> std::result::Result<AlignmentIndices, SolveError<S::Fault>> {
     let mut w: [[f64; N]; K] = initial_deviations(&metric);
-    let h = settings.step;
-    let m = settings.steps_per_renormalisation.max(1);
-    let interval = m as f64 * h;
-    let rk = TangentRk4::new(h);
+    let (m, interval) = (schedule.steps(), schedule.interval());
+    let rk = TangentRk4::new(schedule.step);
     let mut tracker = Tracker::new(metric);
     let mut y = y0;
-    let total = settings.transient_renormalisations + settings.renormalisations;
-    for k in 0..total {
+    for k in 0..schedule.total() {
         y = rk.integrate_on_grid(system, origin, first + k as u64 * m, y, &mut w, m)?;
-        let averaging = k >= settings.transient_renormalisations;
-        let j = (k + 1).saturating_sub(settings.transient_renormalisations);
+        let averaging = k >= schedule.transient_renormalisations;
+        let j = (k + 1).saturating_sub(schedule.transient_renormalisations);
         if !tracker.record(
             &mut w,
             (k + 1) as f64 * interval,
@@ -462,11 +429,11 @@ fn flow_indices_k<const N: usize, const K: usize, S: Variational<N>>(
             j as f64 * interval,
         ) {
             return Err(SolveError::NonFinite {
-                time: origin + (first + (k as u64 + 1) * m) as f64 * h,
+                time: origin + (first + (k as u64 + 1) * m) as f64 * schedule.step,
             });
         }
     }
-    Ok(tracker.finish(settings.renormalisations as f64 * interval))
+    Ok(tracker.finish(schedule.averaging_span()))
 }
 
 /// SALI, GALI_2 and the largest exponent (per iteration) of a 2-D or higher map with Jacobian
@@ -474,7 +441,7 @@ fn flow_indices_k<const N: usize, const K: usize, S: Variational<N>>(
 /// recorded every iteration). GALI_3 is computed when N ≥ 3.
 pub fn map_indices<const N: usize>(
     mut f: impl FnMut([f64; N]) -> [f64; N],
-    mut jac: impl FnMut([f64; N]) -> [[f64; N]; N],
+    jac: impl FnMut([f64; N]) -> [[f64; N]; N],
     x0: [f64; N],
     metric: [f64; N],
     transient: usize,
@@ -484,7 +451,27 @@ pub fn map_indices<const N: usize>(
     for _ in 0..transient {
         x = f(x);
     }
-    let active = metric.map(|m| m > 0.0);
+    let indices = if N >= 3 {
+        map_indices_k::<N, 3>(f, jac, x, metric, iterations)
+    } else {
+        map_indices_k::<N, 2>(f, jac, x, metric, iterations)
+    };
+    indices.map_err(|(iteration, norm)| {
+        Error::Analysis(format!(
+            "alignment indices: a deviation vector collapsed or overflowed (norm {norm} at iteration {iteration})"
+        ))
+    })
+}
+
+/// [`map_indices`] with K vectors from `x`, after the transient; the iteration and the norm
+/// of a vector that collapsed or overflowed as the error.
+fn map_indices_k<const N: usize, const K: usize>(
+    mut f: impl FnMut([f64; N]) -> [f64; N],
+    mut jac: impl FnMut([f64; N]) -> [[f64; N]; N],
+    mut x: [f64; N],
+    metric: [f64; N],
+    iterations: usize,
+) -> std::result::Result<AlignmentIndices, (usize, f64)> {
     let apply = |j: &[[f64; N]; N], v: &[f64; N]| {
         let mut o = [0.0; N];
         for i in 0..N {
@@ -492,40 +479,18 @@ pub fn map_indices<const N: usize>(
         }
         o
     };
-    let mut tracker = Tracker {
-        metric,
-        sum: 0.0,
-        averaged: 0,
-        lyap_history: Vec::with_capacity(iterations),
-        sali: Vec::with_capacity(iterations),
-        gali2: Vec::with_capacity(iterations),
-        gali3: Vec::new(),
-    };
-    let ok = if N >= 3 {
-        let mut w: [[f64; N]; 3] = start_vectors(&active);
-        (0..iterations).all(|k| {
-            let j = jac(x);
-            for v in w.iter_mut() {
-                *v = apply(&j, v);
-            }
-            x = f(x);
-            tracker.record(&mut w, (k + 1) as f64, true, (k + 1) as f64)
-        })
-    } else {
-        let mut w: [[f64; N]; 2] = start_vectors(&active);
-        (0..iterations).all(|k| {
-            let j = jac(x);
-            for v in w.iter_mut() {
-                *v = apply(&j, v);
-            }
-            x = f(x);
-            tracker.record(&mut w, (k + 1) as f64, true, (k + 1) as f64)
-        })
-    };
-    if !ok {
-        return Err(Error::Analysis(
-            "alignment indices: a deviation vector collapsed or overflowed".into(),
-        ));
+    let mut tracker = Tracker::with_capacity(metric, iterations);
+    let mut w: [[f64; N]; K] = start_vectors(&metric.map(|m| m > 0.0));
+    for k in 0..iterations {
+        let j = jac(x);
+        for v in w.iter_mut() {
+            *v = apply(&j, v);
+        }
+        x = f(x);
+        let t = (k + 1) as f64;
+        tracker
+            .record_checked(&mut w, t, true, t)
+            .map_err(|norm| (k, norm))?;
     }
-    Ok(tracker.finish(iterations as f64))
+    Ok(tracker.finish(RenormalisationSchedule::per_iteration(iterations).averaging_span()))
 }

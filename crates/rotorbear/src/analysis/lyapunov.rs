@@ -48,49 +48,169 @@ pub struct LyapunovEstimate {
     pub spread_last_half: f64,
 }
 
-fn finish(
-    method: &str,
-    sum: f64,
-    span: f64,
-    renormalisations: usize,
-    full_history: Vec<(f64, f64)>,
-) -> LyapunovEstimate {
-    let exponent = sum / span;
-    let stride = (full_history.len() / 200).max(1);
-    let half = full_history.len() / 2;
-    let spread_last_half = full_history[half..]
-        .iter()
-        .fold(0.0_f64, |m, (_, v)| m.max((v - exponent).abs()));
-    let mut history: Vec<(f64, f64)> = full_history.iter().copied().step_by(stride).collect();
-    if let Some(last) = full_history.last() {
-        if history.last() != Some(last) {
-            history.push(*last);
-        }
-    }
-    LyapunovEstimate {
-        exponent,
-        method: method.to_string(),
-        averaging_span: span,
-        renormalisations,
-        history,
-        spread_last_half,
-    }
-}
-
-/// Settings of the Benettin method for flows.
+/// When deviations are renormalised and which renormalisations an exponent averages: the
+/// schedule of every exponent here, Benettin's two trajectories, the tangent vector, and the
+/// deviation vectors of the alignment indices ([`super::alignment::flow_indices`]). A map's
+/// schedule is one iteration per renormalisation, none of them discarded
+/// ([`RenormalisationSchedule::per_iteration`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BenettinSettings {
-    /// Initial and renormalised separation d₀, relative to the attractor scale (dimensionless).
-    pub perturbation: f64,
-    /// Fixed-step RK4 step (s).
+pub struct RenormalisationSchedule {
+    /// Fixed RK4 step (time units of the system, s for the rotor).
     pub step: f64,
-    /// Steps between renormalisations.
+    /// Steps between renormalisations (and index samples); 0 counts as 1.
     pub steps_per_renormalisation: u64,
-    /// Renormalisation intervals discarded while the separation aligns with the most unstable
-    /// direction.
+    /// Renormalisation intervals discarded while the deviation aligns with the most unstable
+    /// direction (the alignment indices are recorded throughout).
     pub transient_renormalisations: usize,
     /// Renormalisation intervals averaged.
     pub renormalisations: usize,
+}
+
+impl RenormalisationSchedule {
+    /// One renormalisation per iteration of a map, `iterations` of them averaged.
+    pub fn per_iteration(iterations: usize) -> Self {
+        RenormalisationSchedule {
+            step: 1.0,
+            steps_per_renormalisation: 1,
+            transient_renormalisations: 0,
+            renormalisations: iterations,
+        }
+    }
+
+    /// The schedule of a rotor exponent over a steady window of `span` (s) at the solver step
+    /// `dt` (s): renormalised every `interval` (s, `analysis.lyapunov_interval`) rounded to
+    /// whole steps, the first `transient_fraction` of the intervals not averaged. An error
+    /// naming `analysis.lyapunov_interval` unless at least `extra` intervals follow the
+    /// transient.
+    pub(crate) fn over_window(
+        interval: f64,
+        span: f64,
+        dt: f64,
+        transient_fraction: f64,
+        extra: usize,
+    ) -> Result<Self> {
+        let steps = ((interval / dt).round() as u64).max(1);
+        let intervals = (span / (steps as f64 * dt)).floor() as usize;
+        let transient = (transient_fraction * intervals as f64).round() as usize;
+        if intervals < transient + extra {
+            return Err(too_few_intervals(
+                interval,
+                span,
+                intervals,
+                transient_fraction,
+                extra,
+                dt,
+            ));
+        }
+        Ok(RenormalisationSchedule {
+            step: dt,
+            steps_per_renormalisation: steps,
+            transient_renormalisations: transient,
+            renormalisations: intervals - transient,
+        })
+    }
+
+    /// Steps per renormalisation interval (at least 1).
+    pub(crate) fn steps(&self) -> u64 {
+        self.steps_per_renormalisation.max(1)
+    }
+
+    /// Length of a renormalisation interval (time units of the system).
+    pub(crate) fn interval(&self) -> f64 {
+        self.steps() as f64 * self.step
+    }
+
+    /// Renormalisation intervals integrated: the transient and the averaged ones.
+    pub(crate) fn total(&self) -> usize {
+        self.transient_renormalisations + self.renormalisations
+    }
+
+    /// Time the exponent is averaged over: the averaged intervals.
+    pub(crate) fn averaging_span(&self) -> f64 {
+        self.renormalisations as f64 * self.interval()
+    }
+
+    /// Start of interval `k`, `t0 + k·steps·step` (its end is the start of `k + 1`).
+    fn time(&self, t0: f64, k: usize) -> f64 {
+        t0 + (k as u64 * self.steps()) as f64 * self.step
+    }
+
+    /// The renormaliser of every largest-exponent estimate: `interval(k)` integrates interval
+    /// `k` of the schedule, renormalises the deviation and returns its growth factor over the
+    /// interval; ln(growth) is averaged over the intervals past the transient.
+    fn average_growth<E>(
+        &self,
+        mut interval: impl FnMut(usize) -> std::result::Result<f64, E>,
+    ) -> std::result::Result<GrowthAverage, E> {
+        let mut average = GrowthAverage::with_capacity(self.renormalisations);
+        for k in 0..self.total() {
+            let growth = interval(k)?;
+            if k >= self.transient_renormalisations {
+                let j = k + 1 - self.transient_renormalisations;
+                average.add(growth, j as f64 * self.interval());
+            }
+        }
+        Ok(average)
+    }
+}
+
+/// The running average of ln(growth) of a deviation over its renormalisations, with its
+/// history: what every largest-exponent estimate here accumulates.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct GrowthAverage {
+    sum: f64,
+    count: usize,
+    history: Vec<(f64, f64)>,
+}
+
+impl GrowthAverage {
+    /// An empty average with room for `renormalisations` entries.
+    pub(crate) fn with_capacity(renormalisations: usize) -> Self {
+        GrowthAverage {
+            history: Vec::with_capacity(renormalisations),
+            ..GrowthAverage::default()
+        }
+    }
+
+    /// Adds the growth factor of one renormalisation, `time` after averaging began.
+    pub(crate) fn add(&mut self, growth: f64, time: f64) {
+        self.sum += growth.ln();
+        self.count += 1;
+        self.history.push((time, self.sum / time));
+    }
+
+    /// The estimate by `method` averaged over `span` (NaN for an empty span).
+    pub(crate) fn finish(self, method: &str, span: f64) -> LyapunovEstimate {
+        let exponent = if span > 0.0 {
+            self.sum / span
+        } else {
+            f64::NAN
+        };
+        let half = self.history.len() / 2;
+        let spread_last_half = self.history[half..]
+            .iter()
+            .fold(0.0_f64, |m, (_, v)| m.max((v - exponent).abs()));
+        LyapunovEstimate {
+            exponent,
+            method: method.to_string(),
+            averaging_span: span,
+            renormalisations: self.count,
+            history: thin_history(&self.history),
+            spread_last_half,
+        }
+    }
+}
+
+/// About 200 entries of `full`, evenly spread, the last one included.
+pub(crate) fn thin_history(full: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let stride = (full.len() / 200).max(1);
+    let mut v: Vec<(f64, f64)> = full.iter().copied().step_by(stride).collect();
+    if let Some(last) = full.last() {
+        if v.last() != Some(last) {
+            v.push(*last);
+        }
+    }
+    v
 }
 
 struct NoSink;
@@ -121,17 +241,62 @@ fn scaled_distance<const N: usize>(a: &[f64; N], b: &[f64; N], scale: &[f64; N])
         .sqrt()
 }
 
+/// `a` displaced by d₀ = `perturbation` in the scaled norm, equally along every component
+/// whose `scale` is positive.
+fn perturbed<const N: usize>(a: [f64; N], scale: &[f64; N], perturbation: f64) -> [f64; N] {
+    let active = (0..N).filter(|&i| scale[i] > 0.0).count().max(1) as f64;
+    let mut b = a;
+    for i in 0..N {
+        if scale[i] > 0.0 {
+            b[i] += perturbation * scale[i] / active.sqrt();
+        }
+    }
+    b
+}
+
+/// Benettin's renormalisation: the separation d of `b` from `a` in the scaled norm, and `b`
+/// pulled back to d₀ = `perturbation` along it; the growth d/d₀, or the separation when it is
+/// zero or not finite.
+fn pull_back<const N: usize>(
+    a: &[f64; N],
+    b: &mut [f64; N],
+    scale: &[f64; N],
+    perturbation: f64,
+) -> std::result::Result<f64, f64> {
+    let d = scaled_distance(a, b, scale);
+    if !(d > 0.0 && d.is_finite()) {
+        return Err(d);
+    }
+    for i in 0..N {
+        b[i] = a[i] + (b[i] - a[i]) * perturbation / d;
+    }
+    Ok(d / perturbation)
+}
+
+/// The tangent renormalisation: `v` scaled to unit length; its norm before, or the norm when
+/// it is zero or not finite.
+fn normalise<const N: usize>(v: &mut [f64; N]) -> std::result::Result<f64, f64> {
+    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if !(norm > 0.0 && norm.is_finite()) {
+        return Err(norm);
+    }
+    v.iter_mut().for_each(|x| *x /= norm);
+    Ok(norm)
+}
+
 /// Benettin two-trajectory largest exponent (1/s) of the flow `system` from `(t0, y0)`, with
-/// fixed-step RK4. `scale` is the size of the attractor per state component (the norm is
-/// taken in units of it, so the result does not depend on units; zero components are not
-/// perturbed or measured). Both trajectories use clones of `system`.
+/// fixed-step RK4, the perturbed trajectory pulled back to the separation d₀ =
+/// `perturbation` (relative to the attractor scale, dimensionless) on the `schedule`. `scale`
+/// is the size of the attractor per state component (the norm is taken in units of it, so
+/// the result does not depend on units; zero components are not perturbed or measured). Both
+/// trajectories use clones of `system`.
 ///
 /// ```
-/// use rotorbear::analysis::lyapunov::{benettin_flow, BenettinSettings};
+/// use rotorbear::analysis::lyapunov::{benettin_flow, RenormalisationSchedule};
 /// use rotorbear::test_problems::Lorenz;
-/// let s = BenettinSettings { perturbation: 1e-8, step: 0.01, steps_per_renormalisation: 10,
+/// let s = RenormalisationSchedule { step: 0.01, steps_per_renormalisation: 10,
 ///     transient_renormalisations: 100, renormalisations: 5_000 };
-/// let l = benettin_flow(&Lorenz::classical(), 0.0, [1.0, 1.0, 20.0], [20.0, 25.0, 25.0], s)
+/// let l = benettin_flow(&Lorenz::classical(), 0.0, [1.0, 1.0, 20.0], [20.0, 25.0, 25.0], 1e-8, s)
 ///     .unwrap();
 /// assert!((l.exponent - 0.9056).abs() < 0.1);
 /// ```
@@ -140,50 +305,20 @@ pub fn benettin_flow<const N: usize, S: OdeSystem<N> + Clone>(
     t0: f64,
     y0: [f64; N],
     scale: [f64; N],
-    settings: BenettinSettings,
+    perturbation: f64,
+    schedule: RenormalisationSchedule,
 ) -> std::result::Result<LyapunovEstimate, SolveError<S::Fault>> {
     let (mut sys_a, mut sys_b) = (system.clone(), system.clone());
-    let h = settings.step;
-    let m = settings.steps_per_renormalisation.max(1);
-    let interval = m as f64 * h;
-    let d0 = settings.perturbation;
-    let active = (0..N).filter(|&i| scale[i] > 0.0).count().max(1) as f64;
+    let mut rk = Rk4::new(schedule.step);
     let mut a = y0;
-    let mut b = y0;
-    for i in 0..N {
-        if scale[i] > 0.0 {
-            b[i] += d0 * scale[i] / active.sqrt();
-        }
-    }
-    let mut rk = Rk4::new(h);
-    let mut sum = 0.0;
-    let mut history = Vec::new();
-    let total = settings.transient_renormalisations + settings.renormalisations;
-    for k in 0..total {
-        let ta = t0 + (k as u64 * m) as f64 * h;
-        let tb = t0 + ((k as u64 + 1) * m) as f64 * h;
+    let mut b = perturbed(y0, &scale, perturbation);
+    let average = schedule.average_growth(|k| {
+        let (ta, tb) = (schedule.time(t0, k), schedule.time(t0, k + 1));
         a = rk.integrate(&mut sys_a, ta, a, tb, &mut NoSink)?.0;
         b = rk.integrate(&mut sys_b, ta, b, tb, &mut NoSink)?.0;
-        let d = scaled_distance(&a, &b, &scale);
-        if !(d > 0.0 && d.is_finite()) {
-            return Err(SolveError::NonFinite { time: tb });
-        }
-        if k >= settings.transient_renormalisations {
-            sum += (d / d0).ln();
-            let j = k + 1 - settings.transient_renormalisations;
-            history.push((j as f64 * interval, sum / (j as f64 * interval)));
-        }
-        for i in 0..N {
-            b[i] = a[i] + (b[i] - a[i]) * d0 / d;
-        }
-    }
-    Ok(finish(
-        "benettin",
-        sum,
-        settings.renormalisations as f64 * interval,
-        settings.renormalisations,
-        history,
-    ))
+        pull_back(&a, &mut b, &scale, perturbation).map_err(|_| SolveError::NonFinite { time: tb })
+    })?;
+    Ok(average.finish("benettin", schedule.averaging_span()))
 }
 
 /// [`benettin_flow`] with a reference trajectory that is already known: `reference[j]` is the
@@ -195,49 +330,19 @@ pub fn benettin_along<const N: usize, S: OdeSystem<N> + Clone>(
     t0: f64,
     reference: &[[f64; N]],
     scale: [f64; N],
-    settings: BenettinSettings,
+    perturbation: f64,
+    schedule: RenormalisationSchedule,
 ) -> std::result::Result<LyapunovEstimate, SolveError<S::Fault>> {
     let mut sys_b = system.clone();
-    let h = settings.step;
-    let m = settings.steps_per_renormalisation.max(1);
-    let interval = m as f64 * h;
-    let d0 = settings.perturbation;
-    let active = (0..N).filter(|&i| scale[i] > 0.0).count().max(1) as f64;
-    let mut b = reference[0];
-    for i in 0..N {
-        if scale[i] > 0.0 {
-            b[i] += d0 * scale[i] / active.sqrt();
-        }
-    }
-    let mut rk = Rk4::new(h);
-    let mut sum = 0.0;
-    let mut history = Vec::new();
-    let total = settings.transient_renormalisations + settings.renormalisations;
-    for k in 0..total {
-        let ta = t0 + (k as u64 * m) as f64 * h;
-        let tb = t0 + ((k as u64 + 1) * m) as f64 * h;
+    let mut rk = Rk4::new(schedule.step);
+    let mut b = perturbed(reference[0], &scale, perturbation);
+    let average = schedule.average_growth(|k| {
+        let (ta, tb) = (schedule.time(t0, k), schedule.time(t0, k + 1));
         b = rk.integrate(&mut sys_b, ta, b, tb, &mut NoSink)?.0;
-        let a = reference[(k + 1) * m as usize];
-        let d = scaled_distance(&a, &b, &scale);
-        if !(d > 0.0 && d.is_finite()) {
-            return Err(SolveError::NonFinite { time: tb });
-        }
-        if k >= settings.transient_renormalisations {
-            sum += (d / d0).ln();
-            let j = k + 1 - settings.transient_renormalisations;
-            history.push((j as f64 * interval, sum / (j as f64 * interval)));
-        }
-        for i in 0..N {
-            b[i] = a[i] + (b[i] - a[i]) * d0 / d;
-        }
-    }
-    Ok(finish(
-        "benettin",
-        sum,
-        settings.renormalisations as f64 * interval,
-        settings.renormalisations,
-        history,
-    ))
+        let a = reference[(k + 1) * schedule.steps() as usize];
+        pull_back(&a, &mut b, &scale, perturbation).map_err(|_| SolveError::NonFinite { time: tb })
+    })?;
+    Ok(average.finish("benettin", schedule.averaging_span()))
 }
 
 /// Benettin two-trajectory largest exponent (per iteration) of the map `f` from `x0`.
@@ -254,82 +359,41 @@ pub fn benettin_map<const N: usize>(
     for _ in 0..transient {
         a = f(a);
     }
-    let active = (0..N).filter(|&i| scale[i] > 0.0).count().max(1) as f64;
-    let mut b = a;
-    for i in 0..N {
-        if scale[i] > 0.0 {
-            b[i] += perturbation * scale[i] / active.sqrt();
-        }
-    }
-    let mut sum = 0.0;
-    let mut history = Vec::with_capacity(iterations);
-    for k in 0..iterations {
+    let mut b = perturbed(a, &scale, perturbation);
+    let schedule = RenormalisationSchedule::per_iteration(iterations);
+    let average = schedule.average_growth(|k| {
         a = f(a);
         b = f(b);
-        let d = scaled_distance(&a, &b, &scale);
-        if !(d > 0.0 && d.is_finite()) {
-            return Err(Error::Analysis(format!(
+        pull_back(&a, &mut b, &scale, perturbation).map_err(|d| {
+            Error::Analysis(format!(
                 "Benettin map: separation {d} at iteration {k} (orbit escaped or collapsed)"
-            )));
-        }
-        sum += (d / perturbation).ln();
-        history.push(((k + 1) as f64, sum / (k + 1) as f64));
-        for i in 0..N {
-            b[i] = a[i] + (b[i] - a[i]) * perturbation / d;
-        }
-    }
-    Ok(finish(
-        "benettin",
-        sum,
-        iterations as f64,
-        iterations,
-        history,
-    ))
+            ))
+        })
+    })?;
+    Ok(average.finish("benettin", schedule.averaging_span()))
 }
 
 /// Variational (tangent) largest exponent (1/s) of a flow: [`TangentRk4`] on the trajectory
 /// and one deviation vector (with the system's saltations at discontinuities), the deviation
-/// renormalised to unit length every `steps_per_renormalisation` steps (Benettin et al. 1980,
-/// part 2).
+/// renormalised to unit length every `steps_per_renormalisation` steps of the `schedule`
+/// (Benettin et al. 1980, part 2).
 pub fn tangent_flow<const N: usize, S: Variational<N> + Clone>(
     system: &S,
     t0: f64,
     y0: [f64; N],
-    settings: BenettinSettings,
+    schedule: RenormalisationSchedule,
 ) -> std::result::Result<LyapunovEstimate, SolveError<S::Fault>> {
     let mut sys = system.clone();
-    let h = settings.step;
-    let m = settings.steps_per_renormalisation.max(1);
-    let interval = m as f64 * h;
-    let rk = TangentRk4::new(h);
+    let rk = TangentRk4::new(schedule.step);
     let mut y = y0;
     let mut v = [[1.0 / (N as f64).sqrt(); N]];
-    let mut sum = 0.0;
-    let mut history = Vec::new();
-    let total = settings.transient_renormalisations + settings.renormalisations;
-    for k in 0..total {
-        let t = t0 + (k as u64 * m) as f64 * h;
-        y = rk.integrate(&mut sys, t, y, &mut v, m)?;
-        let norm = v[0].iter().map(|x| x * x).sum::<f64>().sqrt();
-        if !(norm > 0.0 && norm.is_finite()) {
-            return Err(SolveError::NonFinite {
-                time: t0 + ((k as u64 + 1) * m) as f64 * h,
-            });
-        }
-        if k >= settings.transient_renormalisations {
-            sum += norm.ln();
-            let j = k + 1 - settings.transient_renormalisations;
-            history.push((j as f64 * interval, sum / (j as f64 * interval)));
-        }
-        v[0].iter_mut().for_each(|x| *x /= norm);
-    }
-    Ok(finish(
-        "tangent",
-        sum,
-        settings.renormalisations as f64 * interval,
-        settings.renormalisations,
-        history,
-    ))
+    let average = schedule.average_growth(|k| {
+        y = rk.integrate(&mut sys, schedule.time(t0, k), y, &mut v, schedule.steps())?;
+        normalise(&mut v[0]).map_err(|_| SolveError::NonFinite {
+            time: schedule.time(t0, k + 1),
+        })
+    })?;
+    Ok(average.finish("tangent", schedule.averaging_span()))
 }
 
 /// Variational largest exponent (per iteration) of a map with Jacobian `jac`.
@@ -345,28 +409,15 @@ pub fn tangent_map<const N: usize>(
         x = f(x);
     }
     let mut v = [1.0 / (N as f64).sqrt(); N];
-    let mut sum = 0.0;
-    let mut history = Vec::with_capacity(iterations);
-    for k in 0..iterations {
+    let schedule = RenormalisationSchedule::per_iteration(iterations);
+    let average = schedule.average_growth(|k| {
         v = mat_vec(&jac(x), &v);
         x = f(x);
-        let norm = v.iter().map(|a| a * a).sum::<f64>().sqrt();
-        if !(norm > 0.0 && norm.is_finite()) {
-            return Err(Error::Analysis(format!(
-                "tangent map: tangent norm {norm} at iteration {k}"
-            )));
-        }
-        sum += norm.ln();
-        history.push(((k + 1) as f64, sum / (k + 1) as f64));
-        v.iter_mut().for_each(|a| *a /= norm);
-    }
-    Ok(finish(
-        "tangent",
-        sum,
-        iterations as f64,
-        iterations,
-        history,
-    ))
+        normalise(&mut v).map_err(|norm| {
+            Error::Analysis(format!("tangent map: tangent norm {norm} at iteration {k}"))
+        })
+    })?;
+    Ok(average.finish("tangent", schedule.averaging_span()))
 }
 
 impl Henon {
@@ -408,54 +459,35 @@ pub fn rotor_largest_exponent(
     reference: Option<&[[f64; 4]]>,
 ) -> Result<LyapunovEstimate> {
     let model = RotorBearing::from_case(case)?;
-    let dt = case.solver.dt;
-    let steps = ((settings.interval / dt).round() as u64).max(1);
-    let intervals = (settings.duration / (steps as f64 * dt)).floor() as usize;
-    let transient = (settings.transient_fraction * intervals as f64).round() as usize;
-    if intervals < transient + 2 {
-        return Err(too_few_intervals(
-            settings.interval,
-            settings.duration,
-            intervals,
-            settings.transient_fraction,
-            2,
-            dt,
-        ));
-    }
+    let schedule = RenormalisationSchedule::over_window(
+        settings.interval,
+        settings.duration,
+        case.solver.dt,
+        settings.transient_fraction,
+        2,
+    )?;
     if !scale.iter().any(|s| *s > 0.0) {
         return Err(Error::Analysis(
             "Lyapunov exponent: the attractor has zero size (an equilibrium); no separation scale"
                 .into(),
         ));
     }
-    let s = BenettinSettings {
-        perturbation: settings.perturbation,
-        step: dt,
-        steps_per_renormalisation: steps,
-        transient_renormalisations: transient,
-        renormalisations: intervals - transient,
-    };
-    let needed = (s.transient_renormalisations + s.renormalisations) * steps as usize + 1;
+    let needed = schedule.total() * schedule.steps() as usize + 1;
+    let d0 = settings.perturbation;
     let result = match reference {
         Some(r) if r.len() >= needed && r[0] == start_state => {
-            benettin_along(&model, start_time, r, scale, s)
+            benettin_along(&model, start_time, r, scale, d0, schedule)
         }
-        _ => benettin_flow(&model, start_time, start_state, scale, s),
+        _ => benettin_flow(&model, start_time, start_state, scale, d0, schedule),
     };
-    result.map_err(|e| match e {
-        SolveError::Rhs { time, fault } => model.fault_error(time, fault),
-        SolveError::NonFinite { time } => Error::Diverged { time },
-        SolveError::StepSizeUnderflow { time, step } => Error::StepSizeUnderflow { time, step },
-        SolveError::StepBudget { time, step, steps } => Error::StepBudget { time, step, steps },
-        SolveError::Sink(e) => e,
-    })
+    result.map_err(|e| crate::simulate::solve_error(&model, e))
 }
 
 /// The error for a steady window of `span` (s) that holds only `intervals` renormalisation
 /// intervals of `analysis.lyapunov_interval` = `requested` (s, rounded to whole solver steps
 /// `dt`) where the analysis needs `n ≥ round(transient_fraction·n) + extra`: it names the key,
 /// its value, the rule and the largest interval that would do.
-pub(crate) fn too_few_intervals(
+fn too_few_intervals(
     requested: f64,
     span: f64,
     intervals: usize,

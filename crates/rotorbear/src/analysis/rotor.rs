@@ -2,7 +2,8 @@
 //! variational equations that give the alignment indices and the tangent exponent.
 
 use super::alignment::{self, AlignmentIndices};
-use super::{analyze_series, envelope, lyapunov, state_ranges, window_start};
+use super::lyapunov::{self, RenormalisationSchedule};
+use super::{analyze_series, envelope, state_ranges, window_start};
 use super::{AnalysisReport, AnalysisSettings};
 use crate::case::{Case, LyapunovMethod, SolverMethod};
 use crate::simulate::StoredSample;
@@ -123,7 +124,7 @@ pub(crate) struct TangentPlan {
     /// Size of the motion per state component ([`isotropic_metric`]).
     pub metric: [f64; 4],
     /// RK4 step and renormalisation schedule.
-    pub settings: alignment::FlowIndexSettings,
+    pub settings: RenormalisationSchedule,
 }
 
 /// The plan of the alignment indices [`analyze`] computes from a run's `samples` (all of
@@ -204,19 +205,8 @@ fn plan_alignment(
     span: f64,
 ) -> Result<TangentPlan> {
     let dt = case.solver.dt;
-    let steps = ((case.analysis.lyapunov_interval / dt).round() as u64).max(1);
-    let intervals = (span / (steps as f64 * dt)).floor() as usize;
-    let transient = (0.1 * intervals as f64).round() as usize;
-    if intervals < transient + 16 {
-        return Err(lyapunov::too_few_intervals(
-            case.analysis.lyapunov_interval,
-            span,
-            intervals,
-            0.1,
-            16,
-            dt,
-        ));
-    }
+    let schedule =
+        RenormalisationSchedule::over_window(case.analysis.lyapunov_interval, span, dt, 0.1, 16)?;
     let metric = isotropic_metric(scale);
     if !metric.iter().any(|m| *m > 0.0) {
         return Err(Error::Analysis(
@@ -230,12 +220,7 @@ fn plan_alignment(
         first_step,
         start_state,
         metric,
-        settings: alignment::FlowIndexSettings {
-            step: dt,
-            steps_per_renormalisation: steps,
-            transient_renormalisations: transient,
-            renormalisations: intervals - transient,
-        },
+        settings: schedule,
     })
 }
 

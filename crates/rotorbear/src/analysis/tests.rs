@@ -1,7 +1,9 @@
 //! Validation of the analyses against answers that did not come from this code.
 
 use super::classify::{classify_map_orbit, ClassifySettings, Motion};
-use super::lyapunov::{benettin_flow, benettin_map, tangent_flow, tangent_map, BenettinSettings};
+use super::lyapunov::{
+    benettin_flow, benettin_map, tangent_flow, tangent_map, RenormalisationSchedule,
+};
 use super::spectrum::Spectrum;
 use super::zero_one::{zero_one_test, ZeroOneSettings};
 use super::*;
@@ -16,15 +18,14 @@ fn within(value: f64, reference: f64, rel: f64) -> bool {
 
 #[test]
 fn lorenz_largest_exponent_benettin_and_tangent() {
-    let s = BenettinSettings {
-        perturbation: 1e-8,
+    let s = RenormalisationSchedule {
         step: 0.005,
         steps_per_renormalisation: 20,
         transient_renormalisations: 100,
         renormalisations: 20_000, // 2000 time units
     };
     let sys = Lorenz::classical();
-    let b = benettin_flow(&sys, 0.0, [1.0, 1.0, 20.0], [1.0; 3], s).unwrap();
+    let b = benettin_flow(&sys, 0.0, [1.0, 1.0, 20.0], [1.0; 3], 1e-8, s).unwrap();
     let t = tangent_flow(&sys, 0.0, [1.0, 1.0, 20.0], s).unwrap();
     eprintln!("Lorenz: Benettin {} tangent {}", b.exponent, t.exponent);
     assert!(
@@ -381,7 +382,7 @@ fn csv_writers_write_headers_and_rows() {
 
 // --- alignment indices, exponent significance and the verdicts built on them -----------------
 
-use super::alignment::{flow_indices, map_indices, FlowIndexSettings, TrendKind};
+use super::alignment::{flow_indices, map_indices, TrendKind};
 use super::convergence::ExponentVerdict;
 use crate::test_problems::{Duffing, HenonHeiles, StandardMap};
 
@@ -502,7 +503,7 @@ fn henon_heiles_regular_and_chaotic_orbits_at_one_eighth() {
             0.0,
             x0,
             [1.0; 4],
-            FlowIndexSettings {
+            RenormalisationSchedule {
                 step: dt,
                 steps_per_renormalisation: 10,
                 transient_renormalisations: 2000,
@@ -548,7 +549,7 @@ fn ueda_attractor_is_chaotic_with_exponent_0_10_and_weak_forcing_is_period_1() {
             s0.t,
             s0.state,
             scale,
-            FlowIndexSettings {
+            RenormalisationSchedule {
                 step: dt,
                 steps_per_renormalisation: 20,
                 transient_renormalisations: 1000,
@@ -608,7 +609,7 @@ fn sheared_torus_is_quasi_periodic_on_a_window_as_short_as_the_papers() {
         0.0,
         x0,
         scale,
-        FlowIndexSettings {
+        RenormalisationSchedule {
             step: dt,
             steps_per_renormalisation: 10,
             transient_renormalisations: intervals / 10,

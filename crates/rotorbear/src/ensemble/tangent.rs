@@ -622,7 +622,7 @@ impl LaneTangent {
     fn renormalise(
         &mut self,
         k: usize,
-        s: &crate::analysis::alignment::FlowIndexSettings,
+        s: &crate::analysis::lyapunov::RenormalisationSchedule,
         time: f64,
     ) {
         let interval = s.steps_per_renormalisation.max(1) as f64 * s.step;
@@ -1323,7 +1323,7 @@ impl LaneTangent {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::{self, alignment::FlowIndexSettings};
+    use crate::analysis::{self, lyapunov::RenormalisationSchedule};
     use crate::simulate::{self, Recorder};
 
     fn case(duration: f64, sets: &[(&str, &str)]) -> Case {
@@ -1551,7 +1551,7 @@ mod tests {
                 kept: None,
                 case: &c,
                 plan: with(&|p| {
-                    p.settings = FlowIndexSettings {
+                    p.settings = RenormalisationSchedule {
                         steps_per_renormalisation: p.settings.steps_per_renormalisation / 2,
                         ..p.settings
                     }
