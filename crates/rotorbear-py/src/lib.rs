@@ -122,12 +122,8 @@ fn run_interruptible<T: Send>(
         let slot = &slot;
         scope.spawn(move || {
             // A panic in the library must not leave the caller waiting forever.
-            let r =
-                std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)).unwrap_or_else(|_| {
-                    Err(Error::Analysis(
-                        "internal error: the computation panicked".into(),
-                    ))
-                });
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(work))
+                .unwrap_or_else(|_| Err(Error::Panicked));
             *slot.0.lock().unwrap_or_else(|p| p.into_inner()) = Some(r);
             slot.1.notify_all();
         });

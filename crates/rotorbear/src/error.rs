@@ -86,9 +86,136 @@ pub enum Error {
         /// Steps taken (the budget).
         steps: u64,
     },
-    /// An analysis could not be computed from the data given.
-    #[error("analysis: {0}")]
-    Analysis(String),
+    /// The steady window holds too few samples for the analysis of a run.
+    #[error("analysis: the steady window holds {samples} samples; at least {needed} are needed (lengthen simulation.duration or raise analysis.steady_fraction)")]
+    WindowTooShort {
+        /// Samples in the window.
+        samples: usize,
+        /// Fewest samples the analysis takes.
+        needed: usize,
+    },
+    /// A record is too short for one analysis of it.
+    #[error("analysis: {analysis} needs at least {needed} samples, got {samples}")]
+    TooFewSamples {
+        /// The analysis, as a sentence names it: `a spectrum`, `an envelope`, `the 0–1 test`.
+        analysis: &'static str,
+        /// Samples given.
+        samples: usize,
+        /// Fewest samples it takes.
+        needed: usize,
+    },
+    /// The samples of a record are not uniformly spaced (to 1e-6 of the mean spacing).
+    #[error("analysis: samples are not uniformly spaced: step {step:e} s at t = {time:e} s, mean {mean_step:e} s")]
+    NonUniformSamples {
+        /// Time of the sample the uneven step starts from (s).
+        time: f64,
+        /// That step (s).
+        step: f64,
+        /// The mean spacing of the record (s).
+        mean_step: f64,
+    },
+    /// A sample's state or acceleration is not finite.
+    #[error("analysis: non-finite sample at t = {time:e} s")]
+    NonFiniteSample {
+        /// Time of the sample (s).
+        time: f64,
+    },
+    /// A record's sampling interval is not a positive finite number.
+    #[error("analysis: sampling interval must be > 0, got {dt}")]
+    SamplingInterval {
+        /// The interval given (s).
+        dt: f64,
+    },
+    /// The x and y records of a spectrum differ in length.
+    #[error("analysis: a spectrum needs x and y of the same length, got {x} and {y}")]
+    RecordLengths {
+        /// Samples of x.
+        x: usize,
+        /// Samples of y.
+        y: usize,
+    },
+    /// A Fourier transform refused its buffers (a defect of rotorbear, not of the input).
+    #[error("analysis: {transform} failed: {source}")]
+    Fft {
+        /// The transform: `FFT`, `inverse FFT`, `0–1 test autocorrelation FFT`.
+        transform: &'static str,
+        /// The transform's error.
+        #[source]
+        source: realfft::FftError,
+    },
+    /// An envelope's pass band is not inside [0, Nyquist].
+    #[error("analysis: envelope band [{low_hz}, {high_hz}] Hz must satisfy 0 ≤ low < high ≤ the Nyquist frequency {nyquist_hz} Hz")]
+    EnvelopeBand {
+        /// Lower edge (Hz).
+        low_hz: f64,
+        /// Upper edge (Hz).
+        high_hz: f64,
+        /// Half the sampling rate (Hz).
+        nyquist_hz: f64,
+    },
+    /// No envelope band forms about the contact resonance of a rotor case.
+    #[error("analysis: no envelope band: the contact resonance {resonance_hz} Hz gives [{low_hz}, {high_hz}] Hz; set analysis.envelope_band")]
+    NoEnvelopeBand {
+        /// The larger natural frequency of the linearised bearing (Hz).
+        resonance_hz: f64,
+        /// Lower edge of the band it gives (Hz).
+        low_hz: f64,
+        /// Upper edge (Hz).
+        high_hz: f64,
+    },
+    /// An optional analysis was not computed, for the reason given.
+    #[error("analysis: not computed ({reason})")]
+    NotComputed {
+        /// Why, e.g. `analysis.envelope = false`.
+        reason: &'static str,
+    },
+    /// The shaft does not turn, so there are no bearing frequencies to analyse.
+    #[error("analysis: the shaft does not turn")]
+    ShaftAtRest,
+    /// The motion has zero size (an equilibrium): deviations have no scale to be measured in.
+    #[error("analysis: {analysis}: the motion has zero size (an equilibrium)")]
+    Equilibrium {
+        /// The analysis: `Lyapunov exponent`, `alignment indices`.
+        analysis: &'static str,
+    },
+    /// A deviation of a map's exponent or alignment indices became zero or not finite.
+    #[error("analysis: {method}: {quantity} {value} at iteration {iteration} (orbit escaped or collapsed)")]
+    DeviationLost {
+        /// The method: `Benettin map`, `tangent map`, `alignment indices`.
+        method: &'static str,
+        /// What was measured: `separation`, `tangent norm`, `deviation norm`.
+        quantity: &'static str,
+        /// Its value (0, infinite or NaN).
+        value: f64,
+        /// Iteration of the map, from 0 after the transient.
+        iteration: usize,
+    },
+    /// The 0–1 test was given no frequencies c to average over.
+    #[error("analysis: the 0–1 test needs c_count ≥ 1")]
+    ZeroOneWithoutFrequencies,
+    /// A contact law could not be evaluated where the bearing is linearised.
+    #[error("analysis: contact law at δ = {interference:e} m: {fault:?}")]
+    ContactLaw {
+        /// The interference (m).
+        interference: f64,
+        /// Why the law failed.
+        fault: crate::contact::ContactFault,
+    },
+    /// A row of a table has another number of cells than its header or schema.
+    #[error("{table}: a row has {cells} cells, the {expected_from} {expected}")]
+    RowLength {
+        /// The table: its file, or `table <name>`.
+        table: String,
+        /// Cells of the row.
+        cells: usize,
+        /// `header` or `schema`.
+        expected_from: &'static str,
+        /// Cells the header or schema has.
+        expected: usize,
+    },
+    /// The computation panicked (a defect of rotorbear); the Python bindings report it so.
+    #[error("internal error: the computation panicked")]
+    Panicked,
     /// The caller asked the computation to stop ([`crate::interrupt::request`], e.g. on Ctrl-C).
     #[error("interrupted")]
     Interrupted,
@@ -116,7 +243,10 @@ impl Error {
     /// True for errors caused by the input (case, overrides, or a run that the input made
     /// diverge), which the CLI reports with exit code 2.
     pub fn is_input_error(&self) -> bool {
-        !matches!(self, Error::Io { .. } | Error::Interrupted)
+        !matches!(
+            self,
+            Error::Io { .. } | Error::Interrupted | Error::Panicked | Error::Fft { .. }
+        )
     }
 }
 

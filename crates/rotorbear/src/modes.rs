@@ -167,7 +167,10 @@ pub struct Modes {
 }
 
 fn tangent(contact: &BallContact, delta: f64) -> std::result::Result<(f64, f64, u8, f64), Error> {
-    let map = |f| Error::Analysis(format!("contact law at δ = {delta:e} m: {f:?}"));
+    let map = |f| Error::ContactLaw {
+        interference: delta,
+        fault: f,
+    };
     let e0 = contact.evaluate(delta).map_err(map)?;
     let h = 1e-6 * delta;
     let lo = contact.evaluate(delta - h).map_err(map)?;

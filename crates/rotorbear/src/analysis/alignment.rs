@@ -456,10 +456,11 @@ pub fn map_indices<const N: usize>(
     } else {
         map_indices_k::<N, 2>(f, jac, x, metric, iterations)
     };
-    indices.map_err(|(iteration, norm)| {
-        Error::Analysis(format!(
-            "alignment indices: a deviation vector collapsed or overflowed (norm {norm} at iteration {iteration})"
-        ))
+    indices.map_err(|(iteration, norm)| Error::DeviationLost {
+        method: "alignment indices",
+        quantity: "deviation norm",
+        value: norm,
+        iteration,
     })
 }
 

@@ -20,16 +20,19 @@ use serde::{Deserialize, Serialize};
 pub fn envelope(signal: &[f64], dt: f64, band: (f64, f64)) -> Result<Vec<f64>> {
     let n = signal.len();
     if n < 8 {
-        return Err(Error::Analysis(format!(
-            "an envelope needs at least 8 samples, got {n}"
-        )));
+        return Err(Error::TooFewSamples {
+            analysis: "an envelope",
+            samples: n,
+            needed: 8,
+        });
     }
     let nyquist = 0.5 / dt;
     if !(band.0 >= 0.0 && band.0 < band.1 && band.1 <= nyquist) {
-        return Err(Error::Analysis(format!(
-            "envelope band [{}, {}] Hz must satisfy 0 ≤ low < high ≤ the Nyquist frequency {nyquist} Hz",
-            band.0, band.1
-        )));
+        return Err(Error::EnvelopeBand {
+            low_hz: band.0,
+            high_hz: band.1,
+            nyquist_hz: nyquist,
+        });
     }
     // this thread's plans for n (built once per length; a plan is the same whoever builds it)
     let (forward, inverse) = super::fft_cache::plans(n);
@@ -37,7 +40,10 @@ pub fn envelope(signal: &[f64], dt: f64, band: (f64, f64)) -> Result<Vec<f64>> {
     let mut spectrum = forward.make_output_vec();
     forward
         .process(&mut input, &mut spectrum)
-        .map_err(|e| Error::Analysis(format!("FFT failed: {e}")))?;
+        .map_err(|e| Error::Fft {
+            transform: "FFT",
+            source: e,
+        })?;
     let df = 1.0 / (n as f64 * dt);
     let last = spectrum.len() - 1;
     for (k, c) in spectrum.iter_mut().enumerate() {
@@ -53,10 +59,16 @@ pub fn envelope(signal: &[f64], dt: f64, band: (f64, f64)) -> Result<Vec<f64>> {
     let mut quadrature = inverse.make_output_vec();
     inverse
         .process(&mut spectrum, &mut band_passed)
-        .map_err(|e| Error::Analysis(format!("inverse FFT failed: {e}")))?;
+        .map_err(|e| Error::Fft {
+            transform: "inverse FFT",
+            source: e,
+        })?;
     inverse
         .process(&mut hilbert, &mut quadrature)
-        .map_err(|e| Error::Analysis(format!("inverse FFT failed: {e}")))?;
+        .map_err(|e| Error::Fft {
+            transform: "inverse FFT",
+            source: e,
+        })?;
     let scale = 1.0 / n as f64;
     Ok(band_passed
         .iter()
@@ -360,9 +372,11 @@ pub fn case_band(
     let lo = (fr - half).max(1.5 * freqs.shaft_hz);
     let hi = (fr + half).min(nyquist);
     if !(fr.is_finite() && lo < hi) {
-        return Err(Error::Analysis(format!(
-            "no envelope band: the contact resonance {fr} Hz gives [{lo}, {hi}] Hz; set analysis.envelope_band"
-        )));
+        return Err(Error::NoEnvelopeBand {
+            resonance_hz: fr,
+            low_hz: lo,
+            high_hz: hi,
+        });
     }
     Ok((
         (lo, hi),
@@ -387,19 +401,19 @@ pub fn for_case(
     let tol = 1.5 * spec.resolution_hz;
     let dt = report.window.dt;
     let envelope = if !case.analysis.envelope {
-        Err(Error::Analysis(
-            "not computed (analysis.envelope = false)".into(),
-        ))
+        Err(Error::NotComputed {
+            reason: "analysis.envelope = false",
+        })
     } else if !with_envelope {
-        Err(Error::Analysis(
-            "not computed (a sweep point: its tables hold no envelope)".into(),
-        ))
+        Err(Error::NotComputed {
+            reason: "a sweep point: its tables hold no envelope",
+        })
     } else if freqs.shaft_hz > 0.0 {
         case_band(case, &freqs, dt).and_then(|(band, source)| {
             analyse(x, y, dt, band, source, &freqs, case.analysis.line_threshold)
         })
     } else {
-        Err(Error::Analysis("the shaft does not turn".into()))
+        Err(Error::ShaftAtRest)
     };
     let (envelope, skipped) = match envelope {
         Ok(e) => (Some(e), None),

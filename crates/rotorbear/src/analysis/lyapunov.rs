@@ -364,10 +364,11 @@ pub fn benettin_map<const N: usize>(
     let average = schedule.average_growth(|k| {
         a = f(a);
         b = f(b);
-        pull_back(&a, &mut b, &scale, perturbation).map_err(|d| {
-            Error::Analysis(format!(
-                "Benettin map: separation {d} at iteration {k} (orbit escaped or collapsed)"
-            ))
+        pull_back(&a, &mut b, &scale, perturbation).map_err(|d| Error::DeviationLost {
+            method: "Benettin map",
+            quantity: "separation",
+            value: d,
+            iteration: k,
         })
     })?;
     Ok(average.finish("benettin", schedule.averaging_span()))
@@ -413,8 +414,11 @@ pub fn tangent_map<const N: usize>(
     let average = schedule.average_growth(|k| {
         v = mat_vec(&jac(x), &v);
         x = f(x);
-        normalise(&mut v).map_err(|norm| {
-            Error::Analysis(format!("tangent map: tangent norm {norm} at iteration {k}"))
+        normalise(&mut v).map_err(|norm| Error::DeviationLost {
+            method: "tangent map",
+            quantity: "tangent norm",
+            value: norm,
+            iteration: k,
         })
     })?;
     Ok(average.finish("tangent", schedule.averaging_span()))
@@ -467,10 +471,9 @@ pub fn rotor_largest_exponent(
         2,
     )?;
     if !scale.iter().any(|s| *s > 0.0) {
-        return Err(Error::Analysis(
-            "Lyapunov exponent: the attractor has zero size (an equilibrium); no separation scale"
-                .into(),
-        ));
+        return Err(Error::Equilibrium {
+            analysis: "Lyapunov exponent",
+        });
     }
     let needed = schedule.total() * schedule.steps() as usize + 1;
     let d0 = settings.perturbation;

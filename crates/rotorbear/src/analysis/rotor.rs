@@ -209,9 +209,9 @@ fn plan_alignment(
         RenormalisationSchedule::over_window(case.analysis.lyapunov_interval, span, dt, 0.1, 16)?;
     let metric = isotropic_metric(scale);
     if !metric.iter().any(|m| *m > 0.0) {
-        return Err(Error::Analysis(
-            "alignment indices: the motion has zero size (an equilibrium)".into(),
-        ));
+        return Err(Error::Equilibrium {
+            analysis: "alignment indices",
+        });
     }
     let (grid_origin, first_step) = step_grid_of(start_time, dt);
     Ok(TangentPlan {

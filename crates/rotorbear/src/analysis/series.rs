@@ -140,28 +140,26 @@ pub fn analyze_series(
 fn uniform_step(samples: &[StoredSample]) -> Result<f64> {
     let n = samples.len();
     if n < 16 {
-        return Err(Error::Analysis(format!(
-            "the steady window holds {n} samples; at least 16 are needed (lengthen simulation.duration or raise analysis.steady_fraction)"
-        )));
+        return Err(Error::WindowTooShort {
+            samples: n,
+            needed: 16,
+        });
     }
     let dt = (samples[n - 1].t - samples[0].t) / (n - 1) as f64;
     if let Some(w) = samples
         .windows(2)
         .find(|w| ((w[1].t - w[0].t) - dt).abs() > 1e-6 * dt)
     {
-        return Err(Error::Analysis(format!(
-            "samples are not uniformly spaced: step {:e} s at t = {:e} s, mean {dt:e} s",
-            w[1].t - w[0].t,
-            w[0].t
-        )));
+        return Err(Error::NonUniformSamples {
+            time: w[0].t,
+            step: w[1].t - w[0].t,
+            mean_step: dt,
+        });
     }
     if let Some(s) = samples.iter().find(|s| {
         !(s.state.iter().all(|v| v.is_finite()) && s.acceleration.iter().all(|v| v.is_finite()))
     }) {
-        return Err(Error::Analysis(format!(
-            "non-finite sample at t = {:e} s",
-            s.t
-        )));
+        return Err(Error::NonFiniteSample { time: s.t });
     }
     Ok(dt)
 }

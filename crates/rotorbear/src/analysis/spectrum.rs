@@ -44,14 +44,14 @@ pub struct Line {
 /// Checks what every spectrum needs: at least 8 samples and a finite positive `dt`.
 fn check_record(n: usize, dt: f64) -> Result<()> {
     if n < 8 {
-        return Err(Error::Analysis(format!(
-            "a spectrum needs at least 8 samples, got {n}"
-        )));
+        return Err(Error::TooFewSamples {
+            analysis: "a spectrum",
+            samples: n,
+            needed: 8,
+        });
     }
     if !(dt > 0.0 && dt.is_finite()) {
-        return Err(Error::Analysis(format!(
-            "sampling interval must be > 0, got {dt}"
-        )));
+        return Err(Error::SamplingInterval { dt });
     }
     Ok(())
 }
@@ -115,8 +115,10 @@ pub fn amplitude_spectrum(signal: &[f64], dt: f64) -> Result<Vec<f64>> {
         for ((i, v), w) in c.input.iter_mut().zip(signal).zip(&c.window) {
             *i = (v - mean) * w;
         }
-        c.process()
-            .map_err(|e| Error::Analysis(format!("FFT failed: {e}")))?;
+        c.process().map_err(|e| Error::Fft {
+            transform: "FFT",
+            source: e,
+        })?;
         let gain = c.gain;
         Ok(c.output
             .iter()
@@ -148,10 +150,7 @@ pub(crate) fn magnitude(a: f64, b: f64) -> f64 {
 fn amplitude_spectra_pair(x: &[f64], y: &[f64], dt: f64) -> Result<(Vec<f64>, Vec<f64>)> {
     let n = x.len();
     if y.len() != n {
-        return Err(Error::Analysis(format!(
-            "a spectrum needs x and y of the same length, got {n} and {}",
-            y.len()
-        )));
+        return Err(Error::RecordLengths { x: n, y: y.len() });
     }
     check_record(n, dt)?;
     let mean_x = x.iter().sum::<f64>() / n as f64;

@@ -289,7 +289,10 @@ impl<'a> Displacement<'a> {
                 &mut self.correlation,
                 &mut self.inverse_scratch,
             )
-            .map_err(|e| Error::Analysis(format!("0–1 test autocorrelation: {e}")))?;
+            .map_err(|e| Error::Fft {
+                transform: "0–1 test autocorrelation FFT",
+                source: e,
+            })?;
         let e1 = unit(1.0, c);
         let e1_minus_1 = e1 - 1.0;
         let mu = self.mean;
@@ -349,12 +352,14 @@ pub fn zero_one_test(phi: &[f64], settings: ZeroOneSettings) -> Result<ZeroOne> 
     let phi = &phi[phi.len().saturating_sub(settings.max_points)..];
     let n = phi.len();
     if n < 100 {
-        return Err(Error::Analysis(format!(
-            "the 0–1 test needs at least 100 samples, got {n}"
-        )));
+        return Err(Error::TooFewSamples {
+            analysis: "the 0–1 test",
+            samples: n,
+            needed: 100,
+        });
     }
     if settings.c_count == 0 {
-        return Err(Error::Analysis("the 0–1 test needs c_count ≥ 1".into()));
+        return Err(Error::ZeroOneWithoutFrequencies);
     }
     let mean = phi.iter().sum::<f64>() / n as f64;
     let sd = (phi.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n as f64).sqrt();

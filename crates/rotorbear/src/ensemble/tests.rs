@@ -386,7 +386,10 @@ fn an_observer_error_stops_only_its_own_lane() {
     impl Observer for FailAt {
         fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
             if s.index == self.0 {
-                return Err(Error::Analysis(format!("stop at {}", s.index)));
+                return Err(Error::Io {
+                    path: format!("stop at {}", s.index),
+                    source: std::io::Error::other("the observer stops"),
+                });
             }
             Ok(())
         }
@@ -400,7 +403,7 @@ fn an_observer_error_stops_only_its_own_lane() {
     let got = run(&mut runs);
     assert_eq!(
         got[0].as_ref().unwrap_err().to_string(),
-        "analysis: stop at 100"
+        "stop at 100: the observer stops"
     );
     let scalar = simulate::run(&cases[1], &mut FailAt(u64::MAX)).unwrap();
     assert_eq!(report_bits(got[1].as_ref().unwrap()), report_bits(&scalar));

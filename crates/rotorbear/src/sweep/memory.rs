@@ -51,12 +51,12 @@ impl Table {
         for line in text.lines() {
             let cells = split_csv(line);
             if cells.len() != self.columns.len() {
-                return Err(Error::Analysis(format!(
-                    "table {}: a row has {} cells, the schema {}",
-                    self.schema.name,
-                    cells.len(),
-                    self.columns.len()
-                )));
+                return Err(Error::RowLength {
+                    table: format!("table {}", self.schema.name),
+                    cells: cells.len(),
+                    expected_from: "schema",
+                    expected: self.columns.len(),
+                });
             }
             for (column, cell) in self.columns.iter_mut().zip(cells) {
                 match column {

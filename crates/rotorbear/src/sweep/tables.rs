@@ -139,11 +139,12 @@ pub fn csv_text_to_parquet(
             };
             let parts: Vec<&str> = split_csv(text);
             if parts.len() != ncol {
-                return Err(Error::Analysis(format!(
-                    "{}: a row has {} cells, the header {ncol}",
-                    csv.display(),
-                    parts.len()
-                )));
+                return Err(Error::RowLength {
+                    table: csv.display().to_string(),
+                    cells: parts.len(),
+                    expected_from: "header",
+                    expected: ncol,
+                });
             }
             for (c, p) in columns.iter_mut().zip(parts) {
                 match c {
