@@ -19,7 +19,9 @@
 //! any other decay that has not yet reached the threshold is reported with the time at which
 //! its exponential trend would.
 
-use super::lyapunov::{thin_history, GrowthAverage, LyapunovEstimate, RenormalisationSchedule};
+use super::lyapunov::{
+    iterated, thin_history, GrowthAverage, LyapunovEstimate, RenormalisationSchedule,
+};
 use crate::solver::{SolveError, TangentRk4, Variational};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -447,10 +449,7 @@ pub fn map_indices<const N: usize>(
     transient: usize,
     iterations: usize,
 ) -> Result<AlignmentIndices> {
-    let mut x = x0;
-    for _ in 0..transient {
-        x = f(x);
-    }
+    let x = iterated(&mut f, x0, transient);
     let indices = if N >= 3 {
         map_indices_k::<N, 3>(f, jac, x, metric, iterations)
     } else {

@@ -10,6 +10,7 @@
 //! spectrum shows f_d and its harmonics however high the carrier is.
 
 use super::spectrum::{Line, Spectrum};
+use super::{fft_failed, require_samples};
 use crate::bearing::CharacteristicFrequencies;
 use crate::{Error, Result};
 use realfft::num_complex::Complex;
@@ -19,13 +20,7 @@ use serde::{Deserialize, Serialize};
 /// `[band.0, band.1]` Hz.
 pub fn envelope(signal: &[f64], dt: f64, band: (f64, f64)) -> Result<Vec<f64>> {
     let n = signal.len();
-    if n < 8 {
-        return Err(Error::TooFewSamples {
-            analysis: "an envelope",
-            samples: n,
-            needed: 8,
-        });
-    }
+    require_samples("an envelope", n, 8)?;
     let nyquist = 0.5 / dt;
     if !(band.0 >= 0.0 && band.0 < band.1 && band.1 <= nyquist) {
         return Err(Error::EnvelopeBand {
@@ -40,10 +35,7 @@ pub fn envelope(signal: &[f64], dt: f64, band: (f64, f64)) -> Result<Vec<f64>> {
     let mut spectrum = forward.make_output_vec();
     forward
         .process(&mut input, &mut spectrum)
-        .map_err(|e| Error::Fft {
-            transform: "FFT",
-            source: e,
-        })?;
+        .map_err(fft_failed("FFT"))?;
     let df = 1.0 / (n as f64 * dt);
     let last = spectrum.len() - 1;
     for (k, c) in spectrum.iter_mut().enumerate() {
@@ -59,16 +51,10 @@ pub fn envelope(signal: &[f64], dt: f64, band: (f64, f64)) -> Result<Vec<f64>> {
     let mut quadrature = inverse.make_output_vec();
     inverse
         .process(&mut spectrum, &mut band_passed)
-        .map_err(|e| Error::Fft {
-            transform: "inverse FFT",
-            source: e,
-        })?;
+        .map_err(fft_failed("inverse FFT"))?;
     inverse
         .process(&mut hilbert, &mut quadrature)
-        .map_err(|e| Error::Fft {
-            transform: "inverse FFT",
-            source: e,
-        })?;
+        .map_err(fft_failed("inverse FFT"))?;
     let scale = 1.0 / n as f64;
     Ok(band_passed
         .iter()

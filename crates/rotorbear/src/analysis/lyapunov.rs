@@ -345,6 +345,15 @@ pub fn benettin_along<const N: usize, S: OdeSystem<N> + Clone>(
     Ok(average.finish("benettin", schedule.averaging_span()))
 }
 
+/// `x0` after `n` iterations of the map `f` (a transient).
+pub(crate) fn iterated<const N: usize>(
+    f: &mut impl FnMut([f64; N]) -> [f64; N],
+    x0: [f64; N],
+    n: usize,
+) -> [f64; N] {
+    (0..n).fold(x0, |x, _| f(x))
+}
+
 /// Benettin two-trajectory largest exponent (per iteration) of the map `f` from `x0`.
 /// `scale` as in [`benettin_flow`]; renormalised every iteration.
 pub fn benettin_map<const N: usize>(
@@ -355,10 +364,7 @@ pub fn benettin_map<const N: usize>(
     transient: usize,
     iterations: usize,
 ) -> Result<LyapunovEstimate> {
-    let mut a = x0;
-    for _ in 0..transient {
-        a = f(a);
-    }
+    let mut a = iterated(&mut f, x0, transient);
     let mut b = perturbed(a, &scale, perturbation);
     let schedule = RenormalisationSchedule::per_iteration(iterations);
     let average = schedule.average_growth(|k| {
@@ -405,10 +411,7 @@ pub fn tangent_map<const N: usize>(
     transient: usize,
     iterations: usize,
 ) -> Result<LyapunovEstimate> {
-    let mut x = x0;
-    for _ in 0..transient {
-        x = f(x);
-    }
+    let mut x = iterated(&mut f, x0, transient);
     let mut v = [1.0 / (N as f64).sqrt(); N];
     let schedule = RenormalisationSchedule::per_iteration(iterations);
     let average = schedule.average_growth(|k| {

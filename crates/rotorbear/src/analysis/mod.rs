@@ -43,7 +43,7 @@ pub use series::{analyze_series, state_ranges, MIN_ZERO_ONE_POINTS};
 pub use writers::{write_envelope_csv, write_orbit_csv, write_poincare_csv, write_spectrum_csv};
 
 use crate::case::Case;
-use crate::Result;
+use crate::{Error, Result};
 use classify::ClassifySettings;
 use serde::{Deserialize, Serialize};
 
@@ -114,6 +114,23 @@ impl AnalysisSettings {
 }
 
 pub use crate::simulate::steady_start as window_start;
+
+/// `Ok` when a record of `samples` is long enough for `analysis` (at least `needed`).
+fn require_samples(analysis: &'static str, samples: usize, needed: usize) -> Result<()> {
+    if samples < needed {
+        return Err(Error::TooFewSamples {
+            analysis,
+            samples,
+            needed,
+        });
+    }
+    Ok(())
+}
+
+/// The error of a failed `transform` (`FFT`, `inverse FFT`, …).
+fn fft_failed(transform: &'static str) -> impl FnOnce(realfft::FftError) -> Error {
+    move |source| Error::Fft { transform, source }
+}
 
 #[cfg(test)]
 mod tests;

@@ -8,6 +8,7 @@
 //! *Proc. IEEE* 66 (1978) 51; Grandke, *IEEE Trans. Instrum. Meas.* 32 (1983) 350).
 //! Lines are then labelled as combinations `m·f_shaft + k·f_ballpass` of the forcing clocks.
 
+use super::{fft_failed, require_samples};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 
@@ -43,13 +44,7 @@ pub struct Line {
 
 /// Checks what every spectrum needs: at least 8 samples and a finite positive `dt`.
 fn check_record(n: usize, dt: f64) -> Result<()> {
-    if n < 8 {
-        return Err(Error::TooFewSamples {
-            analysis: "a spectrum",
-            samples: n,
-            needed: 8,
-        });
-    }
+    require_samples("a spectrum", n, 8)?;
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(Error::SamplingInterval { dt });
     }
@@ -115,10 +110,7 @@ pub fn amplitude_spectrum(signal: &[f64], dt: f64) -> Result<Vec<f64>> {
         for ((i, v), w) in c.input.iter_mut().zip(signal).zip(&c.window) {
             *i = (v - mean) * w;
         }
-        c.process().map_err(|e| Error::Fft {
-            transform: "FFT",
-            source: e,
-        })?;
+        c.process().map_err(fft_failed("FFT"))?;
         let gain = c.gain;
         Ok(c.output
             .iter()

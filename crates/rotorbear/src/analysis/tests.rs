@@ -16,6 +16,15 @@ fn within(value: f64, reference: f64, rel: f64) -> bool {
     (value - reference).abs() <= rel * reference.abs()
 }
 
+/// Fails unless `value` is within `rel` of `reference`.
+#[track_caller]
+fn assert_within(value: f64, reference: f64, rel: f64) {
+    assert!(
+        within(value, reference, rel),
+        "{value} is not within {rel} of {reference}"
+    );
+}
+
 #[test]
 fn lorenz_largest_exponent_benettin_and_tangent() {
     let s = RenormalisationSchedule {
@@ -28,16 +37,8 @@ fn lorenz_largest_exponent_benettin_and_tangent() {
     let b = benettin_flow(&sys, 0.0, [1.0, 1.0, 20.0], [1.0; 3], 1e-8, s).unwrap();
     let t = tangent_flow(&sys, 0.0, [1.0, 1.0, 20.0], s).unwrap();
     eprintln!("Lorenz: Benettin {} tangent {}", b.exponent, t.exponent);
-    assert!(
-        within(b.exponent, Lorenz::LARGEST_LYAPUNOV, 0.03),
-        "{}",
-        b.exponent
-    );
-    assert!(
-        within(t.exponent, Lorenz::LARGEST_LYAPUNOV, 0.03),
-        "{}",
-        t.exponent
-    );
+    assert_within(b.exponent, Lorenz::LARGEST_LYAPUNOV, 0.03);
+    assert_within(t.exponent, Lorenz::LARGEST_LYAPUNOV, 0.03);
     assert!(b.history.len() <= 202 && b.history.last().unwrap().1 == b.exponent);
 }
 
@@ -47,16 +48,8 @@ fn henon_largest_exponent() {
     let b = benettin_map(|p| h.map(p), [0.1, 0.1], [1.0, 1.0], 1e-9, 1000, 200_000).unwrap();
     let t = tangent_map(|p| h.map(p), |p| h.jacobian(p), [0.1, 0.1], 1000, 200_000).unwrap();
     eprintln!("Hénon: Benettin {} tangent {}", b.exponent, t.exponent);
-    assert!(
-        within(b.exponent, Henon::LARGEST_LYAPUNOV, 0.03),
-        "{}",
-        b.exponent
-    );
-    assert!(
-        within(t.exponent, Henon::LARGEST_LYAPUNOV, 0.03),
-        "{}",
-        t.exponent
-    );
+    assert_within(b.exponent, Henon::LARGEST_LYAPUNOV, 0.03);
+    assert_within(t.exponent, Henon::LARGEST_LYAPUNOV, 0.03);
 }
 
 fn logistic_orbit(r: f64, n: usize) -> Vec<[f64; 1]> {

@@ -1,5 +1,6 @@
 //! The analysis's CSV tables: Poincaré sections, spectra and orbits.
 
+use super::spectrum::Spectrum;
 use super::AnalysisReport;
 use crate::simulate::StoredSample;
 use crate::{Error, Result};
@@ -35,40 +36,38 @@ pub fn write_poincare_csv(
 
 /// Writes `spectrum.csv`: `frequency_hz,amplitude_x,amplitude_y` (Hz, m, m).
 pub fn write_spectrum_csv(
-    mut w: impl std::io::Write,
+    w: impl std::io::Write,
     report: &AnalysisReport,
     path: &str,
 ) -> Result<()> {
-    writeln!(w, "frequency_hz,amplitude_x,amplitude_y").map_err(io_err(path))?;
-    let s = &report.spectrum_bins;
-    for ((f, ax), ay) in s.frequencies.iter().zip(&s.amplitude_x).zip(&s.amplitude_y) {
-        writeln!(w, "{f},{ax:e},{ay:e}").map_err(io_err(path))?;
-    }
-    w.flush().map_err(io_err(path))
+    write_bins(w, &report.spectrum_bins, f64::INFINITY, path)
 }
 
 /// Writes the envelope spectrum `frequency_hz,amplitude_x,amplitude_y` (m) from 0 to the pass
 /// band's width — the range a demodulated envelope can carry (its content above that is the
 /// band-pass's leakage). `Ok(false)` and nothing written when the report has no envelope.
 pub fn write_envelope_csv(
-    mut w: impl std::io::Write,
+    w: impl std::io::Write,
     report: &AnalysisReport,
     path: &str,
 ) -> Result<bool> {
     let Some(env) = &report.envelope else {
         return Ok(false);
     };
-    let top = env.band_hz[1] - env.band_hz[0];
+    write_bins(w, &env.bins, env.band_hz[1] - env.band_hz[0], path)?;
+    Ok(true)
+}
+
+/// Writes `frequency_hz,amplitude_x,amplitude_y` of the bins of `s` up to `top` (Hz).
+fn write_bins(mut w: impl std::io::Write, s: &Spectrum, top: f64, path: &str) -> Result<()> {
     writeln!(w, "frequency_hz,amplitude_x,amplitude_y").map_err(io_err(path))?;
-    let s = &env.bins;
     for ((f, ax), ay) in s.frequencies.iter().zip(&s.amplitude_x).zip(&s.amplitude_y) {
         if *f > top {
             break;
         }
         writeln!(w, "{f},{ax:e},{ay:e}").map_err(io_err(path))?;
     }
-    w.flush().map_err(io_err(path))?;
-    Ok(true)
+    w.flush().map_err(io_err(path))
 }
 
 /// Writes orbit and phase-portrait data `t,x,vx,y,vy` (x–y orbit, x–ẋ and y–ẏ portraits),

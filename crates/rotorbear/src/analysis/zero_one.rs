@@ -47,6 +47,7 @@
 //! but at lags where M_c(n) is 1e-4 of them, ≤ 3.7e-12 there); K moved ≤ 4.5e-13 from the
 //! direct O(N·n_cut) implementation it replaced (docs/performance.md, session 7).
 
+use super::{fft_failed, require_samples};
 use crate::{Error, Result};
 use realfft::num_complex::Complex;
 use realfft::ComplexToReal;
@@ -289,10 +290,7 @@ impl<'a> Displacement<'a> {
                 &mut self.correlation,
                 &mut self.inverse_scratch,
             )
-            .map_err(|e| Error::Fft {
-                transform: "0–1 test autocorrelation FFT",
-                source: e,
-            })?;
+            .map_err(fft_failed("0–1 test autocorrelation FFT"))?;
         let e1 = unit(1.0, c);
         let e1_minus_1 = e1 - 1.0;
         let mu = self.mean;
@@ -351,13 +349,7 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
 pub fn zero_one_test(phi: &[f64], settings: ZeroOneSettings) -> Result<ZeroOne> {
     let phi = &phi[phi.len().saturating_sub(settings.max_points)..];
     let n = phi.len();
-    if n < 100 {
-        return Err(Error::TooFewSamples {
-            analysis: "the 0–1 test",
-            samples: n,
-            needed: 100,
-        });
-    }
+    require_samples("the 0–1 test", n, 100)?;
     if settings.c_count == 0 {
         return Err(Error::ZeroOneWithoutFrequencies);
     }
