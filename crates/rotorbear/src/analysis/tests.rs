@@ -151,8 +151,8 @@ fn forcing_settings(period: f64) -> AnalysisSettings {
     }
 }
 
-#[test]
-fn linear_oscillator_strobe_fixed_point_and_spectrum_amplitude() {
+/// A 5 Hz oscillator (ζ = 0.05) forced at 3.7 Hz, and the forcing's angular frequency.
+fn oscillator_at_3_7_hz() -> (LinearOscillator, f64) {
     let w = 2.0 * std::f64::consts::PI * 3.7;
     let osc = LinearOscillator {
         natural_frequency: 2.0 * std::f64::consts::PI * 5.0,
@@ -160,6 +160,12 @@ fn linear_oscillator_strobe_fixed_point_and_spectrum_amplitude() {
         forcing: 40.0,
         forcing_frequency: w,
     };
+    (osc, w)
+}
+
+#[test]
+fn linear_oscillator_strobe_fixed_point_and_spectrum_amplitude() {
+    let (osc, w) = oscillator_at_3_7_hz();
     let samples = oscillator_samples(osc, 1e-3, 20.0, 60.0);
     let period = 2.0 * std::f64::consts::PI / w;
     let r = analyze_series(&samples, &forcing_settings(period), None, None).unwrap();
@@ -254,13 +260,7 @@ fn classification_is_invariant_to_scaling_the_signal() {
         let kb = b.classification.evidence.zero_one_k.unwrap();
         assert!((ka - kb).abs() < 1e-9, "{ka} {kb}");
     }
-    let w = 2.0 * std::f64::consts::PI * 3.7;
-    let osc = LinearOscillator {
-        natural_frequency: 2.0 * std::f64::consts::PI * 5.0,
-        damping_ratio: 0.05,
-        forcing: 40.0,
-        forcing_frequency: w,
-    };
+    let (osc, w) = oscillator_at_3_7_hz();
     let s = oscillator_samples(osc, 1e-3, 20.0, 40.0);
     let big: Vec<StoredSample> = s
         .iter()
@@ -472,13 +472,7 @@ fn autonomous_settings() -> AnalysisSettings {
     AnalysisSettings {
         clocks: Vec::new(),
         shaft_hz: 0.0,
-        ball_pass_hz: 0.0,
-        reference_period: 1.0,
-        period_tolerance: 1e-3,
-        max_period: 12,
-        line_threshold: 1e-3,
-        zero_one: true,
-        classify: ClassifySettings::default(),
+        ..forcing_settings(1.0)
     }
 }
 
