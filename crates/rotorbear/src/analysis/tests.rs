@@ -1,7 +1,10 @@
 //! Validation of the analyses against answers that did not come from this code.
 
 use super::classify::{classify_map_orbit, ClassifySettings, Motion};
-use super::lyapunov::{benettin_flow, benettin_map, tangent_flow, tangent_map, BenettinSettings};
+use super::lyapunov::{
+    benettin_flow, benettin_map, tangent_flow, tangent_map, RenormalisationSchedule,
+};
+use super::spectrum::Spectrum;
 use super::zero_one::{zero_one_test, ZeroOneSettings};
 use super::*;
 use crate::case::Case;
@@ -13,29 +16,29 @@ fn within(value: f64, reference: f64, rel: f64) -> bool {
     (value - reference).abs() <= rel * reference.abs()
 }
 
+/// Fails unless `value` is within `rel` of `reference`.
+#[track_caller]
+fn assert_within(value: f64, reference: f64, rel: f64) {
+    assert!(
+        within(value, reference, rel),
+        "{value} is not within {rel} of {reference}"
+    );
+}
+
 #[test]
 fn lorenz_largest_exponent_benettin_and_tangent() {
-    let s = BenettinSettings {
-        perturbation: 1e-8,
+    let s = RenormalisationSchedule {
         step: 0.005,
         steps_per_renormalisation: 20,
         transient_renormalisations: 100,
         renormalisations: 20_000, // 2000 time units
     };
     let sys = Lorenz::classical();
-    let b = benettin_flow(&sys, 0.0, [1.0, 1.0, 20.0], [1.0; 3], s).unwrap();
+    let b = benettin_flow(&sys, 0.0, [1.0, 1.0, 20.0], [1.0; 3], 1e-8, s).unwrap();
     let t = tangent_flow(&sys, 0.0, [1.0, 1.0, 20.0], s).unwrap();
     eprintln!("Lorenz: Benettin {} tangent {}", b.exponent, t.exponent);
-    assert!(
-        within(b.exponent, Lorenz::LARGEST_LYAPUNOV, 0.03),
-        "{}",
-        b.exponent
-    );
-    assert!(
-        within(t.exponent, Lorenz::LARGEST_LYAPUNOV, 0.03),
-        "{}",
-        t.exponent
-    );
+    assert_within(b.exponent, Lorenz::LARGEST_LYAPUNOV, 0.03);
+    assert_within(t.exponent, Lorenz::LARGEST_LYAPUNOV, 0.03);
     assert!(b.history.len() <= 202 && b.history.last().unwrap().1 == b.exponent);
 }
 
@@ -45,16 +48,8 @@ fn henon_largest_exponent() {
     let b = benettin_map(|p| h.map(p), [0.1, 0.1], [1.0, 1.0], 1e-9, 1000, 200_000).unwrap();
     let t = tangent_map(|p| h.map(p), |p| h.jacobian(p), [0.1, 0.1], 1000, 200_000).unwrap();
     eprintln!("Hénon: Benettin {} tangent {}", b.exponent, t.exponent);
-    assert!(
-        within(b.exponent, Henon::LARGEST_LYAPUNOV, 0.03),
-        "{}",
-        b.exponent
-    );
-    assert!(
-        within(t.exponent, Henon::LARGEST_LYAPUNOV, 0.03),
-        "{}",
-        t.exponent
-    );
+    assert_within(b.exponent, Henon::LARGEST_LYAPUNOV, 0.03);
+    assert_within(t.exponent, Henon::LARGEST_LYAPUNOV, 0.03);
 }
 
 fn logistic_orbit(r: f64, n: usize) -> Vec<[f64; 1]> {
@@ -156,8 +151,8 @@ fn forcing_settings(period: f64) -> AnalysisSettings {
     }
 }
 
-#[test]
-fn linear_oscillator_strobe_fixed_point_and_spectrum_amplitude() {
+/// A 5 Hz oscillator (ζ = 0.05) forced at 3.7 Hz, and the forcing's angular frequency.
+fn oscillator_at_3_7_hz() -> (LinearOscillator, f64) {
     let w = 2.0 * std::f64::consts::PI * 3.7;
     let osc = LinearOscillator {
         natural_frequency: 2.0 * std::f64::consts::PI * 5.0,
@@ -165,6 +160,12 @@ fn linear_oscillator_strobe_fixed_point_and_spectrum_amplitude() {
         forcing: 40.0,
         forcing_frequency: w,
     };
+    (osc, w)
+}
+
+#[test]
+fn linear_oscillator_strobe_fixed_point_and_spectrum_amplitude() {
+    let (osc, w) = oscillator_at_3_7_hz();
     let samples = oscillator_samples(osc, 1e-3, 20.0, 60.0);
     let period = 2.0 * std::f64::consts::PI / w;
     let r = analyze_series(&samples, &forcing_settings(period), None, None).unwrap();
@@ -259,13 +260,7 @@ fn classification_is_invariant_to_scaling_the_signal() {
         let kb = b.classification.evidence.zero_one_k.unwrap();
         assert!((ka - kb).abs() < 1e-9, "{ka} {kb}");
     }
-    let w = 2.0 * std::f64::consts::PI * 3.7;
-    let osc = LinearOscillator {
-        natural_frequency: 2.0 * std::f64::consts::PI * 5.0,
-        damping_ratio: 0.05,
-        forcing: 40.0,
-        forcing_frequency: w,
-    };
+    let (osc, w) = oscillator_at_3_7_hz();
     let s = oscillator_samples(osc, 1e-3, 20.0, 40.0);
     let big: Vec<StoredSample> = s
         .iter()
@@ -380,7 +375,7 @@ fn csv_writers_write_headers_and_rows() {
 
 // --- alignment indices, exponent significance and the verdicts built on them -----------------
 
-use super::alignment::{flow_indices, map_indices, FlowIndexSettings, TrendKind};
+use super::alignment::{flow_indices, map_indices, TrendKind};
 use super::convergence::ExponentVerdict;
 use crate::test_problems::{Duffing, HenonHeiles, StandardMap};
 
@@ -477,13 +472,7 @@ fn autonomous_settings() -> AnalysisSettings {
     AnalysisSettings {
         clocks: Vec::new(),
         shaft_hz: 0.0,
-        ball_pass_hz: 0.0,
-        reference_period: 1.0,
-        period_tolerance: 1e-3,
-        max_period: 12,
-        line_threshold: 1e-3,
-        zero_one: true,
-        classify: ClassifySettings::default(),
+        ..forcing_settings(1.0)
     }
 }
 
@@ -501,7 +490,7 @@ fn henon_heiles_regular_and_chaotic_orbits_at_one_eighth() {
             0.0,
             x0,
             [1.0; 4],
-            FlowIndexSettings {
+            RenormalisationSchedule {
                 step: dt,
                 steps_per_renormalisation: 10,
                 transient_renormalisations: 2000,
@@ -547,7 +536,7 @@ fn ueda_attractor_is_chaotic_with_exponent_0_10_and_weak_forcing_is_period_1() {
             s0.t,
             s0.state,
             scale,
-            FlowIndexSettings {
+            RenormalisationSchedule {
                 step: dt,
                 steps_per_renormalisation: 20,
                 transient_renormalisations: 1000,
@@ -607,7 +596,7 @@ fn sheared_torus_is_quasi_periodic_on_a_window_as_short_as_the_papers() {
         0.0,
         x0,
         scale,
-        FlowIndexSettings {
+        RenormalisationSchedule {
             step: dt,
             steps_per_renormalisation: 10,
             transient_renormalisations: intervals / 10,

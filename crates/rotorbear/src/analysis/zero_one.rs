@@ -47,6 +47,7 @@
 //! but at lags where M_c(n) is 1e-4 of them, ≤ 3.7e-12 there); K moved ≤ 4.5e-13 from the
 //! direct O(N·n_cut) implementation it replaced (docs/performance.md, session 7).
 
+use super::{fft_failed, require_samples};
 use crate::{Error, Result};
 use realfft::num_complex::Complex;
 use realfft::ComplexToReal;
@@ -289,7 +290,7 @@ impl<'a> Displacement<'a> {
                 &mut self.correlation,
                 &mut self.inverse_scratch,
             )
-            .map_err(|e| Error::Analysis(format!("0–1 test autocorrelation: {e}")))?;
+            .map_err(fft_failed("0–1 test autocorrelation FFT"))?;
         let e1 = unit(1.0, c);
         let e1_minus_1 = e1 - 1.0;
         let mu = self.mean;
@@ -348,13 +349,9 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
 pub fn zero_one_test(phi: &[f64], settings: ZeroOneSettings) -> Result<ZeroOne> {
     let phi = &phi[phi.len().saturating_sub(settings.max_points)..];
     let n = phi.len();
-    if n < 100 {
-        return Err(Error::Analysis(format!(
-            "the 0–1 test needs at least 100 samples, got {n}"
-        )));
-    }
+    require_samples("the 0–1 test", n, 100)?;
     if settings.c_count == 0 {
-        return Err(Error::Analysis("the 0–1 test needs c_count ≥ 1".into()));
+        return Err(Error::ZeroOneWithoutFrequencies);
     }
     let mean = phi.iter().sum::<f64>() / n as f64;
     let sd = (phi.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n as f64).sqrt();

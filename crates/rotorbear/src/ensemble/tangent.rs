@@ -622,7 +622,7 @@ impl LaneTangent {
     fn renormalise(
         &mut self,
         k: usize,
-        s: &crate::analysis::alignment::FlowIndexSettings,
+        s: &crate::analysis::lyapunov::RenormalisationSchedule,
         time: f64,
     ) {
         let interval = s.steps_per_renormalisation.max(1) as f64 * s.step;
@@ -1323,7 +1323,7 @@ impl LaneTangent {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::{self, alignment::FlowIndexSettings};
+    use crate::analysis::{self, lyapunov::RenormalisationSchedule};
     use crate::simulate::{self, Recorder};
 
     fn case(duration: f64, sets: &[(&str, &str)]) -> Case {
@@ -1551,7 +1551,7 @@ mod tests {
                 kept: None,
                 case: &c,
                 plan: with(&|p| {
-                    p.settings = FlowIndexSettings {
+                    p.settings = RenormalisationSchedule {
                         steps_per_renormalisation: p.settings.steps_per_renormalisation / 2,
                         ..p.settings
                     }
@@ -1663,7 +1663,7 @@ mod tests {
             .zip(&windows)
             .map(|(c, w)| (c, &w[..]))
             .collect();
-        let all = analysis::analyze_all(&runs);
+        let all = crate::ensemble::analyze_all(&runs);
         for (i, ((c, w), got)) in runs.iter().zip(&all).enumerate() {
             assert_eq!(text(got), text(&analysis::analyze(c, w)), "run {i}");
         }
@@ -1723,8 +1723,8 @@ mod tests {
             // a group of one and a partial group replay from the same store
             for (lo, hi) in [(0, windows.len()), (1, 2), (0, windows.len().min(3))] {
                 let (w, k) = (&windows[lo..hi], &kept[lo..hi]);
-                let from_store = analysis::alignment_all_kept(w, k);
-                let separate = analysis::alignment_all(w);
+                let from_store = crate::ensemble::alignment_all_kept(w, k);
+                let separate = crate::ensemble::alignment_runs::alignment_all(w);
                 for (i, (a, b)) in from_store.iter().zip(&separate).enumerate() {
                     assert_eq!(format!("{a:?}"), format!("{b:?}"), "run {}", lo + i);
                 }
