@@ -241,7 +241,7 @@ pub(crate) fn alignment_all(
 /// vectors, from the kept window; the same results, bit for bit.
 pub(crate) fn alignment_all_kept(
     runs: &[(&Case, &[StoredSample])],
-    kept: &[Option<crate::ensemble::Kept>],
+    kept: &[Option<crate::ensemble::KeptWindow>],
 ) -> Vec<Option<Result<AlignmentIndices>>> {
     let plans: Vec<Option<TangentPlan>> = runs
         .iter()

@@ -1,9 +1,9 @@
 //! Classical RK4 over all lanes at once. [`Isa::Auto`] takes, where the CPU has AVX2, the
-//! kernel whose right-hand side is written out in AVX intrinsics ([`Rotors::rhs_avx`], two
+//! kernel whose right-hand side is written out in AVX intrinsics ([`LaneRotors::rhs_avx`], two
 //! 256-bit registers of four lanes per quantity); elsewhere, and when [`Isa::Baseline`] is
-//! forced, the plain per-lane loops of [`Rotors::rhs`], which the compiler vectorises for the
+//! forced, the plain per-lane loops of [`LaneRotors::rhs`], which the compiler vectorises for the
 //! target the kernel is compiled for (via [`multiversion`]). [`Isa::Avx512`], forced only,
-//! writes the right-hand side in AVX-512 intrinsics ([`Rotors::rhs_avx512`]).
+//! writes the right-hand side in AVX-512 intrinsics ([`LaneRotors::rhs_avx512`]).
 //!
 //! The step is [`crate::solver::Rk4`]'s, operation for operation (the same stage times
 //! `t0 + k·h`, `t + h/2`, the same `y + (h/2)·k₁` and `y + (h/6)·(k₁ + 2(k₂ + k₃) + k₄)`), so a
@@ -13,7 +13,10 @@
 // One lane index across several per-lane arrays reads as the scalar formula it repeats.
 #![allow(clippy::needless_range_loop)]
 
-use super::lanes::{LaneContact, LaneLaw, Rotors, V};
+use super::contact_forms::LaneLaw;
+use super::lane_contact::LaneContact;
+use super::rotor_rhs::LaneRotors;
+use super::simd::PerLane;
 use super::LANES;
 use crate::simulate::BallSummary;
 use crate::solver::SolveError;
@@ -25,7 +28,7 @@ pub(crate) trait LaneSink {
     #[allow(clippy::too_many_arguments)]
     fn sample(
         &mut self,
-        rotors: &Rotors,
+        rotors: &LaneRotors,
         lane: usize,
         index: u64,
         t: f64,
@@ -42,10 +45,13 @@ pub(crate) trait LaneSink {
     /// [`LaneSink::quiet_until`], of which only each lane's largest Q over the balls (`max_q`)
     /// counts. Returns whether a stop was requested ([`crate::interrupt`]): every running lane
     /// then stops, as [`LaneSink::sample`] would stop each.
-    fn quiet(&mut self, alive: u64, max_q: &V) -> bool;
+    fn quiet(&mut self, alive: u64, max_q: &PerLane) -> bool;
 }
 
-/// An instruction set the kernel can be forced onto (tests and benchmarks compare them).
+/// An instruction set the kernel can be forced onto (tests and benchmarks compare them;
+/// public only with the `bench-internals` feature).
+// Without the feature only the crate's tests force the paths other than `Auto`.
+#[cfg_attr(not(feature = "bench-internals"), allow(dead_code))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Isa {
     /// [`Isa::Avx2`] when this CPU has it (detected at run time), else the baseline. AVX-512 is
@@ -85,24 +91,24 @@ impl Isa {
 /// once ([`LaneSink::quiet`]).
 #[allow(clippy::too_many_arguments)]
 fn emit(
-    rotors: &mut Rotors,
+    rotors: &mut LaneRotors,
     sink: &mut dyn LaneSink,
     index: u64,
     t: f64,
-    y: &[V; 4],
-    f: &[V; 4],
+    y: &[PerLane; 4],
+    f: &[PerLane; 4],
     quiet_until: f64,
 ) {
     if t < quiet_until {
         if sink.quiet(rotors.alive, &rotors.max_q()) {
-            for l in Rotors::lanes_of(rotors.alive) {
+            for l in LaneRotors::lanes_of(rotors.alive) {
                 rotors.fail(l, SolveError::Sink(crate::Error::Interrupted));
             }
         }
         return;
     }
     let (elastoplastic, max_q) = rotors.summaries();
-    for l in Rotors::lanes_of(rotors.alive) {
+    for l in LaneRotors::lanes_of(rotors.alive) {
         let yl = [y[0][l], y[1][l], y[2][l], y[3][l]];
         let fl = [f[0][l], f[1][l], f[2][l], f[3][l]];
         let summary = BallSummary {
@@ -117,23 +123,23 @@ fn emit(
 
 /// How a kernel evaluates the lanes' right-hand side.
 pub(super) trait Eval {
-    /// [`Rotors::rhs`].
+    /// [`LaneRotors::rhs`].
     ///
     /// # Safety
     /// The CPU has what the evaluator is written for.
     unsafe fn rhs<C: LaneContact>(
-        rotors: &mut Rotors,
+        rotors: &mut LaneRotors,
         law: &C,
         t: f64,
-        y: &[V; 4],
-        dydt: &mut [V; 4],
+        y: &[PerLane; 4],
+        dydt: &mut [PerLane; 4],
         record: bool,
     );
 }
 
 /// What the RK4 lanes evaluate at each stage: the right-hand side ([`Plain`]), or the
 /// right-hand side with what the variational equations need of it kept for later
-/// ([`super::tangent::Keeper`]).
+/// ([`super::tangent::WindowKeeper`]).
 pub(super) trait Evaluator {
     /// The right-hand side at `(t, y)` into `dydt` (with `record`, the ball states for the
     /// samples): evaluation `stage` (1–4) of step `step`; stage 1 of step k + 1 is the end of
@@ -144,11 +150,11 @@ pub(super) trait Evaluator {
     #[allow(clippy::too_many_arguments)]
     unsafe fn rhs<E: Eval, C: LaneContact>(
         &mut self,
-        rotors: &mut Rotors,
+        rotors: &mut LaneRotors,
         law: &C,
         t: f64,
-        y: &[V; 4],
-        dydt: &mut [V; 4],
+        y: &[PerLane; 4],
+        dydt: &mut [PerLane; 4],
         record: bool,
         step: u64,
         stage: u8,
@@ -162,11 +168,11 @@ impl Evaluator for Plain {
     #[inline(always)]
     unsafe fn rhs<E: Eval, C: LaneContact>(
         &mut self,
-        rotors: &mut Rotors,
+        rotors: &mut LaneRotors,
         law: &C,
         t: f64,
-        y: &[V; 4],
-        dydt: &mut [V; 4],
+        y: &[PerLane; 4],
+        dydt: &mut [PerLane; 4],
         record: bool,
         _: u64,
         _: u8,
@@ -175,7 +181,7 @@ impl Evaluator for Plain {
     }
 }
 
-/// An [`Eval`] that calls one form of [`Rotors`]' right-hand side.
+/// An [`Eval`] that calls one form of [`LaneRotors`]' right-hand side.
 macro_rules! eval {
     ($(#[$attr:meta])* $name:ident => $method:ident) => {
         $(#[$attr])*
@@ -185,11 +191,11 @@ macro_rules! eval {
         impl Eval for $name {
             #[inline(always)]
             unsafe fn rhs<C: LaneContact>(
-                rotors: &mut Rotors,
+                rotors: &mut LaneRotors,
                 law: &C,
                 t: f64,
-                y: &[V; 4],
-                dydt: &mut [V; 4],
+                y: &[PerLane; 4],
+                dydt: &mut [PerLane; 4],
                 record: bool,
             ) {
                 rotors.$method(law, t, y, dydt, record)
@@ -200,23 +206,23 @@ macro_rules! eval {
 
 eval!(
     /// Plain loops over the lanes, vectorised by the compiler for the target of the function
-    /// they are compiled into ([`Rotors::rhs`]).
+    /// they are compiled into ([`LaneRotors::rhs`]).
     Portable => rhs
 );
 eval!(
-    /// Written out in AVX intrinsics ([`Rotors::rhs_avx`]).
+    /// Written out in AVX intrinsics ([`LaneRotors::rhs_avx`]).
     #[cfg(target_arch = "x86_64")]
     Avx => rhs_avx
 );
 eval!(
-    /// Written out in AVX-512 intrinsics ([`Rotors::rhs_avx512`]).
+    /// Written out in AVX-512 intrinsics ([`LaneRotors::rhs_avx512`]).
     #[cfg(target_arch = "x86_64")]
     Avx512 => rhs_avx512
 );
 
 /// `out = y + a·k`, every quantity of every lane (one flat loop, so it vectorises whole).
 #[inline(always)]
-fn stage(out: &mut [V; 4], y: &[V; 4], a: f64, k: &[V; 4]) {
+fn stage(out: &mut [PerLane; 4], y: &[PerLane; 4], a: f64, k: &[PerLane; 4]) {
     for (o, (y, k)) in out
         .as_flattened_mut()
         .iter_mut()
@@ -234,15 +240,15 @@ fn stage(out: &mut [V; 4], y: &[V; 4], a: f64, k: &[V; 4]) {
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 unsafe fn rk4_body<E: Eval, C: LaneContact, H: Evaluator>(
-    rotors: &mut Rotors,
+    rotors: &mut LaneRotors,
     law: &C,
     t0: f64,
-    y0: [V; 4],
+    y0: [PerLane; 4],
     h: f64,
     steps: u64,
     sink: &mut dyn LaneSink,
     evaluator: &mut H,
-) -> [V; 4] {
+) -> [PerLane; 4] {
     rotors.set_time_grid(t0, 0.5 * h);
     let quiet_until = sink.quiet_until();
     let mut y = y0;
@@ -282,7 +288,7 @@ unsafe fn rk4_body<E: Eval, C: LaneContact, H: Evaluator>(
                 infinite[l] |= !row[l].is_finite() as u8;
             }
         }
-        for l in Rotors::lanes_of(u64::from_ne_bytes(infinite)) {
+        for l in LaneRotors::lanes_of(u64::from_ne_bytes(infinite)) {
             rotors.fail(l, SolveError::NonFinite { time: t_next });
         }
         let mut f1 = [[0.0; LANES]; 4];
@@ -298,14 +304,14 @@ unsafe fn rk4_body<E: Eval, C: LaneContact, H: Evaluator>(
 /// The CPU has what `E` is written for.
 #[inline(always)]
 unsafe fn rk4_law<E: Eval>(
-    rotors: &mut Rotors,
+    rotors: &mut LaneRotors,
     law: &LaneLaw,
     t0: f64,
-    y0: [V; 4],
+    y0: [PerLane; 4],
     h: f64,
     steps: u64,
     sink: &mut dyn LaneSink,
-) -> [V; 4] {
+) -> [PerLane; 4] {
     rk4_law_with::<E, _>(rotors, law, t0, y0, h, steps, sink, &mut Plain)
 }
 
@@ -316,15 +322,15 @@ unsafe fn rk4_law<E: Eval>(
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(super) unsafe fn rk4_law_with<E: Eval, H: Evaluator>(
-    rotors: &mut Rotors,
+    rotors: &mut LaneRotors,
     law: &LaneLaw,
     t0: f64,
-    y0: [V; 4],
+    y0: [PerLane; 4],
     h: f64,
     steps: u64,
     sink: &mut dyn LaneSink,
     evaluator: &mut H,
-) -> [V; 4] {
+) -> [PerLane; 4] {
     match law {
         LaneLaw::Ky(c) => rk4_body::<E, _, _>(rotors, c, t0, y0, h, steps, sink, evaluator),
         LaneLaw::Hertz(c) => rk4_body::<E, _, _>(rotors, c, t0, y0, h, steps, sink, evaluator),
@@ -342,14 +348,14 @@ macro_rules! forced {
         #[cfg(target_arch = "x86_64")]
         #[multiversion::target($target)]
         unsafe fn $name(
-            rotors: &mut Rotors,
+            rotors: &mut LaneRotors,
             law: &LaneLaw,
             t0: f64,
-            y0: [V; 4],
+            y0: [PerLane; 4],
             h: f64,
             steps: u64,
             sink: &mut dyn LaneSink,
-        ) -> [V; 4] {
+        ) -> [PerLane; 4] {
             rk4_law::<$eval>(rotors, law, t0, y0, h, steps, sink)
         }
     };
@@ -361,14 +367,14 @@ forced!(rk4_avx512, "x86_64+avx512f+avx512vl+avx512dq", Avx512);
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn rk4(
     isa: Isa,
-    rotors: &mut Rotors,
+    rotors: &mut LaneRotors,
     law: &LaneLaw,
     t0: f64,
-    y0: [V; 4],
+    y0: [PerLane; 4],
     h: f64,
     steps: u64,
     sink: &mut dyn LaneSink,
-) -> [V; 4] {
+) -> [PerLane; 4] {
     assert!(isa.is_available(), "{isa:?} is not available on this CPU");
     match isa {
         // SAFETY: the CPU has AVX2 (checked).

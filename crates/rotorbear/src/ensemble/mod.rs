@@ -52,25 +52,32 @@
 //! assert_eq!(reports[2].as_ref().unwrap().final_state, scalar.final_state);
 //! ```
 
-#[cfg(target_arch = "x86_64")]
-mod avx512;
+mod contact_forms;
 mod kernel;
-mod lanes;
+mod lane_contact;
 #[cfg(target_arch = "x86_64")]
 mod log;
+#[cfg(target_arch = "x86_64")]
+mod rhs_avx512;
+mod rotor_rhs;
+mod simd;
 mod tangent;
 #[cfg(test)]
 mod tests;
 
+#[cfg(feature = "bench-internals")]
 pub use kernel::Isa;
-pub(crate) use tangent::{alignment, Kept, TangentRun};
+#[cfg(not(feature = "bench-internals"))]
+use kernel::Isa;
+pub(crate) use tangent::{alignment, KeptWindow, TangentRun};
 
 use crate::case::{Case, SolverMethod};
 use crate::model::{BallState, RotorBearing};
 use crate::simulate::{self, BallSummary, Observer, RunReport, Sample, SteadyStats};
 use crate::solver::SolverStats;
 use crate::{Error, Result};
-use lanes::Rotors;
+use rotor_rhs::LaneRotors;
+use simd::PerLane;
 
 /// Runs per lane group: eight `f64` lanes fill one AVX-512 register (two AVX2 registers).
 pub const LANES: usize = 8;
@@ -95,7 +102,7 @@ pub fn family(case: &Case, model: &RotorBearing) -> Option<Family> {
         step_bits: case.solver.dt.to_bits(),
         duration_bits: case.simulation.duration.to_bits(),
         balls: offsets.len(),
-        contact: lanes::contact_kind(&model.contact)?,
+        contact: contact_forms::contact_kind(&model.contact)?,
     })
 }
 
@@ -143,11 +150,13 @@ impl<'a> Run<'a> {
 /// up to [`LANES`]), the rest one by one on the scalar path; result `i` is what
 /// [`simulate::run_model`] returns for run `i`, bit for bit.
 pub fn run(runs: &mut [Run<'_>]) -> Vec<Result<RunReport>> {
-    run_on(Isa::Auto, runs)
+    run_all(Isa::Auto, runs, false).0
 }
 
 /// [`run`] with the lane kernel on the instruction set `isa` (tests and benchmarks compare
-/// them; [`Isa::Auto`] is the fastest this CPU has). Panics if the CPU lacks `isa`.
+/// them; [`Isa::Auto`] is the fastest this CPU has). Panics if the CPU lacks `isa`. Only with
+/// the `bench-internals` feature (the crate's benchmarks and examples) and in the crate's tests.
+#[cfg(any(test, feature = "bench-internals"))]
 pub fn run_on(isa: Isa, runs: &mut [Run<'_>]) -> Vec<Result<RunReport>> {
     run_all(isa, runs, false).0
 }
@@ -157,7 +166,9 @@ pub fn run_on(isa: Isa, runs: &mut [Run<'_>]) -> Vec<Result<RunReport>> {
 /// [`crate::analysis::tangent_first_step`]), what they need of its steady window, kept as the
 /// lanes evaluate it ([`tangent::WindowStore`]): [`crate::analysis::alignment_all_kept`] then
 /// integrates only the deviation vectors. The reports are [`run`]'s, bit for bit.
-pub(crate) fn run_keeping(runs: &mut [Run<'_>]) -> (Vec<Result<RunReport>>, Vec<Option<Kept>>) {
+pub(crate) fn run_keeping(
+    runs: &mut [Run<'_>],
+) -> (Vec<Result<RunReport>>, Vec<Option<KeptWindow>>) {
     run_all(Isa::Auto, runs, true)
 }
 
@@ -165,7 +176,7 @@ fn run_all(
     isa: Isa,
     runs: &mut [Run<'_>],
     keep: bool,
-) -> (Vec<Result<RunReport>>, Vec<Option<Kept>>) {
+) -> (Vec<Result<RunReport>>, Vec<Option<KeptWindow>>) {
     let mut models: Vec<Option<Result<RotorBearing>>> = runs
         .iter()
         .map(|r| Some(RotorBearing::from_case(r.case)))
@@ -179,7 +190,7 @@ fn run_all(
         })
         .collect();
     let mut out: Vec<Option<Result<RunReport>>> = (0..runs.len()).map(|_| None).collect();
-    let mut kept: Vec<Option<Kept>> = vec![None; runs.len()];
+    let mut kept: Vec<Option<KeptWindow>> = vec![None; runs.len()];
     for std::ops::Range { start: i, end } in lane_groups(&families) {
         if end - i == 1 {
             let r = &mut runs[i];
@@ -211,7 +222,7 @@ fn run_all(
             let store = store.map(std::rc::Rc::new);
             for (k, r) in reports.into_iter().enumerate() {
                 if let Some(store) = &store {
-                    kept[i + k] = r.is_ok().then(|| Kept {
+                    kept[i + k] = r.is_ok().then(|| KeptWindow {
                         store: store.clone(),
                         lane: k,
                     });
@@ -244,7 +255,7 @@ struct Sinks<'s, 'r, 'a>(&'s mut [LaneState<'r, 'a>]);
 impl kernel::LaneSink for Sinks<'_, '_, '_> {
     fn sample(
         &mut self,
-        rotors: &Rotors,
+        rotors: &LaneRotors,
         lane: usize,
         index: u64,
         t: f64,
@@ -283,10 +294,10 @@ impl kernel::LaneSink for Sinks<'_, '_, '_> {
             .fold(f64::INFINITY, f64::min)
     }
 
-    fn quiet(&mut self, alive: u64, max_q: &lanes::V) -> bool {
+    fn quiet(&mut self, alive: u64, max_q: &PerLane) -> bool {
         // lanes past the group are padding
         let group = self.0.len();
-        for l in Rotors::lanes_of(alive).take_while(|&l| l < group) {
+        for l in LaneRotors::lanes_of(alive).take_while(|&l| l < group) {
             let s = &mut self.0[l];
             s.max_q_overall = s.max_q_overall.max(max_q[l]);
         }
@@ -296,7 +307,7 @@ impl kernel::LaneSink for Sinks<'_, '_, '_> {
 
 /// 2 ≤ runs.len() ≤ LANES runs of one family, with their models; with `window` (a step),
 /// what their variational equations need from that step on is kept where the lanes run on
-/// AVX2 ([`tangent::Keeper`]).
+/// AVX2 ([`tangent::WindowKeeper`]).
 fn run_group(
     isa: Isa,
     runs: &mut [Run<'_>],
@@ -309,8 +320,8 @@ fn run_group(
     let padded: Vec<RotorBearing> = (0..LANES)
         .map(|l| models[if l < k { l } else { 0 }].clone())
         .collect();
-    let mut rotors = Rotors::new(&padded);
-    let law = lanes::lane_law(&rotors.contacts);
+    let mut rotors = LaneRotors::new(&padded);
+    let law = contact_forms::lane_law(&rotors.contacts);
     let start = |l: usize| runs[if l < k { l } else { 0 }].initial_state;
     let mut y0 = [[0.0; LANES]; 4];
     for (l, s) in (0..LANES).map(start).enumerate() {
@@ -339,7 +350,7 @@ fn run_group(
         #[cfg(target_arch = "x86_64")]
         Some(first) => {
             let store = tangent::WindowStore::new(first, steps, h, rotors.offsets.len());
-            let mut keeper = tangent::Keeper::new(store);
+            let mut keeper = tangent::WindowKeeper::new(store);
             // SAFETY: the CPU has AVX2 (checked).
             let y = unsafe {
                 tangent::rk4_keeping(

@@ -79,22 +79,36 @@ fn scalar(cases: &[Case]) -> Vec<Outcome> {
         .collect()
 }
 
-/// Runs `cases` through the ensemble on every available instruction set and asserts that each
-/// lane's samples, report and error equal the scalar path's; returns the scalar results.
-fn assert_lanes_match(cases: &[Case]) -> Vec<Outcome> {
-    let expected = scalar(cases);
+/// `cases` through the ensemble on every instruction set this CPU has, each run observed by an
+/// observer of its own (`observer` of its index): (the set, the results, the observers).
+fn on_every_isa<O: Observer>(
+    cases: &[Case],
+    mut observer: impl FnMut(usize) -> O,
+) -> Vec<(Isa, Vec<Result<RunReport>>, Vec<O>)> {
+    let mut out = Vec::new();
     for isa in [Isa::Auto, Isa::Baseline, Isa::Avx2, Isa::Avx512] {
         if !isa.is_available() {
             eprintln!("{isa:?} not available on this CPU: skipped");
             continue;
         }
-        let mut bits: Vec<Bits> = cases.iter().map(|_| Bits::default()).collect();
+        let mut observers: Vec<O> = (0..cases.len()).map(&mut observer).collect();
         let mut runs: Vec<Run> = cases
             .iter()
-            .zip(bits.iter_mut())
-            .map(|(c, b)| Run::new(c, b))
+            .zip(observers.iter_mut())
+            .map(|(c, o)| Run::new(c, o))
             .collect();
         let got = run_on(isa, &mut runs);
+        drop(runs);
+        out.push((isa, got, observers));
+    }
+    out
+}
+
+/// Runs `cases` through the ensemble on every available instruction set and asserts that each
+/// lane's samples, report and error equal the scalar path's; returns the scalar results.
+fn assert_lanes_match(cases: &[Case]) -> Vec<Outcome> {
+    let expected = scalar(cases);
+    for (isa, got, bits) in on_every_isa(cases, |_| Bits::default()) {
         for (i, ((g, b), (e, eb))) in got.iter().zip(&bits).zip(&expected).enumerate() {
             let g = g.as_ref().map(report_bits).map_err(|e| e.to_string());
             assert_eq!(&g, e, "{isa:?}: run {i}: report differs");
@@ -159,16 +173,11 @@ fn lanes_whose_observers_ignore_the_first_samples_equal_the_scalar_runs() {
         .map(|m| case(0.12, &[("rotor.mass", &m.to_string())]))
         .collect();
     assert!(grouped_in_lanes(&cases));
-    let observers = || -> Vec<BitsFrom> {
-        starts
-            .iter()
-            .map(|&start| BitsFrom {
-                start,
-                bits: Bits::default(),
-            })
-            .collect()
+    let observer = |i: usize| BitsFrom {
+        start: starts[i],
+        bits: Bits::default(),
     };
-    let mut scalar_obs = observers();
+    let mut scalar_obs: Vec<BitsFrom> = (0..cases.len()).map(observer).collect();
     let expected: Vec<(Vec<u64>, Vec<u64>)> = cases
         .iter()
         .zip(scalar_obs.iter_mut())
@@ -187,17 +196,8 @@ fn lanes_whose_observers_ignore_the_first_samples_equal_the_scalar_runs() {
         early_max > 0,
         "every run's largest Q lies in its steady window"
     );
-    for isa in [Isa::Auto, Isa::Baseline, Isa::Avx2, Isa::Avx512] {
-        if !isa.is_available() {
-            continue;
-        }
-        let mut obs = observers();
-        let mut runs: Vec<Run> = cases
-            .iter()
-            .zip(obs.iter_mut())
-            .map(|(c, o)| Run::new(c, o))
-            .collect();
-        let got: Vec<Vec<u64>> = run_on(isa, &mut runs)
+    for (isa, got, obs) in on_every_isa(&cases, observer) {
+        let got: Vec<Vec<u64>> = got
             .iter()
             .map(|r| report_bits(r.as_ref().unwrap()))
             .collect();
@@ -369,7 +369,7 @@ fn runs_without_a_lane_form_take_the_scalar_path_in_order() {
 #[test]
 fn the_lane_elastic_limit_is_the_laws_regime_boundary() {
     let law = KomvopoulosYe::new(1.7325e-3, 3.126e9, 1e8, 2.9);
-    let d = law.interference_at_q(lanes::Q_ELASTIC_LIMIT);
+    let d = law.interference_at_q(contact_forms::Q_ELASTIC_LIMIT);
     assert_eq!(
         law.evaluate(d * (1.0 - 1e-9)).unwrap().regime,
         Regime::Elastic
@@ -461,17 +461,8 @@ fn an_observer_that_reads_no_balls_gets_the_summary_of_the_balls_it_was_spared()
         expected.iter().flatten().any(|s| s.1 > 0),
         "no elastoplastic sample"
     );
-    for isa in [Isa::Auto, Isa::Baseline, Isa::Avx2, Isa::Avx512] {
-        if !isa.is_available() {
-            continue;
-        }
-        let mut seen: Vec<SummaryOnly> = cases.iter().map(|_| SummaryOnly::default()).collect();
-        let mut runs: Vec<Run> = cases
-            .iter()
-            .zip(seen.iter_mut())
-            .map(|(c, o)| Run::new(c, o))
-            .collect();
-        for r in run_on(isa, &mut runs) {
+    for (isa, got, seen) in on_every_isa(&cases, |_| SummaryOnly::default()) {
+        for r in got {
             r.unwrap();
         }
         for (got, want) in seen.iter().zip(&expected) {
@@ -487,12 +478,12 @@ fn an_observer_that_reads_no_balls_gets_the_summary_of_the_balls_it_was_spared()
 /// again): the alive mask, dydt and the recorded ball arrays of the alive lanes as bits, and
 /// every lane's fault as text.
 #[cfg(target_arch = "x86_64")]
-fn all_forms(models: &[RotorBearing], t: f64, y: &[lanes::V; 4]) -> [(Vec<u64>, Vec<String>); 3] {
+fn all_forms(models: &[RotorBearing], t: f64, y: &[PerLane; 4]) -> [(Vec<u64>, Vec<String>); 3] {
     let mut out: [(Vec<u64>, Vec<String>); 3] = Default::default();
     for (form, (bits, faults)) in out.iter_mut().enumerate() {
-        let mut r = lanes::Rotors::new(models);
-        let law = lanes::lane_law(&r.contacts);
-        let lanes::LaneLaw::Ky(ky) = &law else {
+        let mut r = LaneRotors::new(models);
+        let law = contact_forms::lane_law(&r.contacts);
+        let contact_forms::LaneLaw::Ky(ky) = &law else {
             panic!("the paper case is Komvopoulos–Ye")
         };
         let mut dydt = [[0.0; LANES]; 4];
@@ -526,18 +517,18 @@ fn all_forms(models: &[RotorBearing], t: f64, y: &[lanes::V; 4]) -> [(Vec<u64>, 
     out
 }
 
-/// [`lanes::Rotors::rhs_avx512`] compiled for AVX-512F, recording the ball states.
+/// [`LaneRotors::rhs_avx512`] compiled for AVX-512F, recording the ball states.
 ///
 /// # Safety
 /// The CPU has AVX-512F.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 unsafe fn rhs_avx512(
-    r: &mut lanes::Rotors,
-    law: &lanes::KyLanes,
+    r: &mut LaneRotors,
+    law: &contact_forms::KyLanes,
     t: f64,
-    y: &[lanes::V; 4],
-    dydt: &mut [lanes::V; 4],
+    y: &[PerLane; 4],
+    dydt: &mut [PerLane; 4],
 ) {
     r.rhs_avx512(law, t, y, dydt, true)
 }
@@ -584,8 +575,8 @@ fn edge_states(yield_stress: &str) -> u8 {
     };
     // ball 1's direction at t = 0: its interference at x = 1 m, y = 0, plus the clearance
     let probe = {
-        let mut r = lanes::Rotors::new(&models);
-        let lanes::LaneLaw::Ky(law) = lanes::lane_law(&r.contacts) else {
+        let mut r = LaneRotors::new(&models);
+        let contact_forms::LaneLaw::Ky(law) = contact_forms::lane_law(&r.contacts) else {
             unreachable!()
         };
         let mut d = [[0.0; LANES]; 4];
@@ -597,7 +588,7 @@ fn edge_states(yield_stress: &str) -> u8 {
     // total interferences (m) that straddle the law's edges: the elastic limit Q = 1.78
     // (Eq. 4 → 7), Q = 21 and 400, and the range δ/2 ≤ R
     let edges = [
-        2.0 * ky.interference_at_q(lanes::Q_ELASTIC_LIMIT),
+        2.0 * ky.interference_at_q(contact_forms::Q_ELASTIC_LIMIT),
         2.0 * ky.interference_at_q(21.0),
         2.0 * ky.interference_at_q(400.0),
         2.0 * ky.radius,
@@ -638,9 +629,9 @@ fn edge_states(yield_stress: &str) -> u8 {
                 portable, avx512,
                 "AVX-512: edge {e} ({edge:e} m), {ulps} ulps"
             );
-            let mut r = lanes::Rotors::new(&models);
-            let law = lanes::lane_law(&r.contacts);
-            let lanes::LaneLaw::Ky(ky) = &law else {
+            let mut r = LaneRotors::new(&models);
+            let law = contact_forms::lane_law(&r.contacts);
+            let contact_forms::LaneLaw::Ky(ky) = &law else {
                 unreachable!()
             };
             r.rhs(ky, 0.0, &y, &mut [[0.0; LANES]; 4], true);

@@ -87,7 +87,7 @@ pub fn run_in_memory(spec: &SweepSpec, progress: &(dyn Fn(u64, u64) + Sync)) -> 
     let tasks = spec.tasks();
     let done = AtomicU64::new(0);
     progress(0, tasks);
-    let block = super::lanes::block_size(spec, tasks, rayon::current_num_threads());
+    let block = super::lane_blocks::block_size(spec, tasks, rayon::current_num_threads());
     let rows: Vec<Option<Vec<PointResult>>> = (0..tasks.div_ceil(block))
         .into_par_iter()
         .flat_map_iter(|b| {

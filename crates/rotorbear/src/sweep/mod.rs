@@ -17,13 +17,14 @@
 
 pub mod durable;
 pub mod grid;
-mod lanes;
+mod lane_blocks;
 pub mod memory;
 pub mod point;
 pub mod tables;
 
 pub use grid::{Axis, Grid};
-pub use lanes::{lanes_enabled, set_lanes_enabled};
+#[cfg(feature = "bench-internals")]
+pub use lane_blocks::set_lanes_enabled;
 pub use point::{evaluate_point, PointOptions, PointResult};
 
 use crate::case::Case;
@@ -226,10 +227,10 @@ impl SweepSpec {
     }
 
     /// Runs tasks `first..end`: the rows of each, in task order (points without continuation
-    /// share SIMD lanes, see [`lanes`]; the rows are those of [`Self::run_task`]).
+    /// share SIMD lanes, see [`lane_blocks`]; the rows are those of [`Self::run_task`]).
     fn run_block(&self, first: u64, end: u64) -> Vec<Vec<PointResult>> {
         if self.follow == Follow::None && end - first > 1 {
-            lanes::run_point_block(self, first, end)
+            lane_blocks::run_point_block(self, first, end)
         } else {
             (first..end).map(|t| self.run_task(t)).collect()
         }
@@ -470,7 +471,7 @@ pub fn run(
     let stop = AtomicBool::new(false);
     let (tx, rx) = mpsc::sync_channel::<(u64, Vec<PointResult>)>(64);
     let threads = rayon::current_num_threads().max(1);
-    let block = lanes::block_size(spec, end - next, threads);
+    let block = lane_blocks::block_size(spec, end - next, threads);
     let mut write_result: Result<()> = Ok(());
     // Workers run in rayon's pool; the writer runs on this thread, outside the pool, so a
     // one-thread pool cannot deadlock on it.

@@ -25,13 +25,15 @@ use std::sync::atomic::{AtomicBool, Ordering};
 static LANES_ON: AtomicBool = AtomicBool::new(true);
 
 /// Turns the lane path of sweeps on or off for this process (on by default). The tables are
-/// the same bytes either way; this exists to measure the two paths against each other.
+/// the same bytes either way; this exists to measure the two paths against each other (the
+/// crate's benchmarks), so it is there only with the `bench-internals` feature.
+#[cfg(feature = "bench-internals")]
 pub fn set_lanes_enabled(on: bool) {
     LANES_ON.store(on, Ordering::Relaxed);
 }
 
-/// Whether sweeps simulate points in lanes (see [`set_lanes_enabled`]).
-pub fn lanes_enabled() -> bool {
+/// Whether sweeps simulate points in lanes (`set_lanes_enabled`).
+fn lanes_enabled() -> bool {
     LANES_ON.load(Ordering::Relaxed)
 }
 
