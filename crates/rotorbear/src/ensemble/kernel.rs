@@ -21,21 +21,26 @@ use super::LANES;
 use crate::simulate::BallSummary;
 use crate::solver::SolveError;
 
+/// One lane's sample for [`LaneSink::sample`].
+#[derive(Clone, Copy)]
+pub(crate) struct LaneSample {
+    /// Its index (the step it ends).
+    pub index: u64,
+    /// Its time (s).
+    pub time: f64,
+    /// The state [x, ẋ, y, ẏ] (m, m/s).
+    pub state: [f64; 4],
+    /// [ẍ, ÿ] (m/s²).
+    pub acceleration: [f64; 2],
+    /// The ball summary of the rotors' ball records.
+    pub summary: BallSummary,
+}
+
 /// Receives the samples of the running lanes.
 pub(crate) trait LaneSink {
-    /// Sample `index` of lane `lane` at `(t, y)` with `f(t, y)`; the rotors' ball records
-    /// belong to it, `summary` is theirs. An error stops the lane.
-    #[allow(clippy::too_many_arguments)]
-    fn sample(
-        &mut self,
-        rotors: &LaneRotors,
-        lane: usize,
-        index: u64,
-        t: f64,
-        y: [f64; 4],
-        f: [f64; 4],
-        summary: BallSummary,
-    ) -> crate::Result<()>;
+    /// `sample` of lane `lane`; the rotors' ball records belong to it. An error stops the lane.
+    fn sample(&mut self, rotors: &LaneRotors, lane: usize, sample: LaneSample)
+        -> crate::Result<()>;
 
     /// The time (s) before which the samples of every lane count only for their largest Q:
     /// [`LaneSink::quiet`] then takes them instead of [`LaneSink::sample`].
@@ -109,16 +114,33 @@ fn emit(
     }
     let (elastoplastic, max_q) = rotors.summaries();
     for l in LaneRotors::lanes_of(rotors.alive) {
-        let yl = [y[0][l], y[1][l], y[2][l], y[3][l]];
-        let fl = [f[0][l], f[1][l], f[2][l], f[3][l]];
-        let summary = BallSummary {
-            elastoplastic_balls: elastoplastic[l],
-            max_q: max_q[l],
+        let sample = LaneSample {
+            index,
+            time: t,
+            state: [y[0][l], y[1][l], y[2][l], y[3][l]],
+            acceleration: [f[1][l], f[3][l]],
+            summary: BallSummary {
+                elastoplastic_balls: elastoplastic[l],
+                max_q: max_q[l],
+            },
         };
-        if let Err(e) = sink.sample(rotors, l, index, t, yl, fl, summary) {
+        if let Err(e) = sink.sample(rotors, l, sample) {
             rotors.fail(l, SolveError::Sink(e));
         }
     }
+}
+
+/// What a lane group integrates: `steps` RK4 steps of `h` (s) from `(t0, y0)`.
+#[derive(Clone, Copy)]
+pub(crate) struct Schedule {
+    /// Start time (s).
+    pub t0: f64,
+    /// Start state [x, ẋ, y, ẏ] of every lane.
+    pub y0: [PerLane; 4],
+    /// The step (s).
+    pub h: f64,
+    /// How many steps.
+    pub steps: u64,
 }
 
 /// How a kernel evaluates the lanes' right-hand side.
@@ -232,23 +254,20 @@ fn stage(out: &mut [PerLane; 4], y: &[PerLane; 4], a: f64, k: &[PerLane; 4]) {
     }
 }
 
-/// `steps` RK4 steps of `h` from `(t0, y0)`; returns the final state of every lane (stopped
+/// `schedule`'s RK4 steps; returns the final state of every lane (stopped
 /// lanes hold garbage; their fault is in `rotors.faults`).
 ///
 /// # Safety
 /// The CPU has what `E` is written for.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 unsafe fn rk4_body<E: Eval, C: LaneContact, H: Evaluator>(
     rotors: &mut LaneRotors,
     law: &C,
-    t0: f64,
-    y0: [PerLane; 4],
-    h: f64,
-    steps: u64,
+    schedule: Schedule,
     sink: &mut dyn LaneSink,
     evaluator: &mut H,
 ) -> [PerLane; 4] {
+    let Schedule { t0, y0, h, steps } = schedule;
     rotors.set_time_grid(t0, 0.5 * h);
     let quiet_until = sink.quiet_until();
     let mut y = y0;
@@ -306,13 +325,10 @@ unsafe fn rk4_body<E: Eval, C: LaneContact, H: Evaluator>(
 unsafe fn rk4_law<E: Eval>(
     rotors: &mut LaneRotors,
     law: &LaneLaw,
-    t0: f64,
-    y0: [PerLane; 4],
-    h: f64,
-    steps: u64,
+    schedule: Schedule,
     sink: &mut dyn LaneSink,
 ) -> [PerLane; 4] {
-    rk4_law_with::<E, _>(rotors, law, t0, y0, h, steps, sink, &mut Plain)
+    rk4_law_with::<E, _>(rotors, law, schedule, sink, &mut Plain)
 }
 
 /// [`rk4_law`] with `evaluator`.
@@ -320,23 +336,17 @@ unsafe fn rk4_law<E: Eval>(
 /// # Safety
 /// The CPU has what `E` and the evaluator are written for.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub(super) unsafe fn rk4_law_with<E: Eval, H: Evaluator>(
     rotors: &mut LaneRotors,
     law: &LaneLaw,
-    t0: f64,
-    y0: [PerLane; 4],
-    h: f64,
-    steps: u64,
+    schedule: Schedule,
     sink: &mut dyn LaneSink,
     evaluator: &mut H,
 ) -> [PerLane; 4] {
     match law {
-        LaneLaw::Ky(c) => rk4_body::<E, _, _>(rotors, c, t0, y0, h, steps, sink, evaluator),
-        LaneLaw::Hertz(c) => rk4_body::<E, _, _>(rotors, c, t0, y0, h, steps, sink, evaluator),
-        LaneLaw::HertzSeries(c) => {
-            rk4_body::<E, _, _>(rotors, c, t0, y0, h, steps, sink, evaluator)
-        }
+        LaneLaw::Ky(c) => rk4_body::<E, _, _>(rotors, c, schedule, sink, evaluator),
+        LaneLaw::Hertz(c) => rk4_body::<E, _, _>(rotors, c, schedule, sink, evaluator),
+        LaneLaw::HertzSeries(c) => rk4_body::<E, _, _>(rotors, c, schedule, sink, evaluator),
     }
 }
 
@@ -350,13 +360,10 @@ macro_rules! forced {
         unsafe fn $name(
             rotors: &mut LaneRotors,
             law: &LaneLaw,
-            t0: f64,
-            y0: [PerLane; 4],
-            h: f64,
-            steps: u64,
+            schedule: Schedule,
             sink: &mut dyn LaneSink,
         ) -> [PerLane; 4] {
-            rk4_law::<$eval>(rotors, law, t0, y0, h, steps, sink)
+            rk4_law::<$eval>(rotors, law, schedule, sink)
         }
     };
 }
@@ -364,34 +371,26 @@ forced!(rk4_avx2, "x86_64+avx2", Avx);
 forced!(rk4_avx512, "x86_64+avx512f+avx512vl+avx512dq", Avx512);
 
 /// Runs the RK4 lanes on `isa` (which must be available, see [`Isa::is_available`]).
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn rk4(
     isa: Isa,
     rotors: &mut LaneRotors,
     law: &LaneLaw,
-    t0: f64,
-    y0: [PerLane; 4],
-    h: f64,
-    steps: u64,
+    schedule: Schedule,
     sink: &mut dyn LaneSink,
 ) -> [PerLane; 4] {
     assert!(isa.is_available(), "{isa:?} is not available on this CPU");
     match isa {
         // SAFETY: the CPU has AVX2 (checked).
         #[cfg(target_arch = "x86_64")]
-        Isa::Auto if Isa::Avx2.is_available() => unsafe {
-            rk4_avx2(rotors, law, t0, y0, h, steps, sink)
-        },
+        Isa::Auto if Isa::Avx2.is_available() => unsafe { rk4_avx2(rotors, law, schedule, sink) },
         // SAFETY: the portable loops need nothing.
-        Isa::Auto | Isa::Baseline => unsafe {
-            rk4_law::<Portable>(rotors, law, t0, y0, h, steps, sink)
-        },
+        Isa::Auto | Isa::Baseline => unsafe { rk4_law::<Portable>(rotors, law, schedule, sink) },
         // SAFETY: the CPU has the features (checked above).
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { rk4_avx2(rotors, law, t0, y0, h, steps, sink) },
+        Isa::Avx2 => unsafe { rk4_avx2(rotors, law, schedule, sink) },
         // SAFETY: as above.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { rk4_avx512(rotors, law, t0, y0, h, steps, sink) },
+        Isa::Avx512 => unsafe { rk4_avx512(rotors, law, schedule, sink) },
         #[cfg(not(target_arch = "x86_64"))]
         _ => unreachable!("checked by is_available"),
     }

@@ -73,7 +73,7 @@ pub(crate) use tangent::{alignment, KeptWindow, TangentRun};
 
 use crate::case::{Case, SolverMethod};
 use crate::model::{BallState, RotorBearing};
-use crate::simulate::{self, BallSummary, Observer, RunReport, Sample, SteadyStats};
+use crate::simulate::{self, Observer, RunReport, Sample, SteadyStats};
 use crate::solver::SolverStats;
 use crate::{Error, Result};
 use rotor_rhs::LaneRotors;
@@ -253,16 +253,8 @@ struct LaneState<'r, 'a> {
 struct Sinks<'s, 'r, 'a>(&'s mut [LaneState<'r, 'a>]);
 
 impl kernel::LaneSink for Sinks<'_, '_, '_> {
-    fn sample(
-        &mut self,
-        rotors: &LaneRotors,
-        lane: usize,
-        index: u64,
-        t: f64,
-        y: [f64; 4],
-        f: [f64; 4],
-        summary: BallSummary,
-    ) -> Result<()> {
+    fn sample(&mut self, rotors: &LaneRotors, lane: usize, at: kernel::LaneSample) -> Result<()> {
+        let summary = at.summary;
         // lanes past the group are padding
         let Some(s) = self.0.get_mut(lane) else {
             return Ok(());
@@ -271,10 +263,10 @@ impl kernel::LaneSink for Sinks<'_, '_, '_> {
             rotors.balls_of(lane, &mut s.balls);
         }
         let sample = Sample {
-            index,
-            time: t,
-            state: y,
-            acceleration: [f[1], f[3]],
+            index: at.index,
+            time: at.time,
+            state: at.state,
+            acceleration: at.acceleration,
             balls: &s.balls,
             summary,
         };
@@ -346,39 +338,24 @@ fn run_group(
     let keeps = window.filter(|&first| {
         isa == Isa::Auto && Isa::Avx2.is_available() && tangent::WindowStore::fits(first, steps)
     });
+    let schedule = kernel::Schedule {
+        t0: 0.0,
+        y0,
+        h,
+        steps,
+    };
+    let sinks = &mut Sinks(&mut states);
     let (y, store) = match keeps {
         #[cfg(target_arch = "x86_64")]
         Some(first) => {
             let store = tangent::WindowStore::new(first, steps, h, rotors.offsets.len());
             let mut keeper = tangent::WindowKeeper::new(store);
             // SAFETY: the CPU has AVX2 (checked).
-            let y = unsafe {
-                tangent::rk4_keeping(
-                    &mut rotors,
-                    &law,
-                    0.0,
-                    y0,
-                    h,
-                    steps,
-                    &mut Sinks(&mut states),
-                    &mut keeper,
-                )
-            };
+            let y =
+                unsafe { tangent::rk4_keeping(&mut rotors, &law, schedule, sinks, &mut keeper) };
             (y, Some(keeper.store))
         }
-        _ => {
-            let y = kernel::rk4(
-                isa,
-                &mut rotors,
-                &law,
-                0.0,
-                y0,
-                h,
-                steps,
-                &mut Sinks(&mut states),
-            );
-            (y, None)
-        }
+        _ => (kernel::rk4(isa, &mut rotors, &law, schedule, sinks), None),
     };
     let reports = states
         .into_iter()

@@ -12,7 +12,7 @@ use super::state::{saltation_flags, StepEnd};
 use crate::analysis::TangentPlan;
 use crate::contact::ContactFault;
 use crate::ensemble::contact_forms::LaneLaw;
-use crate::ensemble::kernel::{self, Evaluator, LaneSink};
+use crate::ensemble::kernel::{self, Evaluator, LaneSink, Schedule};
 use crate::ensemble::lane_contact::LaneContact;
 use crate::ensemble::rotor_rhs::{BallHook, LaneRotors};
 #[cfg(target_arch = "x86_64")]
@@ -270,16 +270,12 @@ impl BallHook for TangentBalls<'_> {
 /// The CPU has AVX2.
 #[cfg(target_arch = "x86_64")]
 #[multiversion::target("x86_64+avx2")]
-#[allow(clippy::too_many_arguments)]
 pub(crate) unsafe fn rk4_keeping(
     rotors: &mut LaneRotors,
     law: &LaneLaw,
-    t0: f64,
-    y0: [PerLane; 4],
-    h: f64,
-    steps: u64,
+    schedule: Schedule,
     sink: &mut dyn LaneSink,
     keeper: &mut WindowKeeper,
 ) -> [PerLane; 4] {
-    kernel::rk4_law_with::<kernel::Avx, _>(rotors, law, t0, y0, h, steps, sink, keeper)
+    kernel::rk4_law_with::<kernel::Avx, _>(rotors, law, schedule, sink, keeper)
 }
