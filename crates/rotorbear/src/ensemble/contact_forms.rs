@@ -7,9 +7,9 @@
 // One lane index across several per-lane arrays reads as the scalar formula it repeats.
 #![allow(clippy::needless_range_loop)]
 
-#[cfg(target_arch = "x86_64")]
-use super::lane_contact::Fast8;
 use super::lane_contact::LaneContact;
+#[cfg(target_arch = "x86_64")]
+use super::lane_contact::{Fast8, FastAvx};
 #[cfg(target_arch = "x86_64")]
 use super::simd::{gt_avx, le_avx, load, load8};
 use super::simd::{mask, PerLane};
@@ -39,7 +39,7 @@ unsafe fn settle_avx(
     f: __m256d,
     q: __m256d,
     aux: __m256d,
-) -> [__m256d; 6] {
+) -> FastAvx {
     let fast = _mm256_and_pd(contact, inside);
     [
         // an all-ones lane keeps the value's bits, an all-zeros one gives +0.0
@@ -219,12 +219,7 @@ impl LaneContact for KyLanes {
     /// Q of the force.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    unsafe fn stiffness_at_avx(
-        &self,
-        half: usize,
-        delta: __m256d,
-        at: &[__m256d; 6],
-    ) -> (__m256d, __m256d) {
+    unsafe fn stiffness_at_avx(&self, half: usize, delta: __m256d, at: &FastAvx) -> [__m256d; 2] {
         let d = _mm256_mul_pd(_mm256_set1_pd(self.scale), delta);
         let r = load(&self.radius, half);
         // 2·d is exact, so this is the scalar `3.0 * r - 2.0 * d`
@@ -239,12 +234,12 @@ impl LaneContact for KyLanes {
             ),
             lever,
         );
-        (_mm256_mul_pd(_mm256_set1_pd(self.scale), law), at[3])
+        [_mm256_mul_pd(_mm256_set1_pd(self.scale), law), at[3]]
     }
 
+    /// Eqs. 1, 2, 4, 5, 6 on all eight lanes: [`Self::fast_avx`]'s operations.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    /// Eqs. 1, 2, 4, 5, 6 on all eight lanes: [`Self::fast_avx`]'s operations.
     unsafe fn fast_avx512(&self, delta: __m512d) -> Fast8 {
         let d = _mm512_mul_pd(_mm512_set1_pd(self.scale), delta);
         let r = load8(&self.radius);
@@ -276,7 +271,7 @@ impl LaneContact for KyLanes {
 
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 6] {
+    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> FastAvx {
         let d = _mm256_mul_pd(_mm256_set1_pd(self.scale), delta);
         let r = load(&self.radius, half);
         let sy = load(&self.yield_stress, half);
@@ -336,7 +331,7 @@ impl LaneContact for HertzLanes {
 
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 6] {
+    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> FastAvx {
         let d = _mm256_mul_pd(_mm256_set1_pd(self.scale), delta);
         let (f, ql) = self.force_q_avx(half, d);
         settle_avx(
@@ -352,18 +347,13 @@ impl LaneContact for HertzLanes {
     /// `Hertz::elastic_force_stiffness` at `scale · δ`, times `scale`: (3/2) K √d.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    unsafe fn stiffness_at_avx(
-        &self,
-        half: usize,
-        delta: __m256d,
-        at: &[__m256d; 6],
-    ) -> (__m256d, __m256d) {
+    unsafe fn stiffness_at_avx(&self, half: usize, delta: __m256d, at: &FastAvx) -> [__m256d; 2] {
         let d = _mm256_mul_pd(_mm256_set1_pd(self.scale), delta);
         let law = _mm256_mul_pd(
             _mm256_mul_pd(_mm256_set1_pd(1.5), load(&self.stiffness, half)),
             _mm256_sqrt_pd(d),
         );
-        (_mm256_mul_pd(_mm256_set1_pd(self.scale), law), at[3])
+        [_mm256_mul_pd(_mm256_set1_pd(self.scale), law), at[3]]
     }
 }
 
@@ -427,7 +417,7 @@ impl LaneContact for HertzSeriesLanes {
 
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    unsafe fn fast_avx(&self, half: usize, d: __m256d) -> [__m256d; 6] {
+    unsafe fn fast_avx(&self, half: usize, d: __m256d) -> FastAvx {
         let di = _mm256_div_pd(
             _mm256_mul_pd(d, load(&self.ci, half)),
             load(&self.c_sum, half),

@@ -12,6 +12,11 @@ use crate::contact::Regime;
 #[cfg(target_arch = "x86_64")]
 use std::arch::x86_64::*;
 
+/// [`LaneContact::fast_avx`]'s values on four lanes: (force, Q, needs-the-scalar-law mask,
+/// loaded-elastic mask, unmasked Q, the form's intermediate for [`LaneContact::off_branch`]).
+#[cfg(target_arch = "x86_64")]
+pub(crate) type FastAvx = [__m256d; 6];
+
 /// The per-lane evaluation of one family of contacts at the total interference δ of one ball.
 pub(crate) trait LaneContact {
     /// Writes force (N) and Q of the lanes whose contact is on the elastic branch (0 for
@@ -28,7 +33,7 @@ pub(crate) trait LaneContact {
     /// Only where the CPU has AVX (the caller is compiled with it, see [`super::kernel`]), and
     /// `half` is 0 or 1.
     #[cfg(target_arch = "x86_64")]
-    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> [__m256d; 6];
+    unsafe fn fast_avx(&self, half: usize, delta: __m256d) -> FastAvx;
 
     /// [`LaneContact::fast_avx`] on all eight lanes in one AVX-512 register, the same
     /// operations (so the same values). This default runs both AVX halves
@@ -55,17 +60,12 @@ pub(crate) trait LaneContact {
     /// As [`LaneContact::fast_avx`].
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    unsafe fn stiffness_at_avx(
-        &self,
-        half: usize,
-        delta: __m256d,
-        at: &[__m256d; 6],
-    ) -> (__m256d, __m256d) {
+    unsafe fn stiffness_at_avx(&self, half: usize, delta: __m256d, at: &FastAvx) -> [__m256d; 2] {
         let dh = _mm256_mul_pd(_mm256_set1_pd(crate::model::STIFFNESS_STEP), delta);
         let above = self.fast_avx(half, _mm256_add_pd(delta, dh));
         let both = _mm256_and_pd(at[3], above[3]);
         let stiffness = _mm256_div_pd(_mm256_sub_pd(above[0], at[0]), dh);
-        (stiffness, both)
+        [stiffness, both]
     }
 
     /// Lane `l`'s unmasked Q and intermediate at δ, as [`LaneContact::fast_avx`] computes them,

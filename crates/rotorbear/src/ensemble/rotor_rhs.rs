@@ -17,6 +17,8 @@
 // One lane index across several per-lane arrays reads as the scalar formula it repeats.
 #![allow(clippy::needless_range_loop)]
 
+#[cfg(target_arch = "x86_64")]
+use super::lane_contact::FastAvx;
 use super::lane_contact::LaneContact;
 #[cfg(target_arch = "x86_64")]
 use super::simd::{lane_bits, load, store, BYTE_MASKS, HALF_MASKS, LANE_MASKS};
@@ -40,23 +42,23 @@ pub(super) trait BallHook {
     /// The evaluation begins: (cos, sin) of each lane's cage angle.
     fn begin(&mut self, cage_phase: [PerLane; 2]);
 
-    /// Ball `j` at time `t`: its [cos θ, sin θ, δ, touching mask] and the lane form's
-    /// [`LaneContact::fast_avx`] values at δ of the halves where a lane touches (`touched`;
-    /// the others' values are zeros, never read).
+    /// One ball of the evaluation ([`AvxBall`]).
     ///
     /// # Safety
     /// AVX.
-    #[allow(clippy::too_many_arguments)]
-    unsafe fn ball<C: LaneContact>(
-        &mut self,
-        rotors: &LaneRotors,
-        law: &C,
-        t: f64,
-        j: usize,
-        geometry: &[[__m256d; 2]; 4],
-        values: &[[__m256d; 6]; 2],
-        touched: [bool; 2],
-    );
+    unsafe fn ball<C: LaneContact>(&mut self, rotors: &LaneRotors, law: &C, ball: AvxBall<'_>);
+}
+
+/// Ball `index` of an AVX evaluation, for [`BallHook::ball`]: its [cos θ, sin θ, δ, touching
+/// mask] and the lane form's [`LaneContact::fast_avx`] values at δ of the halves where a lane
+/// touches (`touched`; the others' values are zeros, never read).
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+pub(super) struct AvxBall<'b> {
+    pub index: usize,
+    pub geometry: &'b [[__m256d; 2]; 4],
+    pub values: &'b [FastAvx; 2],
+    pub touched: [bool; 2],
 }
 
 /// The plain right-hand side: no hook.
@@ -69,50 +71,68 @@ impl BallHook for NoHook {
     #[inline(always)]
     fn begin(&mut self, _: [PerLane; 2]) {}
     #[inline(always)]
-    unsafe fn ball<C: LaneContact>(
-        &mut self,
-        _: &LaneRotors,
-        _: &C,
-        _: f64,
-        _: usize,
-        _: &[[__m256d; 2]; 4],
-        _: &[[__m256d; 6]; 2],
-        _: [bool; 2],
-    ) {
-    }
+    unsafe fn ball<C: LaneContact>(&mut self, _: &LaneRotors, _: &C, _: AvxBall<'_>) {}
 }
 
-/// (cos θ_j, sin θ_j, δ_j, touching) of one ball with offset (cos, sin) `offset` in the two
-/// halves of the lanes: `θ_j = ω_c t + offset` from the cage phase (cos, sin) `cage`, the
-/// interference `x cos θ + y sin θ − clearance` from the displacements `xy`, and the lanes
-/// where δ > 0 or NaN (not δ ≤ 0) — the scalar right-hand side's expressions in its order.
-///
-/// # Safety
-/// AVX.
+/// What the AVX ball loop reads of every lane at one evaluation, each in two halves of four
+/// lanes: the cage phase (cos, sin), the displacements (x, y) and the clearance.
 #[cfg(target_arch = "x86_64")]
-#[inline(always)]
-pub(super) unsafe fn ball_geometry_avx(
-    (co, so): (f64, f64),
-    [cc, sc]: [[__m256d; 2]; 2],
-    [x, yy]: [[__m256d; 2]; 2],
+#[derive(Clone, Copy)]
+pub(super) struct BallInputsAvx {
+    cage: [[__m256d; 2]; 2],
+    xy: [[__m256d; 2]; 2],
     clearance: [__m256d; 2],
-) -> [[__m256d; 2]; 4] {
-    let (co, so) = (_mm256_set1_pd(co), _mm256_set1_pd(so));
-    let zero = _mm256_setzero_pd();
-    let mut out = [[zero; 2]; 4];
-    for h in 0..2 {
-        let ct = _mm256_sub_pd(_mm256_mul_pd(cc[h], co), _mm256_mul_pd(sc[h], so));
-        let st = _mm256_add_pd(_mm256_mul_pd(sc[h], co), _mm256_mul_pd(cc[h], so));
-        let delta = _mm256_sub_pd(
-            _mm256_add_pd(_mm256_mul_pd(x[h], ct), _mm256_mul_pd(yy[h], st)),
-            clearance[h],
-        );
-        out[0][h] = ct;
-        out[1][h] = st;
-        out[2][h] = delta;
-        out[3][h] = _mm256_cmp_pd::<_CMP_NLE_UQ>(delta, zero);
+}
+
+#[cfg(target_arch = "x86_64")]
+impl BallInputsAvx {
+    /// From the cage phase (cos, sin) `[cc, sc]` of every lane, the state `y` and the clearance.
+    ///
+    /// # Safety
+    /// AVX.
+    #[inline(always)]
+    pub(super) unsafe fn load(
+        [cc, sc]: [&PerLane; 2],
+        y: &[PerLane; 4],
+        clearance: &PerLane,
+    ) -> Self {
+        BallInputsAvx {
+            cage: [[load(cc, 0), load(cc, 1)], [load(sc, 0), load(sc, 1)]],
+            xy: [
+                [load(&y[0], 0), load(&y[0], 1)],
+                [load(&y[2], 0), load(&y[2], 1)],
+            ],
+            clearance: [load(clearance, 0), load(clearance, 1)],
+        }
     }
-    out
+
+    /// (cos θ_j, sin θ_j, δ_j, touching) of one ball with offset (cos, sin) `(co, so)` in the
+    /// two halves of the lanes: `θ_j = ω_c t + offset` from the cage phase, the interference
+    /// `x cos θ + y sin θ − clearance`, and the lanes where δ > 0 or NaN (not δ ≤ 0) — the
+    /// scalar right-hand side's expressions in its order.
+    ///
+    /// # Safety
+    /// AVX.
+    #[inline(always)]
+    pub(super) unsafe fn ball(&self, (co, so): (f64, f64)) -> [[__m256d; 2]; 4] {
+        let ([cc, sc], [x, yy], clearance) = (self.cage, self.xy, self.clearance);
+        let (co, so) = (_mm256_set1_pd(co), _mm256_set1_pd(so));
+        let zero = _mm256_setzero_pd();
+        let mut out = [[zero; 2]; 4];
+        for h in 0..2 {
+            let ct = _mm256_sub_pd(_mm256_mul_pd(cc[h], co), _mm256_mul_pd(sc[h], so));
+            let st = _mm256_add_pd(_mm256_mul_pd(sc[h], co), _mm256_mul_pd(cc[h], so));
+            let delta = _mm256_sub_pd(
+                _mm256_add_pd(_mm256_mul_pd(x[h], ct), _mm256_mul_pd(yy[h], st)),
+                clearance[h],
+            );
+            out[0][h] = ct;
+            out[1][h] = st;
+            out[2][h] = delta;
+            out[3][h] = _mm256_cmp_pd::<_CMP_NLE_UQ>(delta, zero);
+        }
+        out
+    }
 }
 
 /// The scalar model's per-ball branch (`ball_forces`): the law for δ > 0, a fault for NaN, no
@@ -347,15 +367,12 @@ impl LaneRotors {
         if B::ON {
             hook.begin([cc, sc]);
         }
-        let (cc, sc) = ([load(&cc, 0), load(&cc, 1)], [load(&sc, 0), load(&sc, 1)]);
-        let x = [load(&y[0], 0), load(&y[0], 1)];
-        let yy = [load(&y[2], 0), load(&y[2], 1)];
-        let clearance = [load(&self.clearance, 0), load(&self.clearance, 1)];
+        let inputs = BallInputsAvx::load([&cc, &sc], y, &self.clearance);
         let zero = _mm256_setzero_pd();
         let mut fx = [zero; 2];
         let mut fy = [zero; 2];
         for j in 0..self.offsets.len() {
-            let geometry = ball_geometry_avx(self.offsets[j], [cc, sc], [x, yy], clearance);
+            let geometry = inputs.ball(self.offsets[j]);
             let [ct, st, delta, touching] = geometry;
             let mut force = [zero; 2];
             let mut q = [zero; 2];
@@ -377,7 +394,13 @@ impl LaneRotors {
                 }
             }
             if B::ON {
-                hook.ball(self, law, t, j, &geometry, &values, touched);
+                let ball = AvxBall {
+                    index: j,
+                    geometry: &geometry,
+                    values: &values,
+                    touched,
+                };
+                hook.ball(self, law, ball);
             }
             let (slow, loaded) = (
                 BYTE_MASKS[slow_bits as usize],

@@ -11,7 +11,7 @@ use super::state::StepEnd;
 use crate::contact::{ContactFault, Regime};
 use crate::ensemble::lane_contact::LaneContact;
 #[cfg(target_arch = "x86_64")]
-use crate::ensemble::rotor_rhs::ball_geometry_avx;
+use crate::ensemble::rotor_rhs::BallInputsAvx;
 use crate::ensemble::rotor_rhs::LaneRotors;
 use crate::ensemble::simd::PerLane;
 #[cfg(target_arch = "x86_64")]
@@ -91,7 +91,7 @@ pub(super) unsafe fn tangent_ball<C: LaneContact>(
         if touched[h] {
             // `force_and_stiffness` on the elastic branch
             let at = &values[h];
-            let (k, elastic) = law.stiffness_at_avx(h, delta[h], at);
+            let [k, elastic] = law.stiffness_at_avx(h, delta[h], at);
             raw[0][h] = at[4];
             raw[1][h] = at[5];
             force[h] = _mm256_and_pd(elastic, at[0]);
@@ -246,16 +246,12 @@ impl LaneRotors {
     ) {
         let [cw, sw, cc, sc] = self.phases(t);
         rec.begin([cc, sc]);
-        let (cc, sc) = ([load(&cc, 0), load(&cc, 1)], [load(&sc, 0), load(&sc, 1)]);
-        let x = [load(&y[0], 0), load(&y[0], 1)];
-        let yy = [load(&y[2], 0), load(&y[2], 1)];
-        let clearance = [load(&self.clearance, 0), load(&self.clearance, 1)];
+        let inputs = BallInputsAvx::load([&cc, &sc], y, &self.clearance);
         let zero = _mm256_setzero_pd();
         let (mut fx, mut fy) = ([zero; 2], [zero; 2]);
         let mut k_sums = [[zero; 2]; 3];
         for j in 0..self.offsets.len() {
-            let [ct, st, delta, touching] =
-                ball_geometry_avx(self.offsets[j], [cc, sc], [x, yy], clearance);
+            let [ct, st, delta, touching] = inputs.ball(self.offsets[j]);
             let mut values = [[zero; 6]; 2];
             let mut touched = [false; 2];
             for h in 0..2 {

@@ -14,6 +14,8 @@ use crate::contact::ContactFault;
 use crate::ensemble::contact_forms::LaneLaw;
 use crate::ensemble::kernel::{self, Evaluator, LaneSink, Schedule};
 use crate::ensemble::lane_contact::LaneContact;
+#[cfg(target_arch = "x86_64")]
+use crate::ensemble::rotor_rhs::AvxBall;
 use crate::ensemble::rotor_rhs::{BallHook, LaneRotors};
 #[cfg(target_arch = "x86_64")]
 use crate::ensemble::simd::store;
@@ -247,17 +249,9 @@ impl BallHook for TangentBalls<'_> {
     }
 
     #[inline(always)]
-    unsafe fn ball<C: LaneContact>(
-        &mut self,
-        rotors: &LaneRotors,
-        law: &C,
-        _t: f64,
-        j: usize,
-        geometry: &[[__m256d; 2]; 4],
-        values: &[[__m256d; 6]; 2],
-        touched: [bool; 2],
-    ) {
-        let [ct, st, delta, touching] = geometry;
+    unsafe fn ball<C: LaneContact>(&mut self, rotors: &LaneRotors, law: &C, ball: AvxBall<'_>) {
+        let [ct, st, delta, touching] = ball.geometry;
+        let (j, values, touched) = (ball.index, ball.values, ball.touched);
         let (_, stiffness) =
             tangent_ball(rotors, law, j, delta, touching, values, touched, self.rec);
         add_stiffness(&mut self.sums, delta, ct, st, &stiffness);

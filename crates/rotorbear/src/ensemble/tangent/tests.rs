@@ -19,6 +19,16 @@ fn case(duration: f64, sets: &[(&str, &str)]) -> Case {
     c
 }
 
+/// The paper case at 1.5 kg over 0.3 s and its plan, or None where the lanes do not run.
+fn paper_plan() -> Option<(Case, TangentPlan)> {
+    if !lanes_run() {
+        return None;
+    }
+    let c = case(0.3, &[("rotor.mass", "1.5")]);
+    let (good, _) = plans(std::slice::from_ref(&c))[0];
+    Some((c, good))
+}
+
 /// The runs of `cases` with their plans, none with a kept window.
 fn unkept_runs<'a>(cases: &'a [Case], planned: &[(TangentPlan, u32)]) -> Vec<TangentRun<'a>> {
     cases
@@ -197,11 +207,9 @@ fn lanes_with_their_own_speed_damping_law_and_geometry_equal_the_scalar_ones() {
 
 #[test]
 fn failing_lanes_two_vector_lanes_and_other_schedules_give_the_scalar_results_in_order() {
-    if !lanes_run() {
+    let Some((c, good)) = paper_plan() else {
         return;
-    }
-    let c = case(0.3, &[("rotor.mass", "1.5")]);
-    let (good, _) = plans(std::slice::from_ref(&c))[0];
+    };
     let with = |f: &dyn Fn(&mut TangentPlan)| {
         let mut p = good;
         f(&mut p);
@@ -263,16 +271,14 @@ fn failing_lanes_two_vector_lanes_and_other_schedules_give_the_scalar_results_in
     );
 }
 
-/// LaneRotors thrown at the race at speeds and renormalisation intervals chosen so that the
+/// Rotors thrown at the race at speeds and renormalisation intervals chosen so that the
 /// first fault falls at every kind of evaluation: RK4 stages, step ends inside an interval
 /// and at its end; each lane's error is the scalar one, its time to the bit.
 #[test]
 fn lanes_fault_where_and_when_the_scalar_path_faults() {
-    if !lanes_run() {
+    let Some((c, good)) = paper_plan() else {
         return;
-    }
-    let c = case(0.3, &[("rotor.mass", "1.5")]);
-    let (good, _) = plans(std::slice::from_ref(&c))[0];
+    };
     let h = good.settings.step;
     let mut kinds = std::collections::BTreeSet::new();
     for m in [1, 3] {
