@@ -2,7 +2,7 @@
 //! consecutive runs of one [`super::Family`] share SIMD lanes ([`super::alignment`]), the other
 //! analyses run one after the other on the scalar path ([`crate::analysis`]).
 
-use super::{alignment, Kept, TangentRun};
+use super::{alignment, KeptWindow, TangentRun};
 use crate::analysis::alignment::AlignmentIndices;
 use crate::analysis::{self, AnalysisReport, TangentPlan};
 use crate::case::Case;
@@ -37,7 +37,7 @@ pub(crate) fn alignment_all(
 /// from the kept window; the same results, bit for bit.
 pub(crate) fn alignment_all_kept(
     runs: &[(&Case, &[StoredSample])],
-    kept: &[Option<Kept>],
+    kept: &[Option<KeptWindow>],
 ) -> Vec<Option<Result<AlignmentIndices>>> {
     let plans: Vec<Option<TangentPlan>> = runs
         .iter()
