@@ -30,6 +30,7 @@ mod error;
 pub mod interrupt;
 pub mod model;
 pub mod modes;
+pub mod orbit;
 pub mod simulate;
 pub mod solver;
 pub mod sweep;
