@@ -7,6 +7,9 @@
 //! elementary similarity transformations, then Francis double-shift QR with exceptional shifts
 //! after 10 and 20 iterations without deflation.
 
+// Index loops over several rows of one matrix read as the algorithm's formulas.
+#![allow(clippy::needless_range_loop)]
+
 use thiserror::Error;
 
 /// A complex number `re + i·im`: a Floquet multiplier or an eigenvalue.

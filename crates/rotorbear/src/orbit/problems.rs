@@ -40,9 +40,10 @@ impl ForcedDuffing {
         }
     }
 
-    /// The twin-well oscillator `ẍ + 0.3 ẋ − x + x³ = γ cos 1.2 t` of Jordan & Smith
-    /// (*Nonlinear Ordinary Differential Equations*, 4th ed., 2007, §13.3): period-1 in one well
-    /// at γ = 0.20 and period-2 at γ = 0.28.
+    /// The twin-well oscillator `ẍ + 0.3 ẋ − x + x³ = γ cos 1.2 t`: the parameter set of the
+    /// period-doubling route in Jordan & Smith (*Nonlinear Ordinary Differential Equations*,
+    /// 4th ed., 2007, ch. 13), as Wikipedia's "Duffing equation" shows it: period 1 in one well
+    /// at γ = 0.20, period 2 at γ = 0.28, period 4 at γ = 0.29.
     pub fn twin_well(gamma: f64) -> Self {
         ForcedDuffing {
             damping: 0.3,

@@ -106,6 +106,9 @@ impl<const N: usize> PeriodicOrbit<N> {
 /// The end state of `x0` after the orbit's n·T and its monodromy matrix.
 pub(crate) type FlowEnd<const N: usize> = ([f64; N], [[f64; N]; N]);
 
+/// The end state and `K` deviation vectors (columns of the monodromy when `K = N`).
+pub(crate) type FlowEndK<const N: usize, const K: usize> = ([f64; N], [[f64; N]; K]);
+
 /// The fault type of a family's systems.
 pub(crate) type FaultOf<const N: usize, F> =
     <<F as PeriodicFamily<N>>::System as OdeSystem<N>>::Fault;
@@ -134,7 +137,7 @@ pub(crate) fn flow<const N: usize, const K: usize, F: PeriodicFamily<N>>(
     parameter: f64,
     x0: [f64; N],
     settings: &ShootingSettings<N>,
-) -> Result<([f64; N], [[f64; N]; K]), OrbitError<FaultOf<N, F>>> {
+) -> Result<FlowEndK<N, K>, OrbitError<FaultOf<N, F>>> {
     let mut sys = family.system(parameter);
     let steps = settings.steps_per_period * u64::from(settings.periods);
     let span = family.period(parameter) * f64::from(settings.periods);
@@ -276,7 +279,7 @@ pub fn waveform<const N: usize, F: PeriodicFamily<N>>(
 ) -> Result<Vec<[f64; N]>, OrbitError<FaultOf<N, F>>> {
     let steps = settings.steps_per_period * u64::from(orbit.periods);
     assert!(
-        samples > 0 && steps % samples == 0,
+        samples > 0 && steps.is_multiple_of(samples),
         "{samples} samples must divide {steps} steps"
     );
     let per_sample = steps / samples;

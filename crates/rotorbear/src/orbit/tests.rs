@@ -6,7 +6,7 @@ use super::linalg::{self, eigenvalues, Complex};
 use super::problems::{ForcedDuffing, Mathieu, PiecewiseOscillator};
 use super::shooting::{brute_force, waveform};
 use super::*;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 
 /// A deterministic pseudo-random sequence in [−1, 1) (a 64-bit LCG).
 struct Lcg(u64);
@@ -300,4 +300,343 @@ fn mathieu_first_tongue_follows_abramowitz_stegun() {
             assert!(off < 1e-4, "q {q}: multipliers {:?}", p.orbit.multipliers);
         }
     }
+}
+
+/// The amplitude of the first harmonic of x over samples spanning one period.
+fn first_harmonic(samples: &[[f64; 2]]) -> f64 {
+    let n = samples.len() as f64;
+    let (mut c, mut s) = (0.0, 0.0);
+    for (k, y) in samples.iter().enumerate() {
+        let (sn, cs) = (TAU * k as f64 / n).sin_cos();
+        c += y[0] * cs;
+        s += y[0] * sn;
+    }
+    2.0 * c.hypot(s) / n
+}
+
+fn hardening_duffing(omega: f64) -> ForcedDuffing {
+    ForcedDuffing {
+        damping: 0.02,
+        linear: 1.0,
+        cubic: 0.1,
+        forcing: 0.02,
+        omega,
+    }
+}
+
+/// ẍ + 0.02ẋ + x + 0.1x³ = 0.02 cos Ωt over Ω ∈ [0.85, 1.2]: the continued frequency response
+/// (first-harmonic amplitude) lies within 1 % of the harmonic-balance curve, and its two folds
+/// (located, with the middle branch between them unstable) within 1 % of the harmonic-balance
+/// folds.
+#[test]
+fn duffing_frequency_response_and_folds_match_harmonic_balance() {
+    let family = FnFamily {
+        system: hardening_duffing,
+        period: |w: f64| TAU / w,
+    };
+    let shooting = ShootingSettings::new(400);
+    let mut settings = ContinuationSettings::new(0.85, 1.2);
+    settings.max_step = 0.02;
+    let guess = brute_force(&family, 0.85, [0.0, 0.0], 400, 400).unwrap();
+    let branch = continue_orbit(&family, guess, &shooting, &settings);
+    assert!(matches!(branch.stop, Stop::Reached), "{:?}", branch.stop);
+    let amplitude = |orbit: &PeriodicOrbit<2>| {
+        first_harmonic(&waveform(&family, orbit, &shooting, 400).unwrap())
+    };
+    let hb = hardening_duffing(1.0);
+    let curve: Vec<(f64, f64)> = (1..20_000)
+        .flat_map(|k| {
+            let a = 1.2 * k as f64 / 20_000.0;
+            hb.harmonic_balance_frequencies(a)
+                .into_iter()
+                .map(move |w| (w, a))
+        })
+        .collect();
+    let mut worst: f64 = 0.0;
+    for p in &branch.points {
+        let (w, a) = (p.orbit.parameter, amplitude(&p.orbit));
+        let d = curve
+            .iter()
+            .map(|(wh, ah)| ((w - wh) / w).hypot((a - ah) / a))
+            .fold(f64::INFINITY, f64::min);
+        worst = worst.max(d);
+    }
+    eprintln!("frequency response: worst relative distance to harmonic balance {worst:.2e} over {} points", branch.points.len());
+    assert!(worst < 0.01);
+    let folds: Vec<_> = branch.bifurcations().collect();
+    assert_eq!(
+        folds.len(),
+        2,
+        "{:?}",
+        folds
+            .iter()
+            .map(|p| (p.label, p.orbit.parameter))
+            .collect::<Vec<_>>()
+    );
+    // In the order of travel: the jump-down fold (largest Ω), then the jump-up one.
+    let [jump_up, jump_down] = hb.harmonic_balance_folds();
+    for (p, (w, a)) in folds.iter().zip([jump_down, jump_up]) {
+        assert_eq!(p.label, Some(Bifurcation::Fold));
+        let (ew, ea) = (p.orbit.parameter / w - 1.0, amplitude(&p.orbit) / a - 1.0);
+        eprintln!("fold at Ω = {:.6} (HB {w:.6}, rel {ew:.2e}), A = {:.5} (HB {a:.5}, rel {ea:.2e}), dλ/ds = {:.1e}", p.orbit.parameter, amplitude(&p.orbit), p.tangent_parameter);
+        assert!(ew.abs() < 0.01 && ea.abs() < 0.01);
+        assert!(p.tangent_parameter.abs() < 1e-6);
+        let near_one = p
+            .orbit
+            .multipliers
+            .iter()
+            .any(|m| m.is_real() && (m.re - 1.0).abs() < 1e-4);
+        assert!(
+            near_one,
+            "a multiplier +1 at the fold: {:?}",
+            p.orbit.multipliers
+        );
+    }
+    let first = branch
+        .points
+        .iter()
+        .position(|p| p.label.is_some())
+        .unwrap();
+    let second = branch
+        .points
+        .iter()
+        .rposition(|p| p.label.is_some())
+        .unwrap();
+    for (k, p) in branch.points.iter().enumerate() {
+        if k < first || k > second {
+            assert!(p.orbit.stable, "Ω = {}", p.orbit.parameter);
+        } else if k > first && k < second {
+            assert!(
+                !p.orbit.stable,
+                "middle branch at Ω = {}",
+                p.orbit.parameter
+            );
+        }
+    }
+}
+
+/// The twin-well oscillator ẍ + 0.3ẋ − x + x³ = γ cos 1.2t (the Jordan & Smith parameter set):
+/// the period-1 orbit continued from γ = 0.2 loses stability at a located period doubling;
+/// brute-force runs see period 1 just below it, and above it a period-2 splitting whose square,
+/// extrapolated linearly to zero (supercritical: d² ∝ γ − γ_PD), vanishes at the located γ.
+/// The branch switched onto at the doubling holds the brute-force period-2 orbit.
+#[test]
+fn twin_well_period_doubling_is_where_brute_force_doubles() {
+    let family = FnFamily {
+        system: ForcedDuffing::twin_well,
+        period: |_| TAU / 1.2,
+    };
+    let steps = 400;
+    let shooting = ShootingSettings::new(steps);
+    let guess = brute_force(&family, 0.2, [1.0, 0.0], steps, 300).unwrap();
+    let mut settings = ContinuationSettings::new(0.2, 0.3);
+    settings.max_step = 0.005;
+    let branch = continue_orbit(&family, guess, &shooting, &settings);
+    let labels: Vec<_> = branch
+        .bifurcations()
+        .map(|p| (p.label, p.orbit.parameter))
+        .collect();
+    eprintln!("twin well: {labels:?}, stop {:?}", branch.stop);
+    let pd = branch
+        .bifurcations()
+        .find(|p| p.label == Some(Bifurcation::PeriodDoubling))
+        .expect("a period doubling");
+    let g = pd.orbit.parameter;
+    let minus_one = pd
+        .orbit
+        .multipliers
+        .iter()
+        .any(|m| m.is_real() && (m.re + 1.0).abs() < 1e-6);
+    assert!(minus_one, "{:?}", pd.orbit.multipliers);
+    let distance = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+    // The steady state after 4000 periods and its splittings over one and two periods.
+    let steady = |gamma: f64| {
+        let x = brute_force(&family, gamma, pd.orbit.state, steps, 4000).unwrap();
+        let y = brute_force(&family, gamma, x, steps, 1).unwrap();
+        let z = brute_force(&family, gamma, y, steps, 1).unwrap();
+        (x, distance(x, y), distance(x, z))
+    };
+    let (_, below, _) = steady(g - 0.002);
+    assert!(below < 1e-8, "period 1 below: split {below:e}");
+    let (d1, d2) = (0.002, 0.004);
+    let (x1, s1, back1) = steady(g + d1);
+    let (_, s2, back2) = steady(g + d2);
+    assert!(
+        s1 > 1e-3 && back1 < 1e-8 && back2 < 1e-8,
+        "{s1} {back1} {back2}"
+    );
+    let g0 = ((g + d1) * s2 * s2 - (g + d2) * s1 * s1) / (s2 * s2 - s1 * s1);
+    eprintln!("period doubling located at γ = {g:.7}, brute force extrapolates to {g0:.7}");
+    assert!((g0 - g).abs() < 2e-4);
+    let doubled = switch_to_doubled(
+        &family,
+        pd,
+        &shooting,
+        &ContinuationSettings::new(g, g + 0.006),
+        0.02,
+    );
+    assert!(matches!(doubled.stop, Stop::Reached), "{:?}", doubled.stop);
+    let near = doubled
+        .points
+        .iter()
+        .min_by(|a, b| {
+            (a.orbit.parameter - g - d1)
+                .abs()
+                .total_cmp(&(b.orbit.parameter - g - d1).abs())
+        })
+        .unwrap();
+    assert!(doubled
+        .points
+        .iter()
+        .all(|p| p.orbit.periods == 2 && p.orbit.parameter >= g - 1e-9));
+    let orbit = shoot(&family, g + d1, near.orbit.state, &shooting.with_periods(2)).unwrap();
+    let other = brute_force(&family, g + d1, orbit.state, steps, 1).unwrap();
+    let err = distance(orbit.state, x1).min(distance(other, x1));
+    eprintln!("doubled orbit vs brute force at γ_PD + {d1}: {err:.2e}");
+    assert!(orbit.stable && err < 1e-8);
+    assert!(
+        distance(orbit.state, other) > 1e-3,
+        "a genuine period-2 orbit"
+    );
+}
+
+fn largest_relative_error(computed: &[Complex], expected: &[Complex]) -> f64 {
+    let scale = expected.iter().map(Complex::modulus).fold(0.0, f64::max);
+    spectrum_error(computed, expected) / scale
+}
+
+/// ẍ + 0.1ẋ + k(x)x = cos 1.3t with k = 1 (x < 0), 4 (x ≥ 0): the shot orbit and multipliers
+/// against the closed-form piecewise solution (the force is continuous at x = 0, so the
+/// saltation is the identity), and Liouville det M = exp(−cT). The orbit is fourth-order
+/// accurate; the monodromy first-order, since the fixed RK4 steps evaluate the Jacobian's jump
+/// at x = 0 at stage times, not at the crossing: its error is low order in the step.
+#[test]
+fn bilinear_oscillator_matches_the_closed_form() {
+    let problem = PiecewiseOscillator::bilinear(0.1, 1.0, 4.0, 1.0, 1.3);
+    let family = fixed(problem, problem.period());
+    let guess = brute_force(&family, 0.0, [0.5, 0.0], 1000, 300).unwrap();
+    let exact = problem.closed_form_orbit(guess);
+    let mut errors = Vec::new();
+    for steps in [4000, 16000] {
+        let orbit = shoot(&family, 0.0, guess, &ShootingSettings::new(steps)).unwrap();
+        let state_err = (orbit.state[0] - exact.state[0]).hypot(orbit.state[1] - exact.state[1])
+            / exact.state[0].hypot(exact.state[1]);
+        let mult_err = largest_relative_error(&orbit.multipliers, &exact.multipliers);
+        eprintln!("bilinear, {steps} steps: state error {state_err:.2e}, multiplier error {mult_err:.2e}, multipliers {:?}", exact.multipliers);
+        assert!(state_err < 1e-6 && orbit.stable);
+        errors.push(mult_err);
+    }
+    assert!(
+        errors[1] < 1e-4 && errors[1] < 0.5 * errors[0],
+        "{errors:?}"
+    );
+    let det = exact.monodromy[0][0] * exact.monodromy[1][1]
+        - exact.monodromy[0][1] * exact.monodromy[1][0];
+    assert!((det / (-0.1 * problem.period()).exp() - 1.0).abs() < 1e-7);
+}
+
+/// The oscillator of `force_jump` without its saltation: the same flow, the smooth default
+/// saltation.
+#[derive(Clone)]
+struct WithoutSaltation(PiecewiseOscillator);
+impl crate::solver::OdeSystem<2> for WithoutSaltation {
+    type Fault = std::convert::Infallible;
+    fn rhs(&mut self, t: f64, y: &[f64; 2], d: &mut [f64; 2]) -> Result<(), Self::Fault> {
+        self.0.rhs(t, y, d)
+    }
+}
+impl crate::solver::Variational<2> for WithoutSaltation {
+    fn rhs_jacobian(
+        &mut self,
+        t: f64,
+        y: &[f64; 2],
+        d: &mut [f64; 2],
+        j: &mut [[f64; 2]; 2],
+    ) -> Result<(), Self::Fault> {
+        self.0.rhs_jacobian(t, y, d, j)
+    }
+}
+
+/// ẍ + 0.1ẋ + x + 0.3 sgn x = cos 0.8t: the restoring force jumps by 0.6 at x = 0, so the
+/// monodromy needs the saltation. Fixed RK4 steps make the stroboscopic map jump by
+/// O(h·Δf) wherever a stage time crosses x = 0, so Newton can only reach a residual of that
+/// size (tolerance 1e-3 here), and orbit and multipliers converge at first order in the step
+/// to the closed-form ones (from central differences of the exact piecewise map, no saltation
+/// formula). Without the saltation the multipliers are off by far more.
+#[test]
+fn force_jump_saltation_gives_the_closed_form_multipliers() {
+    let problem = PiecewiseOscillator::force_jump(0.1, 1.0, 0.3, 1.0, 0.8);
+    let family = fixed(problem, problem.period());
+    let guess = brute_force(&family, 0.0, [0.5, 0.0], 1000, 300).unwrap();
+    let exact = problem.closed_form_orbit(guess);
+    let shooting = |steps| ShootingSettings {
+        tolerance: 1e-3,
+        ..ShootingSettings::new(steps)
+    };
+    let mut errors = Vec::new();
+    for steps in [2000, 8000] {
+        let start = [exact.state[0] + 0.05, exact.state[1] - 0.05];
+        let orbit = shoot(&family, 0.0, start, &shooting(steps)).unwrap();
+        assert!(orbit.iterations > 0);
+        let state_err = (orbit.state[0] - exact.state[0]).hypot(orbit.state[1] - exact.state[1]);
+        let mult_err = largest_relative_error(&orbit.multipliers, &exact.multipliers);
+        eprintln!("force jump, {steps} steps: residual {:.1e}, state error {state_err:.2e}, multiplier error {mult_err:.2e}; {:?} vs {:?}", orbit.residual, orbit.multipliers, exact.multipliers);
+        errors.push(mult_err);
+        assert!(state_err < 2e-3);
+    }
+    assert!(
+        errors[1] < 2e-3 && errors[1] < 0.5 * errors[0],
+        "{errors:?}"
+    );
+    let plain = fixed(WithoutSaltation(problem), problem.period());
+    let start = [exact.state[0] + 0.05, exact.state[1] - 0.05];
+    let orbit = shoot(&plain, 0.0, start, &shooting(8000)).unwrap();
+    let without = largest_relative_error(&orbit.multipliers, &exact.multipliers);
+    eprintln!("force jump without saltation: multiplier error {without:.2e}");
+    assert!(without > 20.0 * errors[1]);
+    // Liouville with saltations of determinant 1.
+    let product: f64 = exact.multipliers.iter().map(Complex::modulus).product();
+    assert!((product / (-0.1 * problem.period()).exp() - 1.0).abs() < 1e-7);
+}
+
+/// A family whose system fails (NaN damping) past λ = 0.5: the branch stops there with the
+/// typed error and keeps every point computed before.
+#[test]
+fn a_branch_keeps_its_points_when_the_system_fails() {
+    let family = FnFamily {
+        system: |forcing: f64| ForcedDuffing {
+            damping: if forcing > 0.5 { f64::NAN } else { 0.1 },
+            linear: 1.0,
+            cubic: 1.0,
+            forcing,
+            omega: 0.8,
+        },
+        period: |_| TAU / 0.8,
+    };
+    let branch = continue_orbit(
+        &family,
+        [0.0, 0.0],
+        &ShootingSettings::new(200),
+        &ContinuationSettings::new(0.1, 1.0),
+    );
+    match &branch.stop {
+        Stop::StepTooSmall {
+            parameter,
+            error:
+                OrbitError::NonFiniteMonodromy {
+                    parameter: failed, ..
+                },
+            ..
+        } => assert!(
+            *parameter > 0.499 && *parameter <= 0.5 && *failed > 0.5,
+            "{:?}",
+            branch.stop
+        ),
+        other => panic!("{other:?}"),
+    }
+    assert!(branch.points.len() > 5);
+    assert!(branch
+        .points
+        .iter()
+        .all(|p| p.orbit.parameter <= 0.5 && p.orbit.stable));
 }
