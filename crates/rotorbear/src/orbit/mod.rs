@@ -18,6 +18,7 @@ pub mod continuation;
 pub mod curve;
 pub mod linalg;
 pub mod problems;
+pub mod rotor;
 pub mod shooting;
 
 #[cfg(test)]

@@ -640,3 +640,69 @@ fn a_branch_keeps_its_points_when_the_system_fails() {
         .iter()
         .all(|p| p.orbit.parameter <= 0.5 && p.orbit.stable));
 }
+
+#[test]
+fn rotor_cases_without_a_period_are_refused_with_the_reason() {
+    use super::rotor::{forcing_period, NoPeriodicOrbit};
+    let mut case = crate::case::Case::builtin("paper-6804").unwrap();
+    assert!(matches!(
+        forcing_period(&case),
+        Err(NoPeriodicOrbit::Incommensurate { shaft_hz, ball_pass_hz })
+            if (shaft_hz - 2500.0 / 60.0).abs() < 1e-9 && (ball_pass_hz - 198.6).abs() < 0.1
+    ));
+    case.set("bearing.cage_kinematics", "gamma-zero").unwrap();
+    // 11 balls: BPF/1X = 11/2, so the common period is two revolutions.
+    let t = forcing_period(&case).unwrap();
+    assert!((t - 2.0 * 60.0 / 2500.0).abs() < 1e-15);
+    case.set("bearing.cage_kinematics", "pitch-diameter")
+        .unwrap();
+    case.set("rotor.unbalance_eccentricity", "0").unwrap();
+    let t = forcing_period(&case).unwrap();
+    assert!((1.0 / t - 198.6).abs() < 0.1);
+    case.set("contact.unloading", "true").unwrap();
+    assert_eq!(forcing_period(&case), Err(NoPeriodicOrbit::ContactHistory));
+}
+
+/// The balanced paper rotor (damping 100 N·s/m) over one ball passage: the shot orbit is the
+/// steady state of a brute-force run of 800 ball passages from rest (peak-to-peak of x to 1e-6
+/// relative), stable, with |∏μ| = exp(−2cT/M) (Liouville: the contact force depends on the
+/// position only, each saltation has determinant 1).
+#[test]
+fn balanced_paper_rotor_orbit_is_the_brute_force_steady_state() {
+    use super::rotor::RotorOrbitFamily;
+    let mut case = crate::case::Case::builtin("paper-6804").unwrap();
+    case.set("rotor.unbalance_eccentricity", "0").unwrap();
+    case.set("rotor.damping", "100").unwrap();
+    let family = RotorOrbitFamily::new(&case).unwrap();
+    let steps = 400;
+    let guess = brute_force(&family, 0.0, [0.0; 4], steps, 400).unwrap();
+    let mut shooting = ShootingSettings::new(steps);
+    shooting.scale = [1e-6, 1e-3, 1e-6, 1e-3];
+    shooting.tolerance = 1e-9;
+    let orbit = shoot(&family, 0.0, guess, &shooting).unwrap();
+    let x_pp = |w: &[[f64; 4]]| {
+        let (lo, hi) = w
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+                (lo.min(s[0]), hi.max(s[0]))
+            });
+        hi - lo
+    };
+    let shot = x_pp(&waveform(&family, &orbit, &shooting, 100).unwrap());
+    // Brute force from rest for 800 periods, sampled on the same grid.
+    let settled = brute_force(&family, 0.0, [0.0; 4], steps, 800).unwrap();
+    let steady = PeriodicOrbit {
+        state: settled,
+        ..orbit.clone()
+    };
+    let brute = x_pp(&waveform(&family, &steady, &shooting, 100).unwrap());
+    let rel = (shot / brute - 1.0).abs();
+    let mean_x = orbit.state[0];
+    eprintln!("balanced rotor: x0 = {mean_x:.6e} m, x_pp {shot:.6e} m vs brute force {brute:.6e} m (rel {rel:.1e}); multipliers {:?}", orbit.multipliers);
+    assert!(rel < 1e-6 && shot > 0.0);
+    assert!(orbit.stable && orbit.multipliers.len() == 4);
+    let product: f64 = orbit.multipliers.iter().map(Complex::modulus).product();
+    let liouville = (-2.0 * 100.0 * orbit.period / case.rotor.mass).exp();
+    eprintln!("Liouville: {product:.12e} vs {liouville:.12e}");
+    assert!((product / liouville - 1.0).abs() < 1e-9);
+}
