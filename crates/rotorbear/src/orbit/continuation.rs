@@ -26,7 +26,7 @@
 
 use super::arclength::{self, CorrectorFailure, Evaluation};
 use super::linalg::{self, Complex};
-use super::shooting::{flow, flow_with_monodromy, FaultOf, FlowEnd};
+use super::shooting::{family_period, flow, flow_with_monodromy, FaultOf, FlowEnd};
 use super::{OrbitError, PeriodicFamily, PeriodicOrbit, ShootingSettings};
 
 /// A bifurcation of the periodic orbit located on a branch.
@@ -97,6 +97,19 @@ impl ContinuationSettings {
             max_points: 2000,
             corrector_iterations: 8,
             test_tolerance: 1e-10,
+        }
+    }
+
+    /// The same range with parameter scale `scale`, the steps rescaled to keep their size in
+    /// parameter units.
+    pub fn with_parameter_scale(self, scale: f64) -> Self {
+        let ratio = self.parameter_scale / scale;
+        ContinuationSettings {
+            parameter_scale: scale,
+            initial_step: self.initial_step * ratio,
+            min_step: self.min_step * ratio,
+            max_step: self.max_step * ratio,
+            ..self
         }
     }
 }
@@ -230,7 +243,7 @@ impl<const N: usize, Fam: PeriodicFamily<N>> Continuer<'_, N, Fam> {
             },
         )?;
         let (_, m) = corrected.evaluation.payload;
-        let period = self.family.period(parameter) * f64::from(self.shooting.periods);
+        let period = family_period(self.family, parameter)? * f64::from(self.shooting.periods);
         let residual = arclength::max_norm(&corrected.evaluation.residual);
         let orbit = PeriodicOrbit::from_parts(
             parameter,

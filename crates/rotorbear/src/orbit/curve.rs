@@ -10,7 +10,7 @@
 
 use super::arclength::{self, CorrectorFailure, Evaluation};
 use super::linalg;
-use super::shooting::{flow_with_monodromy, FaultOf};
+use super::shooting::{family_period, flow_with_monodromy, FaultOf};
 use super::{OrbitError, PeriodicFamily, PeriodicOrbit, ShootingSettings};
 
 /// Which multiplier the curve keeps on the unit circle.
@@ -198,7 +198,8 @@ impl<const N: usize, G: PeriodicFamily<N>, M: Fn(f64) -> G> Tracer<'_, N, M> {
                 iteration: corrected.iterations,
             },
         )?;
-        let period = (self.family_of)(p[0]).period(p[1]) * f64::from(self.shooting.periods);
+        let period =
+            family_period(&(self.family_of)(p[0]), p[1])? * f64::from(self.shooting.periods);
         let orbit = PeriodicOrbit::from_parts(
             p[1],
             period,

@@ -38,10 +38,22 @@ pub trait PeriodicFamily<const N: usize> {
     type System: Variational<N>;
 
     /// The system at parameter value `parameter`.
-    fn system(&self, parameter: f64) -> Self::System;
+    fn system(&self, parameter: f64) -> Result<Self::System, FamilyError>;
 
     /// The forcing period T (s) at `parameter`: `f(t + T, y) = f(t, y)` for all t, y.
-    fn period(&self, parameter: f64) -> f64;
+    fn period(&self, parameter: f64) -> Result<f64, FamilyError>;
+}
+
+/// Why a family has no system or no period at a parameter value.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum FamilyError {
+    /// The case at that value does not build a model (a broken rule, an unknown key).
+    #[error(transparent)]
+    Model(#[from] crate::Error),
+    /// The case at that value has no periodic forcing.
+    #[error(transparent)]
+    NoPeriodicOrbit(#[from] rotor::NoPeriodicOrbit),
 }
 
 /// A [`PeriodicFamily`] from two closures: `system(λ)` and `period(λ)`.
@@ -60,11 +72,11 @@ where
     P: Fn(f64) -> f64,
 {
     type System = V;
-    fn system(&self, parameter: f64) -> V {
-        (self.system)(parameter)
+    fn system(&self, parameter: f64) -> Result<V, FamilyError> {
+        Ok((self.system)(parameter))
     }
-    fn period(&self, parameter: f64) -> f64 {
-        (self.period)(parameter)
+    fn period(&self, parameter: f64) -> Result<f64, FamilyError> {
+        Ok((self.period)(parameter))
     }
 }
 
@@ -111,6 +123,14 @@ pub enum OrbitError<F> {
         time: f64,
         /// The system's fault.
         fault: F,
+    },
+    /// The family has no system or period at this parameter value.
+    #[error("no orbit problem at parameter {parameter}: {source}")]
+    Family {
+        /// The parameter value.
+        parameter: f64,
+        /// Why.
+        source: FamilyError,
     },
     /// The Floquet multipliers could not be computed.
     #[error("Floquet multipliers at parameter {parameter}: {source}")]

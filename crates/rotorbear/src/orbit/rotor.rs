@@ -14,7 +14,7 @@
 //! speed ramps, bearing faults and contact histories (unloading, race memory) break the
 //! periodicity or the state: such cases are refused with the reason ([`NoPeriodicOrbit`]).
 
-use super::PeriodicFamily;
+use super::{FamilyError, PeriodicFamily};
 use crate::bearing::Kinematics;
 use crate::case::{CageKinematics, Case};
 use crate::model::RotorBearing;
@@ -69,7 +69,11 @@ pub fn forcing_period(case: &Case) -> Result<f64, NoPeriodicOrbit> {
     }
     match case.bearing.cage_kinematics {
         CageKinematics::GammaZero => {
-            let revolutions = if k.ball_count.is_multiple_of(2) { 1.0 } else { 2.0 };
+            let revolutions = if k.ball_count.is_multiple_of(2) {
+                1.0
+            } else {
+                2.0
+            };
             Ok(revolutions / k.shaft_frequency())
         }
         CageKinematics::PitchDiameter => Err(NoPeriodicOrbit::Incommensurate {
@@ -79,42 +83,58 @@ pub fn forcing_period(case: &Case) -> Result<f64, NoPeriodicOrbit> {
     }
 }
 
-/// The rotor model of one case as a (one-point) [`PeriodicFamily`]: every parameter value gives
-/// the same model and period. Continuation in a case key needs a family that rebuilds the model
-/// per value.
+/// The rotor model of a case as a [`PeriodicFamily`]: with a key, the case with that numeric
+/// key set to each parameter value (`speed.rpm`, `rotor.mass`, `rotor.damping`,
+/// `bearing.clearance`, `contact.yield_stress`, …); without one, the case itself at every value.
+/// The model is rebuilt (and the case validated) at every value.
 #[derive(Debug, Clone)]
-pub struct RotorOrbitFamily {
-    model: RotorBearing,
-    period: f64,
+pub struct RotorFamily {
+    case: Case,
+    key: Option<String>,
 }
 
-/// Why a case's orbit family could not be built.
-#[derive(Debug, Error)]
-#[non_exhaustive]
-pub enum RotorFamilyError {
-    /// The case has no periodic orbit.
-    #[error(transparent)]
-    NoPeriodicOrbit(#[from] NoPeriodicOrbit),
-    /// The case does not build a model.
-    #[error(transparent)]
-    Model(#[from] crate::Error),
-}
+impl RotorFamily {
+    /// The case itself at every parameter value, refused when it has no periodic orbit or does
+    /// not build a model.
+    pub fn fixed(case: &Case) -> Result<Self, FamilyError> {
+        forcing_period(case)?;
+        RotorBearing::from_case(case)?;
+        Ok(RotorFamily {
+            case: case.clone(),
+            key: None,
+        })
+    }
 
-impl RotorOrbitFamily {
-    /// The family of `case`, refused when the case has no periodic forcing.
-    pub fn new(case: &Case) -> Result<Self, RotorFamilyError> {
-        let period = forcing_period(case)?;
-        let model = RotorBearing::from_case(case)?;
-        Ok(RotorOrbitFamily { model, period })
+    /// The case with `key` set to the parameter; checked at `at` (a value in the range of
+    /// interest): refused when the key is not numeric, or the case there has no periodic orbit.
+    pub fn along(case: &Case, key: &str, at: f64) -> Result<Self, FamilyError> {
+        let family = RotorFamily {
+            case: case.clone(),
+            key: Some(key.to_string()),
+        };
+        let there = family.case_at(at)?;
+        forcing_period(&there)?;
+        RotorBearing::from_case(&there)?;
+        Ok(family)
+    }
+
+    /// The case at parameter value `parameter`.
+    pub fn case_at(&self, parameter: f64) -> Result<Case, FamilyError> {
+        let mut case = self.case.clone();
+        if let Some(key) = &self.key {
+            // `{}` of an f64 is its shortest round-trip decimal: the case holds `parameter`.
+            case.set(key, &format!("{parameter}"))?;
+        }
+        Ok(case)
     }
 }
 
-impl PeriodicFamily<4> for RotorOrbitFamily {
+impl PeriodicFamily<4> for RotorFamily {
     type System = RotorBearing;
-    fn system(&self, _parameter: f64) -> RotorBearing {
-        self.model.clone()
+    fn system(&self, parameter: f64) -> Result<RotorBearing, FamilyError> {
+        Ok(RotorBearing::from_case(&self.case_at(parameter)?)?)
     }
-    fn period(&self, _parameter: f64) -> f64 {
-        self.period
+    fn period(&self, parameter: f64) -> Result<f64, FamilyError> {
+        Ok(forcing_period(&self.case_at(parameter)?)?)
     }
 }

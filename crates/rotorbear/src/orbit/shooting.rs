@@ -138,9 +138,9 @@ pub(crate) fn flow<const N: usize, const K: usize, F: PeriodicFamily<N>>(
     x0: [f64; N],
     settings: &ShootingSettings<N>,
 ) -> Result<FlowEndK<N, K>, OrbitError<FaultOf<N, F>>> {
-    let mut sys = family.system(parameter);
+    let mut sys = family_system(family, parameter)?;
     let steps = settings.steps_per_period * u64::from(settings.periods);
-    let span = family.period(parameter) * f64::from(settings.periods);
+    let span = family_period(family, parameter)? * f64::from(settings.periods);
     let h = span / steps as f64;
     let mut deviations = [[0.0; N]; K];
     for (k, d) in deviations.iter_mut().enumerate() {
@@ -195,7 +195,7 @@ pub fn shoot<const N: usize, F: PeriodicFamily<N>>(
     guess: [f64; N],
     settings: &ShootingSettings<N>,
 ) -> Result<PeriodicOrbit<N>, OrbitError<FaultOf<N, F>>> {
-    let period = family.period(parameter) * f64::from(settings.periods);
+    let period = family_period(family, parameter)? * f64::from(settings.periods);
     let mut x = guess;
     let (mut end, mut m) = flow_with_monodromy(family, parameter, x, settings)?;
     let mut residual = settings.scaled_norm(&sub(&end, &x));
@@ -284,7 +284,7 @@ pub fn waveform<const N: usize, F: PeriodicFamily<N>>(
     );
     let per_sample = steps / samples;
     let h = orbit.period / steps as f64;
-    let mut sys = family.system(orbit.parameter);
+    let mut sys = family_system(family, orbit.parameter)?;
     sys.set_time_grid(0.0, 0.5 * h);
     let mut y = orbit.state;
     let mut out = Vec::with_capacity(samples as usize);
@@ -295,6 +295,26 @@ pub fn waveform<const N: usize, F: PeriodicFamily<N>>(
             .map_err(|e| solve_error(orbit.parameter, e))?;
     }
     Ok(out)
+}
+
+/// The family's system at `parameter`, its failure as an [`OrbitError`].
+pub(crate) fn family_system<const N: usize, F: PeriodicFamily<N>>(
+    family: &F,
+    parameter: f64,
+) -> Result<F::System, OrbitError<FaultOf<N, F>>> {
+    family
+        .system(parameter)
+        .map_err(|source| OrbitError::Family { parameter, source })
+}
+
+/// The family's forcing period at `parameter`, its failure as an [`OrbitError`].
+pub(crate) fn family_period<const N: usize, F: PeriodicFamily<N>>(
+    family: &F,
+    parameter: f64,
+) -> Result<f64, OrbitError<FaultOf<N, F>>> {
+    family
+        .period(parameter)
+        .map_err(|source| OrbitError::Family { parameter, source })
 }
 
 pub(crate) fn sub<const N: usize>(a: &[f64; N], b: &[f64; N]) -> [f64; N] {

@@ -669,11 +669,11 @@ fn rotor_cases_without_a_period_are_refused_with_the_reason() {
 /// position only, each saltation has determinant 1).
 #[test]
 fn balanced_paper_rotor_orbit_is_the_brute_force_steady_state() {
-    use super::rotor::RotorOrbitFamily;
+    use super::rotor::RotorFamily;
     let mut case = crate::case::Case::builtin("paper-6804").unwrap();
     case.set("rotor.unbalance_eccentricity", "0").unwrap();
     case.set("rotor.damping", "100").unwrap();
-    let family = RotorOrbitFamily::new(&case).unwrap();
+    let family = RotorFamily::fixed(&case).unwrap();
     let steps = 400;
     let guess = brute_force(&family, 0.0, [0.0; 4], steps, 400).unwrap();
     let mut shooting = ShootingSettings::new(steps);
@@ -705,4 +705,45 @@ fn balanced_paper_rotor_orbit_is_the_brute_force_steady_state() {
     let liouville = (-2.0 * 100.0 * orbit.period / case.rotor.mass).exp();
     eprintln!("Liouville: {product:.12e} vs {liouville:.12e}");
     assert!((product / liouville - 1.0).abs() < 1e-9);
+}
+
+/// The balanced, damped paper rotor continued in `speed.rpm` over 2500–2700 rpm: every point
+/// obeys Liouville (|∏μ| = exp(−2cT/M) with T = 1/BPF there) and is stable, and the last one is
+/// the steady state of a brute-force run from rest.
+#[test]
+fn balanced_paper_rotor_continues_in_speed() {
+    use super::rotor::RotorFamily;
+    let mut case = crate::case::Case::builtin("paper-6804").unwrap();
+    case.set("rotor.unbalance_eccentricity", "0").unwrap();
+    case.set("rotor.damping", "100").unwrap();
+    let family = RotorFamily::along(&case, "speed.rpm", 2500.0).unwrap();
+    let steps = 400;
+    let mut shooting = ShootingSettings::new(steps);
+    shooting.scale = [1e-6, 1e-3, 1e-6, 1e-3];
+    shooting.tolerance = 1e-9;
+    let guess = brute_force(&family, 2500.0, [0.0; 4], steps, 400).unwrap();
+    let settings = ContinuationSettings::new(2500.0, 2700.0).with_parameter_scale(1000.0);
+    let branch = continue_orbit(&family, guess, &shooting, &settings);
+    assert!(matches!(branch.stop, Stop::Reached), "{:?}", branch.stop);
+    assert!(branch.points.len() >= 10 && branch.bifurcations().count() == 0);
+    let mut worst: f64 = 0.0;
+    for p in &branch.points {
+        let product: f64 = p.orbit.multipliers.iter().map(Complex::modulus).product();
+        let liouville = (-2.0 * 100.0 * p.orbit.period / case.rotor.mass).exp();
+        worst = worst.max((product / liouville - 1.0).abs());
+        assert!(p.orbit.stable, "{} rpm", p.orbit.parameter);
+    }
+    eprintln!(
+        "rotor branch: {} points, worst Liouville error {worst:.1e}",
+        branch.points.len()
+    );
+    assert!(worst < 1e-9);
+    let last = &branch.points.last().unwrap().orbit;
+    let settled = brute_force(&family, last.parameter, [0.0; 4], steps, 800).unwrap();
+    let err = shooting.scaled_norm(&super::shooting::sub(&settled, &last.state));
+    eprintln!(
+        "rotor at {:.3} rpm: orbit vs brute force (scaled) {err:.1e}",
+        last.parameter
+    );
+    assert!(err < 1e-6);
 }
