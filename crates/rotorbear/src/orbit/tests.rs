@@ -747,3 +747,73 @@ fn balanced_paper_rotor_continues_in_speed() {
     );
     assert!(err < 1e-6);
 }
+
+/// ẍ + cẋ + 4x = cos 1.3t continued in c from 0.1 to −0.1: the complex pair
+/// exp((−c/2 ± iω_d)T) leaves the unit circle at c = 0 exactly, a Neimark–Sacker point.
+#[test]
+fn negative_damping_is_a_located_neimark_sacker_point() {
+    let family = FnFamily {
+        system: |c: f64| ForcedDuffing::linear(c, 4.0, 1.0, 1.3),
+        period: |_| TAU / 1.3,
+    };
+    let shooting = ShootingSettings::new(1000);
+    let branch = continue_orbit(
+        &family,
+        [0.0, 0.0],
+        &shooting,
+        &ContinuationSettings::new(0.1, -0.1),
+    );
+    assert!(matches!(branch.stop, Stop::Reached), "{:?}", branch.stop);
+    let located: Vec<_> = branch.bifurcations().collect();
+    assert_eq!(located.len(), 1);
+    let ns = located[0];
+    eprintln!("Neimark-Sacker at c = {:.2e}", ns.orbit.parameter);
+    assert_eq!(ns.label, Some(Bifurcation::NeimarkSacker));
+    assert!(ns.orbit.parameter.abs() < 1e-9);
+    assert!(ns
+        .orbit
+        .multipliers
+        .iter()
+        .all(|m| !m.is_real() && (m.modulus() - 1.0).abs() < 1e-9));
+    for p in branch.points.iter().filter(|p| p.label.is_none()) {
+        assert_eq!(
+            p.orbit.stable,
+            p.orbit.parameter > 0.0,
+            "c = {}",
+            p.orbit.parameter
+        );
+    }
+}
+
+/// The Duffing response of `duffing_frequency_response_…` continued from its small-amplitude
+/// orbit at Ω = 1.03 towards Ω = 1.0 turns back at the jump-up fold (1.026) and leaves the range
+/// past its start: the branch says so and keeps the fold.
+#[test]
+fn a_branch_folding_back_past_its_start_says_so() {
+    let family = FnFamily {
+        system: hardening_duffing,
+        period: |w: f64| TAU / w,
+    };
+    let shooting = ShootingSettings::new(400);
+    // The smallest harmonic-balance amplitude at Ω = 1.03, above resonance: x ≈ −A cos Ωt.
+    let hb = hardening_duffing(1.03);
+    let small = (1..20_000)
+        .map(|k| 1.2 * k as f64 / 20_000.0)
+        .find(|&a| {
+            hb.harmonic_balance_frequencies(a)
+                .iter()
+                .any(|w| (w - 1.03).abs() < 2e-4)
+        })
+        .unwrap();
+    let mut settings = ContinuationSettings::new(1.03, 1.0);
+    settings.max_step = 0.005;
+    let branch = continue_orbit(&family, [-small, 0.0], &shooting, &settings);
+    assert!(matches!(branch.stop, Stop::FoldedBack), "{:?}", branch.stop);
+    let labels: Vec<_> = branch
+        .bifurcations()
+        .map(|p| (p.label, p.orbit.parameter))
+        .collect();
+    assert_eq!(labels.len(), 1, "{labels:?}");
+    assert_eq!(labels[0].0, Some(Bifurcation::Fold));
+    assert!((labels[0].1 - 1.026012).abs() < 0.01 * 1.026012);
+}
