@@ -3,7 +3,7 @@
 //! (Keller 1977; Seydel 2010, §4.5; Allgower & Georg, *Introduction to Numerical Continuation
 //! Methods*, 1990/2003, §2.2).
 
-use super::linalg;
+use super::{linalg, OrbitError};
 
 /// One evaluation of `G` at `u`: the residual `G(u)` (m entries), its Jacobian (m × (m+1))
 /// and whatever else the caller keeps of the evaluation.
@@ -88,6 +88,44 @@ pub(crate) fn correct<T, E>(
         u.iter_mut().zip(&du).for_each(|(x, d)| *x += d);
     }
     unreachable!("the loop returns at iteration == max_iterations")
+}
+
+/// [`correct`], then the new unit tangent oriented along `tangent`, failures as
+/// [`OrbitError`]s naming the parameter `parameter_of(u)` of the point they happened at.
+pub(crate) fn correct_on_branch<T, F>(
+    evaluate: impl FnMut(&[f64]) -> Result<Evaluation<T>, OrbitError<F>>,
+    predicted: &[f64],
+    previous: &[f64],
+    (tolerance, max_iterations): (f64, usize),
+    parameter_of: impl Fn(&[f64]) -> f64,
+) -> Result<(Corrected<T>, Vec<f64>), OrbitError<F>> {
+    let corrected =
+        correct(evaluate, predicted, previous, tolerance, max_iterations).map_err(|failure| {
+            match failure {
+                CorrectorFailure::Evaluation(e) => e,
+                CorrectorFailure::Singular { iteration, u } => OrbitError::SingularNewtonMatrix {
+                    parameter: parameter_of(&u),
+                    iteration,
+                },
+                CorrectorFailure::NotConverged {
+                    iterations,
+                    residual,
+                    u,
+                } => OrbitError::NewtonNotConverged {
+                    parameter: parameter_of(&u),
+                    iterations,
+                    residual,
+                    tolerance,
+                },
+            }
+        })?;
+    let next = tangent(&corrected.evaluation.jacobian, previous).ok_or(
+        OrbitError::SingularNewtonMatrix {
+            parameter: parameter_of(&corrected.u),
+            iteration: corrected.iterations,
+        },
+    )?;
+    Ok((corrected, next))
 }
 
 /// The unit tangent `τ` of the zero set at a point with Jacobian `jacobian`, oriented along

@@ -24,7 +24,7 @@
 //! into the branch with its label. [`switch_to_doubled`] starts the period-2n branch at a
 //! located period doubling.
 
-use super::arclength::{self, CorrectorFailure, Evaluation};
+use super::arclength::{self, Evaluation};
 use super::linalg::{self, Complex};
 use super::shooting::{family_period, flow, flow_with_monodromy, FaultOf, FlowEnd};
 use super::{OrbitError, PeriodicFamily, PeriodicOrbit, ShootingSettings};
@@ -227,21 +227,14 @@ impl<const N: usize, Fam: PeriodicFamily<N>> Continuer<'_, N, Fam> {
         predicted: &[f64],
         tangent: &[f64],
     ) -> Result<BranchPoint<N>, OrbitError<FaultOf<N, Fam>>> {
-        let corrected = arclength::correct(
+        let (corrected, next_tangent) = arclength::correct_on_branch(
             |u| self.evaluate(u),
             predicted,
             tangent,
-            self.shooting.tolerance,
-            self.settings.corrector_iterations,
-        )
-        .map_err(|failure| self.failure(failure))?;
-        let (x, parameter) = self.unscale(&corrected.u);
-        let next_tangent = arclength::tangent(&corrected.evaluation.jacobian, tangent).ok_or(
-            OrbitError::SingularNewtonMatrix {
-                parameter,
-                iteration: corrected.iterations,
-            },
+            (self.shooting.tolerance, self.settings.corrector_iterations),
+            |u| self.unscale(u).1,
         )?;
+        let (x, parameter) = self.unscale(&corrected.u);
         let (_, m) = corrected.evaluation.payload;
         let period = family_period(self.family, parameter)? * f64::from(self.shooting.periods);
         let residual = arclength::max_norm(&corrected.evaluation.residual);
@@ -266,29 +259,6 @@ impl<const N: usize, Fam: PeriodicFamily<N>> Continuer<'_, N, Fam> {
             tangent: next_tangent,
             tests,
         })
-    }
-
-    fn failure(
-        &self,
-        failure: CorrectorFailure<OrbitError<FaultOf<N, Fam>>>,
-    ) -> OrbitError<FaultOf<N, Fam>> {
-        match failure {
-            CorrectorFailure::Evaluation(e) => e,
-            CorrectorFailure::Singular { iteration, u } => OrbitError::SingularNewtonMatrix {
-                parameter: self.unscale(&u).1,
-                iteration,
-            },
-            CorrectorFailure::NotConverged {
-                iterations,
-                residual,
-                u,
-            } => OrbitError::NewtonNotConverged {
-                parameter: self.unscale(&u).1,
-                iterations,
-                residual,
-                tolerance: self.shooting.tolerance,
-            },
-        }
     }
 
     /// The scaled point of a branch point.

@@ -8,7 +8,7 @@
 //! Dynamical Equilibria*, 2000, §4.4). The determinant's derivatives and those in the two
 //! parameters are forward differences, each costing one more integration with the monodromy.
 
-use super::arclength::{self, CorrectorFailure, Evaluation};
+use super::arclength::{self, Evaluation};
 use super::linalg;
 use super::shooting::{family_period, flow_with_monodromy, FaultOf};
 use super::{OrbitError, PeriodicFamily, PeriodicOrbit, ShootingSettings};
@@ -167,37 +167,14 @@ impl<const N: usize, G: PeriodicFamily<N>, M: Fn(f64) -> G> Tracer<'_, N, M> {
         predicted: &[f64],
         tangent: &[f64],
     ) -> Result<(CurvePoint<N>, Vec<f64>, usize), OrbitError<FaultOf<N, G>>> {
-        let corrected = arclength::correct(
+        let (corrected, next) = arclength::correct_on_branch(
             |u| self.evaluate(u),
             predicted,
             tangent,
-            self.shooting.tolerance,
-            self.settings.corrector_iterations,
-        )
-        .map_err(|failure| match failure {
-            CorrectorFailure::Evaluation(e) => e,
-            CorrectorFailure::Singular { iteration, u } => OrbitError::SingularNewtonMatrix {
-                parameter: self.unscale(&u).1[1],
-                iteration,
-            },
-            CorrectorFailure::NotConverged {
-                iterations,
-                residual,
-                u,
-            } => OrbitError::NewtonNotConverged {
-                parameter: self.unscale(&u).1[1],
-                iterations,
-                residual,
-                tolerance: self.shooting.tolerance,
-            },
-        })?;
-        let (x, p) = self.unscale(&corrected.u);
-        let next = arclength::tangent(&corrected.evaluation.jacobian, tangent).ok_or(
-            OrbitError::SingularNewtonMatrix {
-                parameter: p[1],
-                iteration: corrected.iterations,
-            },
+            (self.shooting.tolerance, self.settings.corrector_iterations),
+            |u| self.unscale(u).1[1],
         )?;
+        let (x, p) = self.unscale(&corrected.u);
         let period =
             family_period(&(self.family_of)(p[0]), p[1])? * f64::from(self.shooting.periods);
         let orbit = PeriodicOrbit::from_parts(

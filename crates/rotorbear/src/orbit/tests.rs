@@ -187,16 +187,21 @@ fn linear_oscillator_multipliers_match_the_closed_form() {
     assert!((orbit.state[1] - amp * 1.3 * phase.sin()).abs() < 1e-10);
 }
 
-/// Liouville: det M = exp(∫ tr J dt) = exp(−cT) for ẍ + cẋ + x + x³ = F cos Ωt.
-#[test]
-fn duffing_multipliers_obey_liouville() {
-    let problem = ForcedDuffing {
+/// ẍ + 0.1ẋ + x + x³ = 0.5 cos 1.4t.
+fn damped_hardening() -> ForcedDuffing {
+    ForcedDuffing {
         damping: 0.1,
         linear: 1.0,
         cubic: 1.0,
         forcing: 0.5,
         omega: 1.4,
-    };
+    }
+}
+
+/// Liouville: det M = exp(∫ tr J dt) = exp(−cT) for ẍ + cẋ + x + x³ = F cos Ωt.
+#[test]
+fn duffing_multipliers_obey_liouville() {
+    let problem = damped_hardening();
     let family = fixed(problem, problem.period());
     let settings = ShootingSettings::new(800);
     let guess = brute_force(&family, 0.0, [0.0, 0.0], 800, 200).unwrap();
@@ -212,13 +217,7 @@ fn duffing_multipliers_obey_liouville() {
 
 #[test]
 fn newton_failures_are_typed() {
-    let problem = ForcedDuffing {
-        damping: 0.1,
-        linear: 1.0,
-        cubic: 1.0,
-        forcing: 0.5,
-        omega: 1.4,
-    };
+    let problem = damped_hardening();
     let family = fixed(problem, problem.period());
     let mut settings = ShootingSettings::new(200);
     settings.max_iterations = 1;
