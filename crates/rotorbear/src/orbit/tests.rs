@@ -816,3 +816,89 @@ fn a_branch_folding_back_past_its_start_says_so() {
     assert_eq!(labels[0].0, Some(Bifurcation::Fold));
     assert!((labels[0].1 - 1.026012).abs() < 0.01 * 1.026012);
 }
+
+/// The unbalanced paper rotor with `gamma-zero` cage kinematics (damping 100 N·s/m): period
+/// two revolutions (11 balls); the orbit is the brute-force steady state and obeys Liouville
+/// (reported with the largest Q it reaches, to show which contact regimes it crosses).
+#[test]
+fn gamma_zero_paper_rotor_orbit_over_two_revolutions() {
+    use super::rotor::RotorFamily;
+    use crate::solver::OdeSystem;
+    let mut case = crate::case::Case::builtin("paper-6804").unwrap();
+    case.set("bearing.cage_kinematics", "gamma-zero").unwrap();
+    case.set("rotor.damping", "100").unwrap();
+    let family = RotorFamily::fixed(&case).unwrap();
+    let steps = 8000; // per two revolutions (48 ms)
+    let mut shooting = ShootingSettings::new(steps);
+    shooting.scale = [1e-6, 1e-3, 1e-6, 1e-3];
+    shooting.tolerance = 1e-9;
+    let guess = brute_force(&family, 0.0, [0.0; 4], steps, 40).unwrap();
+    let orbit = shoot(&family, 0.0, guess, &shooting).unwrap();
+    assert!((orbit.period - 2.0 * 60.0 / 2500.0).abs() < 1e-15);
+    let settled = brute_force(&family, 0.0, [0.0; 4], steps, 120).unwrap();
+    let err = shooting.scaled_norm(&super::shooting::sub(&settled, &orbit.state));
+    let product: f64 = orbit.multipliers.iter().map(Complex::modulus).product();
+    let liouville = (-2.0 * 100.0 * orbit.period / case.rotor.mass).exp();
+    let mut model = family.system(0.0).unwrap();
+    let mut q_max: f64 = 0.0;
+    for (k, y) in waveform(&family, &orbit, &shooting, 2000)
+        .unwrap()
+        .iter()
+        .enumerate()
+    {
+        let mut d = [0.0; 4];
+        model
+            .rhs(k as f64 * orbit.period / 2000.0, y, &mut d)
+            .unwrap();
+        q_max = q_max.max(model.max_q());
+    }
+    eprintln!(
+        "gamma-zero rotor: brute force {err:.1e}, Liouville {:.1e}, max Q {q_max:.3}, stable {}",
+        product / liouville - 1.0,
+        orbit.stable
+    );
+    assert!(err < 1e-6 && orbit.stable);
+    assert!((product / liouville - 1.0).abs() < 1e-9);
+}
+
+/// The balanced paper rotor at 5 kg (damping 100 N·s/m) reaches Q ≈ 2 > 1.78: its balls
+/// enter the Komvopoulos–Ye elastoplastic regime every passage, so the monodromy carries
+/// saltations. Newton from a state 20 nm off the brute-force steady state returns to it, and
+/// Liouville holds (the saltations have determinant 1).
+#[test]
+fn heavy_paper_rotor_orbit_crosses_the_elastoplastic_boundary() {
+    use super::rotor::RotorFamily;
+    use crate::solver::OdeSystem;
+    let mut case = crate::case::Case::builtin("paper-6804").unwrap();
+    case.set("rotor.unbalance_eccentricity", "0").unwrap();
+    case.set("rotor.damping", "100").unwrap();
+    case.set("rotor.mass", "5").unwrap();
+    let family = RotorFamily::fixed(&case).unwrap();
+    let steps = 400;
+    let mut shooting = ShootingSettings::new(steps);
+    shooting.scale = [1e-6, 1e-3, 1e-6, 1e-3];
+    shooting.tolerance = 1e-9;
+    let settled = brute_force(&family, 0.0, [0.0; 4], steps, 1000).unwrap();
+    let start = [settled[0] + 2e-8, settled[1], settled[2] - 2e-8, settled[3]];
+    let orbit = shoot(&family, 0.0, start, &shooting).unwrap();
+    let err = shooting.scaled_norm(&super::shooting::sub(&settled, &orbit.state));
+    let product: f64 = orbit.multipliers.iter().map(Complex::modulus).product();
+    let liouville = (-2.0 * 100.0 * orbit.period / case.rotor.mass).exp();
+    let mut model = family.system(0.0).unwrap();
+    let mut q_max: f64 = 0.0;
+    for (k, y) in waveform(&family, &orbit, &shooting, 400)
+        .unwrap()
+        .iter()
+        .enumerate()
+    {
+        let mut d = [0.0; 4];
+        model
+            .rhs(k as f64 * orbit.period / 400.0, y, &mut d)
+            .unwrap();
+        q_max = q_max.max(model.max_q());
+    }
+    eprintln!("5 kg rotor: {} Newton iterations, residual {:.1e}, vs brute force {err:.1e}, Liouville {:.1e}, max Q {q_max:.3}", orbit.iterations, orbit.residual, product / liouville - 1.0);
+    assert!(q_max > 1.78, "the orbit enters the elastoplastic regime");
+    assert!(orbit.iterations > 0 && err < 1e-6 && orbit.stable);
+    assert!((product / liouville - 1.0).abs() < 1e-9);
+}
