@@ -24,9 +24,13 @@ pub mod shooting;
 #[cfg(test)]
 mod tests;
 
-pub use continuation::{continue_orbit, Bifurcation, Branch, BranchPoint, ContinuationSettings};
+pub use continuation::{
+    continue_orbit, switch_to_doubled, Bifurcation, Branch, BranchPoint, ContinuationSettings, Stop,
+};
+pub use curve::{continue_curve, Curve, CurveKind, CurvePoint, CurveSettings};
 pub use linalg::Complex;
-pub use shooting::{shoot, PeriodicOrbit, ShootingSettings};
+pub use rotor::{forcing_period, NoPeriodicOrbit, RotorFamily};
+pub use shooting::{brute_force, shoot, waveform, PeriodicOrbit, ShootingSettings};
 
 use crate::solver::Variational;
 use thiserror::Error;
