@@ -12,6 +12,8 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use rotorbear::case::Case as LibCase;
 use rotorbear::simulate::{self as lib_simulate, Observer, Observers, Recorder, Sample};
 use rotorbear::sweep::{memory, Axis, Follow, Grid, PointOptions, SweepSpec};
+use rotorbear::tables::Column;
+use rotorbear::timeseries::TimeseriesMemory;
 use rotorbear::{interrupt, Error};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Condvar, Mutex};
@@ -386,40 +388,6 @@ impl Case {
     }
 }
 
-/// The time series kept by `simulate`, one column each (every `stride`-th sample).
-struct Columns {
-    stride: u64,
-    /// The speed ramp of a `speed.profile = "ramp"` case (then `shaft_speed_rpm` is kept).
-    ramp: Option<rotorbear::case::SpeedRamp>,
-    shaft_speed_rpm: Vec<f64>,
-    t: Vec<f64>,
-    x: Vec<f64>,
-    vx: Vec<f64>,
-    y: Vec<f64>,
-    vy: Vec<f64>,
-    elastoplastic_balls: Vec<u32>,
-}
-
-impl Observer for Columns {
-    fn observe(&mut self, s: &Sample<'_>) -> rotorbear::Result<()> {
-        if s.index.is_multiple_of(self.stride) {
-            let [x, vx, y, vy] = s.state;
-            self.t.push(s.time);
-            self.x.push(x);
-            self.vx.push(vx);
-            self.y.push(y);
-            self.vy.push(vy);
-            self.elastoplastic_balls.push(s.elastoplastic_balls());
-            if let Some(ramp) = &self.ramp {
-                // the value timeseries.csv's column holds
-                self.shaft_speed_rpm
-                    .push(rotorbear::timeseries::speed_rpm(ramp, s.time));
-            }
-        }
-        Ok(())
-    }
-}
-
 /// Publishes the sample count for the progress bar (every 1024 samples: no cost per step).
 struct Count<'a>(&'a AtomicU64);
 
@@ -461,18 +429,7 @@ fn simulate<'py>(
     };
     let work = || {
         let started = Instant::now();
-        let ramp = case.speed_ramp();
-        let mut columns = Columns {
-            stride: decimate,
-            shaft_speed_rpm: Vec::with_capacity(if ramp.is_some() { capacity } else { 0 }),
-            ramp,
-            t: Vec::with_capacity(capacity),
-            x: Vec::with_capacity(capacity),
-            vx: Vec::with_capacity(capacity),
-            y: Vec::with_capacity(capacity),
-            vy: Vec::with_capacity(capacity),
-            elastoplastic_balls: Vec::with_capacity(capacity),
-        };
+        let mut columns = TimeseriesMemory::new(decimate, case.speed_ramp(), capacity);
         let mut recorder = Recorder::new(
             if analysis {
                 rotorbear::analysis::window_start(&case)
@@ -509,21 +466,20 @@ fn simulate<'py>(
     let (columns, summary, analysis) = run_interruptible(py, progress, &counter, total, work)?;
     let arrays = if record {
         let d = PyDict::new(py);
+        let speed = columns.has_speed();
+        let c = columns.columns;
         // from_vec hands the buffers to NumPy: no copy.
-        d.set_item("t", PyArray1::from_vec(py, columns.t))?;
-        d.set_item("x", PyArray1::from_vec(py, columns.x))?;
-        d.set_item("vx", PyArray1::from_vec(py, columns.vx))?;
-        d.set_item("y", PyArray1::from_vec(py, columns.y))?;
-        d.set_item("vy", PyArray1::from_vec(py, columns.vy))?;
+        d.set_item("t", PyArray1::from_vec(py, c.t))?;
+        d.set_item("x", PyArray1::from_vec(py, c.x))?;
+        d.set_item("vx", PyArray1::from_vec(py, c.vx))?;
+        d.set_item("y", PyArray1::from_vec(py, c.y))?;
+        d.set_item("vy", PyArray1::from_vec(py, c.vy))?;
         d.set_item(
             "elastoplastic_balls",
-            PyArray1::from_vec(py, columns.elastoplastic_balls),
+            PyArray1::from_vec(py, c.elastoplastic_balls),
         )?;
-        if columns.ramp.is_some() {
-            d.set_item(
-                "shaft_speed_rpm",
-                PyArray1::from_vec(py, columns.shaft_speed_rpm),
-            )?;
+        if speed {
+            d.set_item("shaft_speed_rpm", PyArray1::from_vec(py, c.shaft_speed_rpm))?;
         }
         Some(d)
     } else {
@@ -623,9 +579,9 @@ fn sweep<'py>(
         let mut cols = Vec::new();
         for ((name, _), column) in t.schema.columns.iter().zip(t.columns) {
             let obj: Py<PyAny> = match column {
-                memory::Column::Int(v) => PyArray1::from_vec(py, v).into_any().unbind(),
-                memory::Column::Float(v) => PyArray1::from_vec(py, v).into_any().unbind(),
-                memory::Column::Text(v) => PyList::new(py, v)?.into_any().unbind(),
+                Column::Int(v) => PyArray1::from_vec(py, v).into_any().unbind(),
+                Column::Float(v) => PyArray1::from_vec(py, v).into_any().unbind(),
+                Column::Text(v) => PyList::new(py, v)?.into_any().unbind(),
             };
             cols.push((name.clone(), obj));
         }

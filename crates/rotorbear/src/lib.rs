@@ -33,6 +33,7 @@ pub mod modes;
 pub mod simulate;
 pub mod solver;
 pub mod sweep;
+pub mod tables;
 pub mod test_problems;
 pub mod timeseries;
 

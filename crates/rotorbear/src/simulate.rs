@@ -5,6 +5,8 @@ use crate::model::{BallState, RotorBearing};
 use crate::solver::{Dopri5, Integrator, Rk4, Sampler, SolveError, SolverStats};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
+use std::path::Path;
 
 /// One output sample of a run: time, state, acceleration and per-ball contact state.
 #[derive(Debug, Clone, Copy)]
@@ -211,84 +213,6 @@ impl Observer for SteadyStats {
     }
 }
 
-/// Writes the time series as CSV (`t,x,vx,y,vy,elastoplastic_balls`), every `stride`-th sample.
-pub struct TimeseriesCsv<W: std::io::Write> {
-    writer: W,
-    stride: u64,
-    path: String,
-    ramp: Option<crate::case::SpeedRamp>,
-}
-
-impl<W: std::io::Write> TimeseriesCsv<W> {
-    /// A writer keeping every `stride`-th sample (≥ 1); `path` names the file in errors.
-    pub fn new(writer: W, stride: u64, path: &str) -> Result<Self> {
-        Self::with_speed(writer, stride, path, None)
-    }
-
-    /// [`Self::new`], with a last column `shaft_speed_rpm` (ω(t) in rpm) for a speed ramp.
-    pub fn with_speed(
-        mut writer: W,
-        stride: u64,
-        path: &str,
-        ramp: Option<crate::case::SpeedRamp>,
-    ) -> Result<Self> {
-        let extra = if ramp.is_some() {
-            ",shaft_speed_rpm"
-        } else {
-            ""
-        };
-        writeln!(writer, "t,x,vx,y,vy,elastoplastic_balls{extra}").map_err(|source| Error::Io {
-            path: path.to_string(),
-            source,
-        })?;
-        Ok(TimeseriesCsv {
-            writer,
-            stride: stride.max(1),
-            path: path.to_string(),
-            ramp,
-        })
-    }
-
-    /// Flushes and returns the writer.
-    pub fn finish(mut self) -> Result<W> {
-        self.writer.flush().map_err(|source| Error::Io {
-            path: self.path.clone(),
-            source,
-        })?;
-        Ok(self.writer)
-    }
-}
-
-impl<W: std::io::Write> Observer for TimeseriesCsv<W> {
-    fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
-        if !s.index.is_multiple_of(self.stride) {
-            return Ok(());
-        }
-        let [x, vx, y, vy] = s.state;
-        let io = |source| Error::Io {
-            path: self.path.clone(),
-            source,
-        };
-        match &self.ramp {
-            None => writeln!(
-                self.writer,
-                "{},{x:e},{vx:e},{y:e},{vy:e},{}",
-                s.time,
-                s.elastoplastic_balls()
-            )
-            .map_err(io),
-            Some(ramp) => writeln!(
-                self.writer,
-                "{},{x:e},{vx:e},{y:e},{vy:e},{},{:e}",
-                s.time,
-                s.elastoplastic_balls(),
-                crate::timeseries::speed_rpm(ramp, s.time)
-            )
-            .map_err(io),
-        }
-    }
-}
-
 /// What a finished run reports.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct RunReport {
@@ -405,23 +329,33 @@ pub fn run_model(
 
 /// The summary of a run as `rotorbear simulate` writes it to `summary.json` (and the Python
 /// package returns as `Run.summary`): one flat record, lengths in m, frequencies in Hz.
-#[derive(Debug, Clone, Serialize)]
+///
+/// [`Summary::new`] borrows the case it summarises; [`Summary::read`] reads a run
+/// directory's `summary.json` back into an owned `Summary<'static>` (JSON `null`, a NaN when
+/// written, reads back as NaN).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary<'a> {
     /// Version of rotorbear that ran the case.
-    pub rotorbear_version: &'static str,
+    pub rotorbear_version: String,
     /// Mean x over the steady window (m).
+    #[serde(deserialize_with = "nan_if_null")]
     pub x_mean: f64,
     /// Peak-to-peak x over the steady window (m).
+    #[serde(deserialize_with = "nan_if_null")]
     pub x_pp: f64,
     /// Mean y over the steady window (m).
+    #[serde(deserialize_with = "nan_if_null")]
     pub y_mean: f64,
     /// Peak-to-peak y over the steady window (m).
+    #[serde(deserialize_with = "nan_if_null")]
     pub y_pp: f64,
     /// Most balls in elastoplastic contact at one instant of the steady window.
     pub max_elastoplastic_balls: u32,
     /// Largest Q in the steady window.
+    #[serde(deserialize_with = "nan_if_null")]
     pub max_q: f64,
     /// Largest Q over the whole run.
+    #[serde(deserialize_with = "nan_if_null")]
     pub max_q_overall: f64,
     /// Shaft frequency 1X (Hz).
     pub shaft_frequency_hz: f64,
@@ -452,14 +386,19 @@ pub struct Summary<'a> {
     pub wall_seconds: f64,
     /// Largest residual depths and dented arcs of the races, with `contact.race_memory`
     /// (absent otherwise).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub race: Option<crate::model::RaceSummary>,
     /// The speed ramp, with `speed.profile = "ramp"` (absent at constant speed); the
     /// frequencies above are at the held speed `speed.rpm` = `rpm_end`.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_profile: Option<SpeedProfileSummary>,
     /// The resolved case, so that the run can be repeated.
-    pub case: &'a Case,
+    pub case: Cow<'a, Case>,
+}
+
+/// A JSON number, or NaN for the `null` serde_json writes for a NaN.
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 impl<'a> Summary<'a> {
@@ -467,7 +406,7 @@ impl<'a> Summary<'a> {
     pub fn new(case: &'a Case, report: &RunReport, wall_seconds: f64) -> Self {
         let s = &report.steady;
         Summary {
-            rotorbear_version: env!("CARGO_PKG_VERSION"),
+            rotorbear_version: env!("CARGO_PKG_VERSION").to_string(),
             x_mean: s.x_mean,
             x_pp: s.x_pp,
             y_mean: s.y_mean,
@@ -493,14 +432,14 @@ impl<'a> Summary<'a> {
             wall_seconds,
             race: report.race,
             speed_profile: case.speed_ramp().map(|r| SpeedProfileSummary {
-                profile: "ramp",
+                profile: "ramp".to_string(),
                 rpm_start: case.speed.rpm_start.unwrap_or(f64::NAN),
                 rpm_end: case.speed.rpm_end.unwrap_or(f64::NAN),
                 ramp_duration_s: r.duration,
                 angular_acceleration_rad_per_s2: r.acceleration(),
-                timeseries_speed_column: "shaft_speed_rpm",
+                timeseries_speed_column: crate::timeseries::SPEED_COLUMN.to_string(),
             }),
-            case,
+            case: Cow::Borrowed(case),
         }
     }
 
@@ -508,23 +447,44 @@ impl<'a> Summary<'a> {
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a summary always serialises") + "\n"
     }
+
+    /// The summary `text` holds (the text of a `summary.json`); `path` names it in errors.
+    pub fn from_json(text: &str, path: &Path) -> Result<Summary<'static>> {
+        serde_json::from_str(text).map_err(|e| {
+            crate::tables::invalid_data(path, format!("not a rotorbear summary.json: {e}"))
+        })
+    }
+
+    /// Reads the `summary.json` of the run directory `dir` (written by `rotorbear simulate
+    /// --out`): an I/O error naming the file when it is missing or unreadable, or when it is
+    /// not a summary (its case included).
+    pub fn read(dir: &Path) -> Result<Summary<'static>> {
+        let path = dir.join(SUMMARY_FILE);
+        let text = std::fs::read_to_string(&path).map_err(|e| crate::tables::io(&path, e))?;
+        Summary::from_json(&text, &path)
+    }
 }
 
+/// The file name of a run directory's summary.
+pub const SUMMARY_FILE: &str = "summary.json";
+
 /// The speed profile of a ramp run, as `summary.json` records it.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SpeedProfileSummary {
     /// `"ramp"`.
-    pub profile: &'static str,
+    pub profile: String,
     /// Shaft speed at t = 0 (rpm).
+    #[serde(deserialize_with = "nan_if_null")]
     pub rpm_start: f64,
     /// Shaft speed at the end of the ramp and after it (rpm).
+    #[serde(deserialize_with = "nan_if_null")]
     pub rpm_end: f64,
     /// Ramp duration (s).
     pub ramp_duration_s: f64,
     /// Angular acceleration during the ramp, dω/dt (rad/s²; negative on coast-down).
     pub angular_acceleration_rad_per_s2: f64,
     /// The time-series column with the instantaneous shaft speed (rpm).
-    pub timeseries_speed_column: &'static str,
+    pub timeseries_speed_column: String,
 }
 
 /// A sample kept in memory (for analyses of the steady window).
@@ -623,6 +583,72 @@ pub(crate) fn solve_error(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Whether `a` and `b` are the same JSON, numbers to a relative 1e-15.
+    fn same_json(a: &serde_json::Value, b: &serde_json::Value) -> bool {
+        use serde_json::Value::{Array, Number, Object};
+        match (a, b) {
+            (Number(x), Number(y)) => {
+                let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+                x == y || (x - y).abs() <= 1e-15 * x.abs().max(y.abs())
+            }
+            (Array(x), Array(y)) => {
+                x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same_json(p, q))
+            }
+            (Object(x), Object(y)) => {
+                x.len() == y.len()
+                    && x.iter()
+                        .all(|(k, v)| y.get(k).is_some_and(|w| same_json(v, w)))
+            }
+            _ => a == b,
+        }
+    }
+
+    /// `summary.json` reads back as the summary that was written, NaN cells (JSON `null`)
+    /// and the ramp's profile included; a file that is not a summary is an error naming it.
+    #[test]
+    fn a_summary_reads_back_as_it_was_written() {
+        let dir = std::env::temp_dir().join(format!("rotorbear-summary-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut case = Case::builtin("paper-6804").unwrap();
+        case.set("simulation.duration", "0.02").unwrap();
+        for ramp in [false, true] {
+            if ramp {
+                case.set("speed.profile", "\"ramp\"").unwrap();
+                case.set("speed.rpm_start", "1000").unwrap();
+                case.set("speed.rpm_end", "2000").unwrap();
+                case.set("speed.ramp_duration", "0.01").unwrap();
+            }
+            let mut nothing = Recorder::new(f64::INFINITY, 1);
+            let mut report = run(&case, &mut nothing).unwrap();
+            report.steady.x_mean = f64::NAN;
+            let summary = Summary::new(&case, &report, 1.25);
+            std::fs::write(dir.join(SUMMARY_FILE), summary.to_json()).unwrap();
+            let back = Summary::read(&dir).unwrap();
+            assert!(back.x_mean.is_nan());
+            // serde_json's default parser may miss the nearest double by an ulp (its
+            // `float_roundtrip` feature is off): numbers to 1e-15, all else exactly
+            let json = |s: &Summary<'_>| serde_json::to_value(s).unwrap();
+            assert!(
+                same_json(&json(&back), &json(&summary)),
+                "{}\nvs\n{}",
+                back.to_json(),
+                summary.to_json()
+            );
+            assert_eq!(back.case.rotor.mass, 1.46);
+            assert_eq!(back.speed_profile.is_some(), ramp);
+            assert_eq!(back.steps, summary.steps);
+        }
+        std::fs::write(dir.join(SUMMARY_FILE), "{\"x_mean\": 1}").unwrap();
+        let e = Summary::read(&dir).unwrap_err().to_string();
+        let missing = Summary::read(&dir.join("nowhere")).unwrap_err().to_string();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(
+            e.contains("summary.json") && e.contains("not a rotorbear summary"),
+            "{e}"
+        );
+        assert!(missing.contains("nowhere"), "{missing}");
+    }
 
     /// A fixed-step run fills the room `Recorder::for_run` reserved, to within the two
     /// samples it allows for rounding, without growing it; an adaptive run reserves none.

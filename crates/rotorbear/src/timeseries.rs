@@ -1,8 +1,8 @@
 //! Time-series files of a run: `timeseries.csv` or `timeseries.parquet`, the same columns
 //! `t,x,vx,y,vy,elastoplastic_balls` (s, m, m/s, m, m/s, count) and the same values.
 //!
-//! The CSV writer is [`crate::simulate::TimeseriesCsv`] (shortest round-trip text, so it holds
-//! the doubles exactly); [`TimeseriesParquet`] writes the same samples as Parquet with the
+//! [`TimeseriesCsv`] writes the CSV (shortest round-trip text, so it holds the doubles
+//! exactly); [`TimeseriesParquet`] writes the same samples as Parquet with the
 //! pure-Rust snappy codec: the five doubles `BYTE_STREAM_SPLIT`-encoded (their bytes grouped by
 //! significance, which snappy compresses far better than interleaved doubles), the ball count
 //! dictionary/RLE-encoded, in row groups of [`ROW_GROUP_ROWS`] rows. [`read`] loads either file
@@ -95,13 +95,156 @@ impl Columns {
         }
         self.elastoplastic_balls.clear();
     }
+
+    /// Columns with room for `rows` samples (and the speed column when `speed`).
+    pub fn with_capacity(rows: usize, speed: bool) -> Self {
+        let v = || Vec::with_capacity(rows);
+        Columns {
+            t: v(),
+            x: v(),
+            vx: v(),
+            y: v(),
+            vy: v(),
+            elastoplastic_balls: Vec::with_capacity(rows),
+            shaft_speed_rpm: if speed { v() } else { Vec::new() },
+        }
+    }
+
+    /// Appends sample `s` as one row (with its shaft speed on `ramp`, when there is one).
+    fn push(&mut self, s: &Sample<'_>, ramp: Option<&crate::case::SpeedRamp>) {
+        let [x, vx, y, vy] = s.state;
+        self.t.push(s.time);
+        self.x.push(x);
+        self.vx.push(vx);
+        self.y.push(y);
+        self.vy.push(vy);
+        self.elastoplastic_balls.push(s.elastoplastic_balls());
+        if let Some(ramp) = ramp {
+            self.shaft_speed_rpm.push(speed_rpm(ramp, s.time));
+        }
+    }
+}
+
+/// Keeps every `stride`-th sample in memory as [`Columns`]: the time series the files hold,
+/// without a file (the Python package's `Run` arrays).
+#[derive(Debug, Clone)]
+pub struct TimeseriesMemory {
+    stride: u64,
+    ramp: Option<crate::case::SpeedRamp>,
+    /// The samples kept so far.
+    pub columns: Columns,
+}
+
+impl TimeseriesMemory {
+    /// Keeps every `stride`-th sample (≥ 1), with [`SPEED_COLUMN`] on `ramp` when there is
+    /// one, with room for `capacity` rows.
+    pub fn new(stride: u64, ramp: Option<crate::case::SpeedRamp>, capacity: usize) -> Self {
+        TimeseriesMemory {
+            stride: stride.max(1),
+            columns: Columns::with_capacity(capacity, ramp.is_some()),
+            ramp,
+        }
+    }
+
+    /// Whether the series has the speed column (a ramp run).
+    pub fn has_speed(&self) -> bool {
+        self.ramp.is_some()
+    }
+}
+
+impl Observer for TimeseriesMemory {
+    fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
+        if s.index.is_multiple_of(self.stride) {
+            self.columns.push(s, self.ramp.as_ref());
+        }
+        Ok(())
+    }
+
+    fn reads_balls(&self) -> bool {
+        false
+    }
+}
+
+/// Writes the time series as CSV (`t,x,vx,y,vy,elastoplastic_balls`), every `stride`-th sample.
+pub struct TimeseriesCsv<W: std::io::Write> {
+    writer: W,
+    stride: u64,
+    path: String,
+    ramp: Option<crate::case::SpeedRamp>,
+}
+
+impl<W: std::io::Write> TimeseriesCsv<W> {
+    /// A writer keeping every `stride`-th sample (≥ 1); `path` names the file in errors.
+    pub fn new(writer: W, stride: u64, path: &str) -> Result<Self> {
+        Self::with_speed(writer, stride, path, None)
+    }
+
+    /// [`Self::new`], with a last column `shaft_speed_rpm` (ω(t) in rpm) for a speed ramp.
+    pub fn with_speed(
+        mut writer: W,
+        stride: u64,
+        path: &str,
+        ramp: Option<crate::case::SpeedRamp>,
+    ) -> Result<Self> {
+        let extra = if ramp.is_some() {
+            ",shaft_speed_rpm"
+        } else {
+            ""
+        };
+        writeln!(writer, "t,x,vx,y,vy,elastoplastic_balls{extra}").map_err(|source| Error::Io {
+            path: path.to_string(),
+            source,
+        })?;
+        Ok(TimeseriesCsv {
+            writer,
+            stride: stride.max(1),
+            path: path.to_string(),
+            ramp,
+        })
+    }
+
+    /// Flushes and returns the writer.
+    pub fn finish(mut self) -> Result<W> {
+        self.writer.flush().map_err(|source| Error::Io {
+            path: self.path.clone(),
+            source,
+        })?;
+        Ok(self.writer)
+    }
+}
+
+impl<W: std::io::Write> Observer for TimeseriesCsv<W> {
+    fn observe(&mut self, s: &Sample<'_>) -> Result<()> {
+        if !s.index.is_multiple_of(self.stride) {
+            return Ok(());
+        }
+        let [x, vx, y, vy] = s.state;
+        let io = |source| Error::Io {
+            path: self.path.clone(),
+            source,
+        };
+        match &self.ramp {
+            None => writeln!(
+                self.writer,
+                "{},{x:e},{vx:e},{y:e},{vy:e},{}",
+                s.time,
+                s.elastoplastic_balls()
+            )
+            .map_err(io),
+            Some(ramp) => writeln!(
+                self.writer,
+                "{},{x:e},{vx:e},{y:e},{vy:e},{},{:e}",
+                s.time,
+                s.elastoplastic_balls(),
+                speed_rpm(ramp, s.time)
+            )
+            .map_err(io),
+        }
+    }
 }
 
 fn pq(path: &str, e: parquet::errors::ParquetError) -> Error {
-    Error::Io {
-        path: path.to_string(),
-        source: std::io::Error::other(e.to_string()),
-    }
+    crate::tables::pq(Path::new(path), e)
 }
 
 fn schema(speed: bool) -> Arc<parquet::schema::types::Type> {
@@ -234,18 +377,8 @@ impl<W: Write + Send> Observer for TimeseriesParquet<W> {
         if !s.index.is_multiple_of(self.stride) {
             return Ok(());
         }
-        let r = &mut self.rows;
-        let [x, vx, y, vy] = s.state;
-        r.t.push(s.time);
-        r.x.push(x);
-        r.vx.push(vx);
-        r.y.push(y);
-        r.vy.push(vy);
-        r.elastoplastic_balls.push(s.elastoplastic_balls());
-        if let Some(ramp) = &self.ramp {
-            r.shaft_speed_rpm.push(speed_rpm(ramp, s.time));
-        }
-        if r.len() >= self.row_group_rows {
+        self.rows.push(s, self.ramp.as_ref());
+        if self.rows.len() >= self.row_group_rows {
             self.flush_rows()?;
         }
         Ok(())
@@ -253,10 +386,7 @@ impl<W: Write + Send> Observer for TimeseriesParquet<W> {
 }
 
 fn bad(path: &str, what: String) -> Error {
-    Error::Io {
-        path: path.to_string(),
-        source: std::io::Error::new(std::io::ErrorKind::InvalidData, what),
-    }
+    crate::tables::invalid_data(Path::new(path), what)
 }
 
 /// Reads a `timeseries.parquet` written by [`TimeseriesParquet`] (any row-group split).
@@ -264,7 +394,7 @@ pub fn read_parquet(path: &Path) -> Result<Columns> {
     use parquet::column::reader::ColumnReader;
     use parquet::file::reader::FileReader;
     let name = path.display().to_string();
-    let (reader, fields) = crate::sweep::tables::open_parquet(path)?;
+    let (reader, fields) = crate::tables::open_parquet(path)?;
     let meta = reader.metadata();
     let speed = fields.len() == COLUMNS.len() + 1 && fields[COLUMNS.len()] == SPEED_COLUMN;
     if fields[..fields.len().min(COLUMNS.len())] != COLUMNS || (fields.len() > 6 && !speed) {
@@ -338,7 +468,7 @@ pub fn read_parquet(path: &Path) -> Result<Columns> {
     Ok(out)
 }
 
-/// Reads a `timeseries.csv` written by [`crate::simulate::TimeseriesCsv`].
+/// Reads a `timeseries.csv` written by [`TimeseriesCsv`].
 pub fn read_csv(path: &Path) -> Result<Columns> {
     use std::io::BufRead;
     let name = path.display().to_string();
@@ -413,7 +543,7 @@ pub fn read(format: Format, path: &Path) -> Result<Columns> {
 mod tests {
     use super::*;
     use crate::case::Case;
-    use crate::simulate::{self, Observers, Recorder, TimeseriesCsv};
+    use crate::simulate::{self, Observers, Recorder};
 
     #[test]
     fn parquet_holds_exactly_the_csv_samples_across_row_groups() {

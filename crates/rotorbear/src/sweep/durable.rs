@@ -2,7 +2,7 @@
 //! the `.lock` file, the checksummed `.progress` log, and the fault-injection checkpoints the
 //! reliability tests use.
 
-use super::tables::io;
+use crate::tables::io;
 use crate::{Error, Result};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
@@ -296,7 +296,7 @@ impl Drop for DirLock {
 /// environment, the process sends itself SIGKILL at its N-th durable step (each table append,
 /// `.progress` entry, Parquet conversion and rename), so a test can kill a sweep at a chosen,
 /// reproducible moment. Without the variable this is one relaxed atomic increment.
-pub fn checkpoint() {
+pub(crate) fn checkpoint() {
     static COUNT: AtomicU64 = AtomicU64::new(0);
     static KILL_AT: std::sync::OnceLock<Option<u64>> = std::sync::OnceLock::new();
     let at = *KILL_AT.get_or_init(|| {

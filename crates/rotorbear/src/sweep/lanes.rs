@@ -131,7 +131,11 @@ mod tests {
         // the timing table (index 4) holds wall times
         let text = |rows: Vec<Vec<PointResult>>| -> Vec<String> {
             let rows: Vec<PointResult> = rows.into_iter().flatten().collect();
-            PointResult::rows_text(&rows)[..4].to_vec()
+            let tables = PointResult::tables(&rows, &spec.schemas());
+            tables[..4]
+                .iter()
+                .map(crate::tables::Table::csv_rows)
+                .collect()
         };
         let scalar_rows: Vec<Vec<PointResult>> = (0..6).map(|t| spec.run_task(t)).collect();
         // the exponent is computed (from the lane trajectory, as from a scalar one)

@@ -3,82 +3,13 @@
 //! For callers that want the tables as values (the Python package's `rotorbear.sweep`). Tasks
 //! run in parallel in the current rayon pool and are collected in task order, so the columns
 //! are identical whatever the thread count, and equal to the Parquet tables of
-//! `rotorbear sweep` (they are parsed from the very CSV text the file writer appends).
+//! `rotorbear sweep` (the same typed rows [`PointResult::tables`] gives the file writer).
 
-use super::tables::{split_csv, unquote, ColumnType, TableSchema};
 use super::{PointResult, SweepSpec};
+use crate::tables::Table;
 use crate::{Error, Result};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
-
-/// One column of a table.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Column {
-    /// 64-bit integers.
-    Int(Vec<i64>),
-    /// 64-bit floats; NaN where the CSV cell is empty (a null in the Parquet table).
-    Float(Vec<f64>),
-    /// Text.
-    Text(Vec<String>),
-}
-
-/// One table: its schema and its columns, in schema order.
-#[derive(Debug, Clone)]
-pub struct Table {
-    /// Name and column names.
-    pub schema: TableSchema,
-    /// The columns.
-    pub columns: Vec<Column>,
-}
-
-impl Table {
-    fn new(schema: TableSchema) -> Self {
-        let columns = schema
-            .columns
-            .iter()
-            .map(|(_, t)| match t {
-                ColumnType::Int => Column::Int(Vec::new()),
-                ColumnType::Float => Column::Float(Vec::new()),
-                ColumnType::Text => Column::Text(Vec::new()),
-            })
-            .collect();
-        Table { schema, columns }
-    }
-
-    /// Appends the rows of `text` (CSV lines without header), as the Parquet converter reads
-    /// them.
-    fn append(&mut self, text: &str) -> Result<()> {
-        for line in text.lines() {
-            let cells = split_csv(line);
-            if cells.len() != self.columns.len() {
-                return Err(Error::Analysis(format!(
-                    "table {}: a row has {} cells, the schema {}",
-                    self.schema.name,
-                    cells.len(),
-                    self.columns.len()
-                )));
-            }
-            for (column, cell) in self.columns.iter_mut().zip(cells) {
-                match column {
-                    Column::Int(v) => v.push(cell.parse().unwrap_or(0)),
-                    Column::Float(v) => v.push(cell.parse().unwrap_or(f64::NAN)),
-                    Column::Text(v) => v.push(unquote(cell)),
-                }
-            }
-        }
-        Ok(())
-    }
-
-    /// Number of rows.
-    pub fn rows(&self) -> usize {
-        match self.columns.first() {
-            Some(Column::Int(v)) => v.len(),
-            Some(Column::Float(v)) => v.len(),
-            Some(Column::Text(v)) => v.len(),
-            None => 0,
-        }
-    }
-}
 
 /// Runs every task of `spec` and returns its tables (points, peaks, poincare, spectra,
 /// timing). `progress(done, total)` is called from the workers after each task. A stop
@@ -106,11 +37,15 @@ pub fn run_in_memory(spec: &SweepSpec, progress: &(dyn Fn(u64, u64) + Sync)) -> 
     if crate::interrupt::is_requested() {
         return Err(Error::Interrupted);
     }
-    let mut tables: Vec<Table> = spec.schemas().into_iter().map(Table::new).collect();
+    let schemas = spec.schemas();
+    let mut tables: Vec<Table> = schemas.iter().cloned().map(Table::new).collect();
     for task_rows in rows {
         let task_rows = task_rows.ok_or(Error::Interrupted)?;
-        for (table, text) in tables.iter_mut().zip(PointResult::rows_text(&task_rows)) {
-            table.append(&text)?;
+        for (table, rows) in tables
+            .iter_mut()
+            .zip(PointResult::tables(&task_rows, &schemas))
+        {
+            table.extend(rows);
         }
     }
     Ok(tables)
@@ -121,6 +56,7 @@ mod tests {
     use super::*;
     use crate::case::Case;
     use crate::sweep::{Axis, Follow, Grid, PointOptions};
+    use crate::tables::Column;
 
     fn spec(follow: Follow) -> SweepSpec {
         let mut case = Case::builtin("paper-6804").unwrap();
@@ -151,7 +87,7 @@ mod tests {
         for follow in [Follow::None, Follow::Both] {
             let s = spec(follow);
             let (one, two) = (run_on(1, &s), run_on(2, &s));
-            let names: Vec<&str> = one.iter().map(|t| t.schema.name).collect();
+            let names: Vec<&str> = one.iter().map(|t| t.schema.name.as_str()).collect();
             assert_eq!(names, ["points", "peaks", "poincare", "spectra", "timing"]);
             // bit patterns, so that NaN cells (empty in the CSV) compare equal
             let bits = |t: &Table| -> Vec<Vec<String>> {
@@ -172,22 +108,16 @@ mod tests {
             let points = &one[0];
             let rows = if follow == Follow::Both { 6 } else { 3 };
             assert_eq!(points.rows(), rows);
-            let column = |name: &str| {
-                let i = points.schema.columns.iter().position(|c| c.0 == name);
-                &points.columns[i.expect("column exists")]
-            };
-            let Column::Float(mass) = column("rotor.mass") else {
-                panic!("rotor.mass is a float column")
-            };
+            let mass = points
+                .floats("rotor.mass")
+                .expect("a float column rotor.mass");
             let expected: &[f64] = if follow == Follow::Both {
                 &[1.0, 1.5, 2.0, 1.0, 1.5, 2.0]
             } else {
                 &[1.0, 1.5, 2.0]
             };
             assert_eq!(mass, expected);
-            let Column::Text(status) = column("status") else {
-                panic!("status is a text column")
-            };
+            let status = points.texts("status").expect("a text column status");
             assert!(status.iter().all(|s| s == "ok"), "{status:?}");
         }
     }

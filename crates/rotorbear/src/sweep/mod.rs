@@ -20,13 +20,17 @@ pub mod grid;
 mod lanes;
 pub mod memory;
 pub mod point;
-pub mod tables;
+mod read;
+/// The table model, where the CLI's readers still import it from (`rotorbear::sweep::tables`).
+pub use crate::tables;
 
 pub use grid::{Axis, Grid};
 pub use lanes::{lanes_enabled, set_lanes_enabled};
 pub use point::{evaluate_point, PointOptions, PointResult};
+pub use read::{read_manifest, read_points, read_table};
 
 use crate::case::Case;
+use crate::tables::{io, ColumnType, Table, TableSchema};
 use crate::{Error, Result};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -35,7 +39,6 @@ use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc;
-use tables::{io, ColumnType, TableSchema};
 
 /// Continuation along the innermost axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -131,57 +134,41 @@ impl SweepSpec {
     /// The table schemas of this sweep.
     pub fn schemas(&self) -> Vec<TableSchema> {
         use ColumnType::*;
-        let cols = |v: &[(&str, ColumnType)]| {
-            v.iter()
-                .map(|(n, t)| (n.to_string(), *t))
-                .collect::<Vec<_>>()
-        };
-        let mut points = cols(&[("point", Int), ("branch", Text)]);
+        let mut points = TableSchema::new("points", &[("point", Int), ("branch", Text)]);
         for a in &self.grid.axes {
-            points.push((a.key.clone(), Float));
+            points.columns.push((a.key.clone(), Float));
         }
-        points.extend(cols(PointResult::COLUMNS));
+        points
+            .columns
+            .extend(TableSchema::new("", PointResult::COLUMNS).columns);
+        let keyed = |name: &str, columns: &[(&str, ColumnType)]| {
+            let mut s = TableSchema::new(name, &[("point", Int), ("branch", Text)]);
+            s.columns.extend(TableSchema::new("", columns).columns);
+            s
+        };
         vec![
-            TableSchema {
-                name: "points",
-                columns: points,
-            },
-            TableSchema {
-                name: "peaks",
-                columns: cols(&[
-                    ("point", Int),
-                    ("branch", Text),
-                    ("axis", Text),
-                    ("value", Float),
-                ]),
-            },
-            TableSchema {
-                name: "poincare",
-                columns: cols(&[
-                    ("point", Int),
-                    ("branch", Text),
+            points,
+            keyed("peaks", &[("axis", Text), ("value", Float)]),
+            keyed(
+                "poincare",
+                &[
                     ("clock", Text),
                     ("t", Float),
                     ("x", Float),
                     ("vx", Float),
                     ("y", Float),
                     ("vy", Float),
-                ]),
-            },
-            TableSchema {
-                name: "spectra",
-                columns: cols(&[
-                    ("point", Int),
-                    ("branch", Text),
+                ],
+            ),
+            keyed(
+                "spectra",
+                &[
                     ("frequency_hz", Float),
                     ("amplitude_x", Float),
                     ("amplitude_y", Float),
-                ]),
-            },
-            TableSchema {
-                name: "timing",
-                columns: cols(&[("point", Int), ("branch", Text), ("wall_seconds", Float)]),
-            },
+                ],
+            ),
+            keyed("timing", &[("wall_seconds", Float)]),
         ]
     }
 
@@ -275,8 +262,8 @@ pub const COMPANION_TABLES: &[&str] = &["peaks", "poincare", "spectra"];
 enum Sink {
     /// Appended to its partial CSV file (the journal --resume reads).
     File(std::io::BufWriter<std::fs::File>),
-    /// Collected as CSV text, converted to Parquet at the end.
-    Memory(String),
+    /// Collected in memory, written as Parquet at the end.
+    Memory(Table),
 }
 
 /// Table files of a sweep directory.
@@ -373,8 +360,8 @@ pub fn run(
             // its companion tables exist only as Parquet, written when it completed
             let complete = !progress_path.exists()
                 && schemas.iter().all(|s| {
-                    let (_, csv, parquet) = table_paths(dir, s.name);
-                    if COMPANION_TABLES.contains(&s.name) {
+                    let (_, csv, parquet) = table_paths(dir, &s.name);
+                    if COMPANION_TABLES.contains(&s.name.as_str()) {
                         parquet.exists()
                     } else {
                         csv.exists()
@@ -389,11 +376,11 @@ pub fn run(
                 "this sweep ran with --parquet-only and was cut short: its companion tables were in memory and are lost; run it again into an empty directory",
             ));
         }
-        if schemas.iter().all(|s| table_paths(dir, s.name).1.exists()) && !progress_path.exists() {
+        if schemas.iter().all(|s| table_paths(dir, &s.name).1.exists()) && !progress_path.exists() {
             return Ok(RunOutcome { ran: 0, notices }); // already complete
         }
         for s in &schemas {
-            let (partial, csv, _) = table_paths(dir, s.name);
+            let (partial, csv, _) = table_paths(dir, &s.name);
             if !partial.exists() && csv.exists() {
                 // killed between the final renames: take the finished table back
                 std::fs::rename(&csv, &partial).map_err(|e| io(&partial, e))?;
@@ -401,7 +388,7 @@ pub fn run(
         }
         let tables: Vec<(PathBuf, String)> = schemas
             .iter()
-            .map(|s| (table_paths(dir, s.name).0, s.header() + "\n"))
+            .map(|s| (table_paths(dir, &s.name).0, s.header() + "\n"))
             .collect();
         let at = durable::resume_point(&progress_path, &tables, first)?;
         next = at.next;
@@ -428,9 +415,9 @@ pub fn run(
     // Open (and truncate to the verified lengths) the partial tables.
     let mut files = Vec::new();
     for (k, s) in schemas.iter().enumerate() {
-        let (partial, _, _) = table_paths(dir, s.name);
-        if options.companions_in_memory && COMPANION_TABLES.contains(&s.name) {
-            files.push((partial, Sink::Memory(s.header() + "\n")));
+        let (partial, _, _) = table_paths(dir, &s.name);
+        if options.companions_in_memory && COMPANION_TABLES.contains(&s.name.as_str()) {
+            files.push((partial, Sink::Memory(Table::new(s.clone()))));
             continue;
         }
         let f = std::fs::OpenOptions::new()
@@ -447,8 +434,9 @@ pub fn run(
         w.seek(std::io::SeekFrom::End(0))
             .map_err(|e| io(&partial, e))?;
         if keep == 0 {
-            tables::append(&mut w, &(s.header() + "\n"), &partial)?;
-            w.flush().map_err(|e| io(&partial, e))?;
+            w.write_all((s.header() + "\n").as_bytes())
+                .and_then(|()| w.flush())
+                .map_err(|e| io(&partial, e))?;
         }
         files.push((partial, Sink::File(w)));
     }
@@ -531,7 +519,7 @@ pub fn run(
     // the rest together): the first error in table order is the one reported.
     enum Source {
         File(PathBuf),
-        Memory(String),
+        Memory(Table),
     }
     let mut sources = Vec::with_capacity(files.len());
     for (partial, sink) in files {
@@ -542,7 +530,7 @@ pub fn run(
                 drop(w);
                 sources.push(Source::File(partial));
             }
-            Sink::Memory(text) => sources.push(Source::Memory(text)),
+            Sink::Memory(table) => sources.push(Source::Memory(table)),
         }
     }
     let converted: Vec<Result<()>> = sources
@@ -552,11 +540,7 @@ pub fn run(
             let tmp = dir.join(format!(".{}.parquet.partial", s.name));
             match source {
                 Source::File(partial) => tables::csv_to_parquet(s, partial, &tmp)?,
-                Source::Memory(text) => {
-                    // no file holds this table: messages name it as what it would have been
-                    let source = dir.join(format!("{}.csv (held in memory)", s.name));
-                    tables::csv_text_to_parquet(s, text.as_bytes(), &source, &tmp)?;
-                }
+                Source::Memory(table) => tables::write_parquet(table, &tmp)?,
             }
             durable::checkpoint();
             Ok(())
@@ -565,8 +549,8 @@ pub fn run(
     drop(sources);
     converted.into_iter().collect::<Result<()>>()?;
     for s in &schemas {
-        let (partial, csv, parquet) = table_paths(dir, s.name);
-        if !(options.companions_in_memory && COMPANION_TABLES.contains(&s.name)) {
+        let (partial, csv, parquet) = table_paths(dir, &s.name);
+        if !(options.companions_in_memory && COMPANION_TABLES.contains(&s.name.as_str())) {
             std::fs::rename(&partial, &csv).map_err(|e| io(&csv, e))?;
         }
         durable::checkpoint();
@@ -587,27 +571,31 @@ fn write_task(
     task: u64,
     rows: &[PointResult],
 ) -> Result<()> {
-    let texts = PointResult::rows_text(rows);
-    debug_assert_eq!(texts.len(), schemas.len());
+    let tables = PointResult::tables(rows, schemas);
     let mut entry = durable::ProgressEntry {
         task,
-        lengths: Vec::with_capacity(texts.len()),
-        checksums: Vec::with_capacity(texts.len()),
+        lengths: Vec::with_capacity(tables.len()),
+        checksums: Vec::with_capacity(tables.len()),
     };
-    for ((path, sink), text) in files.iter_mut().zip(&texts) {
-        let len = match sink {
+    for ((path, sink), table) in files.iter_mut().zip(tables) {
+        // a journaled table's length and checksum of its bytes; an in-memory table (which
+        // cannot resume) its rows and 0
+        let (len, checksum) = match sink {
             Sink::File(w) => {
-                tables::append(w, text, path)?;
-                w.flush().map_err(|e| io(path, e))?;
-                w.get_ref().metadata().map_err(|e| io(path, e))?.len()
+                let text = table.csv_rows();
+                w.write_all(text.as_bytes())
+                    .and_then(|()| w.flush())
+                    .map_err(|e| io(path, e))?;
+                let len = w.get_ref().metadata().map_err(|e| io(path, e))?.len();
+                (len, durable::fnv1a64(text.as_bytes()))
             }
             Sink::Memory(m) => {
-                m.push_str(text);
-                m.len() as u64
+                m.extend(table);
+                (m.rows() as u64, 0)
             }
         };
         entry.lengths.push(len);
-        entry.checksums.push(durable::fnv1a64(text.as_bytes()));
+        entry.checksums.push(checksum);
         durable::checkpoint();
     }
     progress_file
@@ -712,16 +700,18 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
     let schemas = first.spec.schemas();
     for s in &schemas {
-        let (partial, csv, parquet) = table_paths(out, s.name);
+        let (partial, csv, parquet) = table_paths(out, &s.name);
         let mut w =
             std::io::BufWriter::new(std::fs::File::create(&partial).map_err(|e| io(&partial, e))?);
-        tables::append(&mut w, &(s.header() + "\n"), &partial)?;
+        w.write_all((s.header() + "\n").as_bytes())
+            .map_err(|e| io(&partial, e))?;
         for (d, _) in &manifests {
             let src = d.join(format!("{}.csv", s.name));
             let r = std::io::BufReader::new(std::fs::File::open(&src).map_err(|e| io(&src, e))?);
             for line in r.lines().skip(1) {
                 let line = line.map_err(|e| io(&src, e))?;
-                tables::append(&mut w, &(line + "\n"), &partial)?;
+                w.write_all((line + "\n").as_bytes())
+                    .map_err(|e| io(&partial, e))?;
             }
         }
         w.flush().map_err(|e| io(&partial, e))?;

@@ -1,9 +1,9 @@
 //! One sweep point: simulate, analyse, and reduce to table rows.
 
-use super::tables::{float, push_float, quote, ColumnType};
 use crate::analysis;
 use crate::case::Case;
 use crate::simulate::{self, Recorder};
+use crate::tables::{Cell, ColumnType, Table, TableSchema};
 use crate::Result;
 use serde::{Deserialize, Serialize};
 
@@ -173,73 +173,57 @@ impl PointResult {
             || d(self.y_pp, other.y_pp)
     }
 
-    /// Table texts (points, peaks, poincare, spectra, timing) of a task's rows.
-    pub fn rows_text(rows: &[PointResult]) -> Vec<String> {
-        let mut t = vec![String::new(); 5];
+    /// The rows of a task's points in the sweep's `schemas` (points, peaks, poincare,
+    /// spectra, timing; [`super::SweepSpec::schemas`]), typed.
+    pub fn tables(rows: &[PointResult], schemas: &[TableSchema]) -> Vec<Table> {
+        let mut t: Vec<Table> = schemas.iter().cloned().map(Table::new).collect();
+        let text = |s: &str| Cell::Text(s.to_string());
         for r in rows {
-            let key = format!("{},{}", r.point, r.branch);
-            let mut line = key.clone();
-            for p in &r.params {
-                line.push(',');
-                line.push_str(&float(*p));
-            }
-            let opt = |v: Option<f64>| v.map(float).unwrap_or_default();
+            let key = || [Cell::Int(r.point as i64), text(&r.branch)];
+            let params = r.params.iter().map(|p| Cell::float(*p));
+            let opt = |v: Option<f64>| v.map_or(Cell::Null, Cell::float);
             let cells = [
-                float(r.x_mean),
-                float(r.x_pp),
-                float(r.y_mean),
-                float(r.y_pp),
-                r.max_elastoplastic_balls.to_string(),
-                float(r.max_q),
-                quote(&r.motion),
-                float(r.confidence),
-                quote(&r.decided_by),
+                Cell::float(r.x_mean),
+                Cell::float(r.x_pp),
+                Cell::float(r.y_mean),
+                Cell::float(r.y_pp),
+                Cell::Int(i64::from(r.max_elastoplastic_balls)),
+                Cell::float(r.max_q),
+                text(&r.motion),
+                Cell::float(r.confidence),
+                text(&r.decided_by),
                 opt(r.period.map(f64::from)),
-                quote(&r.period_clock),
-                float(r.lyapunov_exponent),
-                float(r.lyapunov_uncertainty),
-                float(r.sali),
-                float(r.k01),
-                float(r.dominant_frequency_hz),
-                quote(&r.dominant_label),
+                text(&r.period_clock),
+                Cell::float(r.lyapunov_exponent),
+                Cell::float(r.lyapunov_uncertainty),
+                Cell::float(r.sali),
+                Cell::float(r.k01),
+                Cell::float(r.dominant_frequency_hz),
+                text(&r.dominant_label),
                 opt(r.line_count.map(|c| c as f64)),
-                r.branches_differ.map(|b| b.to_string()).unwrap_or_default(),
-                quote(&r.status),
-                float(r.final_state[0]),
-                float(r.final_state[1]),
-                float(r.final_state[2]),
-                float(r.final_state[3]),
-                float(r.max_residual_depth),
+                text(&r.branches_differ.map(|b| b.to_string()).unwrap_or_default()),
+                text(&r.status),
+                Cell::float(r.final_state[0]),
+                Cell::float(r.final_state[1]),
+                Cell::float(r.final_state[2]),
+                Cell::float(r.final_state[3]),
+                Cell::float(r.max_residual_depth),
             ];
-            for c in cells {
-                line.push(',');
-                line.push_str(&c);
-            }
-            t[0].push_str(&line);
-            t[0].push('\n');
-            // the companion tables' cells appended in place (the same text as `float`)
-            let row = |out: &mut String, label: Option<&str>, values: &[f64]| {
-                out.push_str(&key);
-                if let Some(label) = label {
-                    out.push(',');
-                    out.push_str(label);
-                }
-                for &v in values {
-                    out.push(',');
-                    push_float(out, v);
-                }
-                out.push('\n');
-            };
+            t[0].push_row(key().into_iter().chain(params).chain(cells));
+            let floats =
+                |values: &[f64]| values.iter().map(|v| Cell::float(*v)).collect::<Vec<_>>();
             for (axis, v) in &r.peaks {
-                row(&mut t[1], Some(axis.encode_utf8(&mut [0; 4])), &[*v]);
+                let label = Cell::Text(axis.to_string());
+                t[1].push_row(key().into_iter().chain([label]).chain(floats(&[*v])));
             }
             for (clock, time, s) in &r.poincare {
-                row(&mut t[2], Some(clock), &[*time, s[0], s[1], s[2], s[3]]);
+                let values = floats(&[*time, s[0], s[1], s[2], s[3]]);
+                t[2].push_row(key().into_iter().chain([text(clock)]).chain(values));
             }
             for (f, ax, ay) in &r.spectrum {
-                row(&mut t[3], None, &[*f, *ax, *ay]);
+                t[3].push_row(key().into_iter().chain(floats(&[*f, *ax, *ay])));
             }
-            t[4].push_str(&format!("{key},{}\n", float(r.wall_seconds)));
+            t[4].push_row(key().into_iter().chain([Cell::float(r.wall_seconds)]));
         }
         t
     }

@@ -349,8 +349,8 @@ fn case_damping_ratio(case: &Case, stiffness: f64) -> f64 {
 /// formats; summary.json records the profile.
 #[test]
 fn ramp_timeseries_has_a_speed_column() {
-    use rotorbear::simulate::{Observers, TimeseriesCsv};
-    use rotorbear::timeseries::{self, TimeseriesParquet};
+    use rotorbear::simulate::Observers;
+    use rotorbear::timeseries::{self, TimeseriesCsv, TimeseriesParquet};
     let mut case = ramp_case(1000.0, 4000.0, 0.02);
     case.set("simulation.duration", "0.03").unwrap();
     case.validate().unwrap();
