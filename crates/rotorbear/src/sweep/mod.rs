@@ -317,7 +317,6 @@ pub fn run(
         end_task: end,
         companions_in_memory: options.companions_in_memory,
     };
-    let manifest_path = dir.join("sweep.json");
     let progress_path = dir.join(".progress");
     let schemas = spec.schemas();
     if options.resume && options.companions_in_memory {
@@ -337,109 +336,12 @@ pub fn run(
     std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     let (_lock, stale) = durable::DirLock::acquire(dir)?;
     let mut notices: Vec<String> = stale.into_iter().collect();
-    let mut next = first;
-    let mut lengths: Vec<u64> = Vec::new();
-    let mut progress_keep = 0;
-    if options.resume {
-        let text = std::fs::read_to_string(&manifest_path).map_err(|e| io(&manifest_path, e))?;
-        let old: Manifest = serde_json::from_str(&text).map_err(|e| {
-            Error::invalid(
-                "--resume",
-                dir.display(),
-                format!("sweep.json is unreadable: {e}"),
-            )
-        })?;
-        if old.spec != manifest.spec || old.first_task != first || old.end_task != end {
-            return Err(Error::invalid(
-                "--resume",
-                dir.display(),
-                "the directory holds a different sweep (case, grid, options or shard differ); resume with the same arguments",
-            ));
-        }
-        if old.companions_in_memory {
-            // its companion tables exist only as Parquet, written when it completed
-            let complete = !progress_path.exists()
-                && schemas.iter().all(|s| {
-                    let (_, csv, parquet) = table_paths(dir, &s.name);
-                    if COMPANION_TABLES.contains(&s.name.as_str()) {
-                        parquet.exists()
-                    } else {
-                        csv.exists()
-                    }
-                });
-            if complete {
-                return Ok(RunOutcome { ran: 0, notices });
-            }
-            return Err(Error::invalid(
-                "--resume",
-                dir.display(),
-                "this sweep ran with --parquet-only and was cut short: its companion tables were in memory and are lost; run it again into an empty directory",
-            ));
-        }
-        if schemas.iter().all(|s| table_paths(dir, &s.name).1.exists()) && !progress_path.exists() {
-            return Ok(RunOutcome { ran: 0, notices }); // already complete
-        }
-        for s in &schemas {
-            let (partial, csv, _) = table_paths(dir, &s.name);
-            if !partial.exists() && csv.exists() {
-                // killed between the final renames: take the finished table back
-                std::fs::rename(&csv, &partial).map_err(|e| io(&partial, e))?;
-            }
-        }
-        let tables: Vec<(PathBuf, String)> = schemas
-            .iter()
-            .map(|s| (table_paths(dir, &s.name).0, s.header() + "\n"))
-            .collect();
-        let at = durable::resume_point(&progress_path, &tables, first)?;
-        next = at.next;
-        lengths = at.lengths;
-        progress_keep = at.progress_bytes;
-        notices.extend(at.damaged);
-    } else {
-        if manifest_path.exists() {
-            return Err(Error::invalid(
-                "--out",
-                dir.display(),
-                "already holds a sweep; pass --resume to continue it or choose another directory",
-            ));
-        }
-        let tmp = dir.join(".sweep.json.partial");
-        std::fs::write(
-            &tmp,
-            serde_json::to_string_pretty(&manifest).expect("serialisable") + "\n",
-        )
-        .map_err(|e| io(&tmp, e))?;
-        std::fs::rename(&tmp, &manifest_path).map_err(|e| io(&manifest_path, e))?;
-        durable::checkpoint();
-    }
-    // Open (and truncate to the verified lengths) the partial tables.
-    let mut files = Vec::new();
-    for (k, s) in schemas.iter().enumerate() {
-        let (partial, _, _) = table_paths(dir, &s.name);
-        if options.companions_in_memory && COMPANION_TABLES.contains(&s.name.as_str()) {
-            files.push((partial, Sink::Memory(Table::new(s.clone()))));
-            continue;
-        }
-        let f = std::fs::OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .read(true)
-            .write(true)
-            .open(&partial)
-            .map_err(|e| io(&partial, e))?;
-        let keep = lengths.get(k).copied().unwrap_or(0);
-        f.set_len(keep).map_err(|e| io(&partial, e))?;
-        let mut w = std::io::BufWriter::new(f);
-        use std::io::Seek;
-        w.seek(std::io::SeekFrom::End(0))
-            .map_err(|e| io(&partial, e))?;
-        if keep == 0 {
-            w.write_all((s.header() + "\n").as_bytes())
-                .and_then(|()| w.flush())
-                .map_err(|e| io(&partial, e))?;
-        }
-        files.push((partial, Sink::File(w)));
-    }
+    let Some((next, lengths, progress_keep)) =
+        resume_or_start(dir, &manifest, &schemas, options.resume, &mut notices)?
+    else {
+        return Ok(RunOutcome { ran: 0, notices }); // already complete
+    };
+    let mut files = open_sinks(dir, &schemas, &lengths, options.companions_in_memory)?;
     let mut progress_file = std::fs::OpenOptions::new()
         .create(true)
         .append(true)
@@ -513,6 +415,63 @@ pub fn run(
         }
     });
     write_result?;
+    finish_tables(
+        dir,
+        &schemas,
+        files,
+        options.companions_in_memory,
+        &progress_path,
+    )?;
+    Ok(RunOutcome { ran, notices })
+}
+
+/// Opens the partial tables, each truncated to its verified length in `lengths` (none:
+/// empty, with its header), or in memory for a companion table with `companions_in_memory`.
+fn open_sinks(
+    dir: &Path,
+    schemas: &[TableSchema],
+    lengths: &[u64],
+    companions_in_memory: bool,
+) -> Result<Vec<(PathBuf, Sink)>> {
+    let mut files = Vec::new();
+    for (k, s) in schemas.iter().enumerate() {
+        let (partial, _, _) = table_paths(dir, &s.name);
+        if companions_in_memory && COMPANION_TABLES.contains(&s.name.as_str()) {
+            files.push((partial, Sink::Memory(Table::new(s.clone()))));
+            continue;
+        }
+        let f = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .read(true)
+            .write(true)
+            .open(&partial)
+            .map_err(|e| io(&partial, e))?;
+        let keep = lengths.get(k).copied().unwrap_or(0);
+        f.set_len(keep).map_err(|e| io(&partial, e))?;
+        let mut w = std::io::BufWriter::new(f);
+        use std::io::Seek;
+        w.seek(std::io::SeekFrom::End(0))
+            .map_err(|e| io(&partial, e))?;
+        if keep == 0 {
+            w.write_all((s.header() + "\n").as_bytes())
+                .and_then(|()| w.flush())
+                .map_err(|e| io(&partial, e))?;
+        }
+        files.push((partial, Sink::File(w)));
+    }
+    Ok(files)
+}
+
+/// The end of a complete sweep: its tables converted to Parquet and renamed into place, its
+/// `.progress` removed.
+fn finish_tables(
+    dir: &Path,
+    schemas: &[TableSchema],
+    files: Vec<(PathBuf, Sink)>,
+    companions_in_memory: bool,
+    progress_path: &Path,
+) -> Result<()> {
     // Finish: convert every partial CSV to a partial Parquet first, then rename them all, so a
     // kill during the (slow) conversion leaves the partial tables for --resume intact. The
     // tables convert in parallel (one a core; the spectra, the largest, take about as long as
@@ -548,9 +507,9 @@ pub fn run(
         .collect();
     drop(sources);
     converted.into_iter().collect::<Result<()>>()?;
-    for s in &schemas {
+    for s in schemas {
         let (partial, csv, parquet) = table_paths(dir, &s.name);
-        if !(options.companions_in_memory && COMPANION_TABLES.contains(&s.name.as_str())) {
+        if !(companions_in_memory && COMPANION_TABLES.contains(&s.name.as_str())) {
             std::fs::rename(&partial, &csv).map_err(|e| io(&csv, e))?;
         }
         durable::checkpoint();
@@ -558,9 +517,95 @@ pub fn run(
         std::fs::rename(&tmp, &parquet).map_err(|e| io(&parquet, e))?;
         durable::checkpoint();
     }
-    std::fs::remove_file(&progress_path).map_err(|e| io(&progress_path, e))?;
+    std::fs::remove_file(progress_path).map_err(|e| io(progress_path, e))?;
     durable::checkpoint();
-    Ok(RunOutcome { ran, notices })
+    Ok(())
+}
+
+/// On `--resume`, checks that `dir` holds the sweep of `manifest` and finds where its verified
+/// tables end: (next task, table lengths, `.progress` bytes to keep), `None` when it is
+/// already complete; otherwise writes `manifest` into the fresh directory.
+fn resume_or_start(
+    dir: &Path,
+    manifest: &Manifest,
+    schemas: &[TableSchema],
+    resume: bool,
+    notices: &mut Vec<String>,
+) -> Result<Option<(u64, Vec<u64>, u64)>> {
+    let (first, end) = (manifest.first_task, manifest.end_task);
+    let manifest_path = dir.join("sweep.json");
+    let progress_path = dir.join(".progress");
+    if resume {
+        let text = std::fs::read_to_string(&manifest_path).map_err(|e| io(&manifest_path, e))?;
+        let old: Manifest = serde_json::from_str(&text).map_err(|e| {
+            Error::invalid(
+                "--resume",
+                dir.display(),
+                format!("sweep.json is unreadable: {e}"),
+            )
+        })?;
+        if old.spec != manifest.spec || old.first_task != first || old.end_task != end {
+            return Err(Error::invalid(
+                "--resume",
+                dir.display(),
+                "the directory holds a different sweep (case, grid, options or shard differ); resume with the same arguments",
+            ));
+        }
+        if old.companions_in_memory {
+            // its companion tables exist only as Parquet, written when it completed
+            let complete = !progress_path.exists()
+                && schemas.iter().all(|s| {
+                    let (_, csv, parquet) = table_paths(dir, &s.name);
+                    if COMPANION_TABLES.contains(&s.name.as_str()) {
+                        parquet.exists()
+                    } else {
+                        csv.exists()
+                    }
+                });
+            if complete {
+                return Ok(None);
+            }
+            return Err(Error::invalid(
+                "--resume",
+                dir.display(),
+                "this sweep ran with --parquet-only and was cut short: its companion tables were in memory and are lost; run it again into an empty directory",
+            ));
+        }
+        if schemas.iter().all(|s| table_paths(dir, &s.name).1.exists()) && !progress_path.exists() {
+            return Ok(None); // already complete
+        }
+        for s in schemas {
+            let (partial, csv, _) = table_paths(dir, &s.name);
+            if !partial.exists() && csv.exists() {
+                // killed between the final renames: take the finished table back
+                std::fs::rename(&csv, &partial).map_err(|e| io(&partial, e))?;
+            }
+        }
+        let tables: Vec<(PathBuf, String)> = schemas
+            .iter()
+            .map(|s| (table_paths(dir, &s.name).0, s.header() + "\n"))
+            .collect();
+        let at = durable::resume_point(&progress_path, &tables, first)?;
+        notices.extend(at.damaged);
+        Ok(Some((at.next, at.lengths, at.progress_bytes)))
+    } else {
+        if manifest_path.exists() {
+            return Err(Error::invalid(
+                "--out",
+                dir.display(),
+                "already holds a sweep; pass --resume to continue it or choose another directory",
+            ));
+        }
+        let tmp = dir.join(".sweep.json.partial");
+        std::fs::write(
+            &tmp,
+            serde_json::to_string_pretty(&manifest).expect("serialisable") + "\n",
+        )
+        .map_err(|e| io(&tmp, e))?;
+        std::fs::rename(&tmp, &manifest_path).map_err(|e| io(&manifest_path, e))?;
+        durable::checkpoint();
+        Ok(Some((manifest.first_task, Vec::new(), 0)))
+    }
 }
 
 fn write_task(
