@@ -325,18 +325,9 @@ pub(crate) fn reduce_point(
         period: c.period,
         period_clock: c.period_clock.clone().unwrap_or_default(),
         lyapunov_exponent: a.lyapunov.as_ref().map(|l| l.exponent).unwrap_or(f64::NAN),
-        lyapunov_uncertainty: c
-            .evidence
-            .lyapunov_significance
-            .as_ref()
-            .map(|l| l.uncertainty)
-            .unwrap_or(f64::NAN),
-        sali: c
-            .evidence
-            .sali
-            .as_ref()
-            .map(|t| t.final_value)
-            .unwrap_or(f64::NAN),
+        lyapunov_uncertainty: (c.evidence.lyapunov_significance.as_ref())
+            .map_or(f64::NAN, |l| l.uncertainty),
+        sali: (c.evidence.sali.as_ref()).map_or(f64::NAN, |t| t.final_value),
         k01: a.zero_one.as_ref().map(|z| z.k).unwrap_or(f64::NAN),
         dominant_frequency_hz: dominant.map(|l| l.frequency_hz).unwrap_or(f64::NAN),
         dominant_label: dominant.map(|l| l.label.clone()).unwrap_or_default(),
