@@ -8,8 +8,8 @@ use parquet::file::writer::SerializedFileWriter;
 use std::path::Path;
 use std::sync::Arc;
 
-/// Rows per row group of a table's Parquet file (and the most [`csv_to_parquet`] holds in
-/// memory).
+/// Rows per row group of a table's Parquet file (and the most a CSV table converted to Parquet
+/// holds in memory).
 pub const ROW_GROUP_ROWS: usize = 65_536;
 
 /// A Parquet error on `path`, as an I/O error.
