@@ -213,6 +213,20 @@ pub enum Error {
         /// Cells the header or schema has.
         expected: usize,
     },
+    /// A cell of a table does not parse as its column's type.
+    #[error("{table}: line {line}, column `{column}`: {cell:?} is not {expected:?}")]
+    BadCell {
+        /// The table's file.
+        table: String,
+        /// The line (1-based).
+        line: usize,
+        /// The column's name.
+        column: String,
+        /// The cell's text.
+        cell: String,
+        /// The column's type.
+        expected: crate::tables::ColumnType,
+    },
     /// The computation panicked (a defect of rotorbear); the Python bindings report it so.
     #[error("internal error: the computation panicked")]
     Panicked,

@@ -34,6 +34,7 @@ pub mod orbit;
 pub mod simulate;
 pub mod solver;
 pub mod sweep;
+pub mod tables;
 #[cfg(any(test, feature = "test-problems"))]
 pub mod test_problems;
 pub mod timeseries;

@@ -20,14 +20,18 @@ pub mod grid;
 mod lane_blocks;
 pub mod memory;
 pub mod point;
-pub mod tables;
+mod read;
+/// The table model, where the CLI's readers still import it from (`rotorbear::sweep::tables`).
+pub use crate::tables;
 
 pub use grid::{Axis, Grid};
 #[cfg(feature = "bench-internals")]
 pub use lane_blocks::set_lanes_enabled;
 pub use point::{evaluate_point, PointOptions, PointResult};
+pub use read::{read_manifest, read_points, read_table};
 
 use crate::case::Case;
+use crate::tables::{io, ColumnType, Table, TableSchema};
 use crate::{Error, Result};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -36,7 +40,6 @@ use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc;
-use tables::{io, ColumnType, TableSchema};
 
 /// Continuation along the innermost axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -132,57 +135,41 @@ impl SweepSpec {
     /// The table schemas of this sweep.
     pub fn schemas(&self) -> Vec<TableSchema> {
         use ColumnType::*;
-        let cols = |v: &[(&str, ColumnType)]| {
-            v.iter()
-                .map(|(n, t)| (n.to_string(), *t))
-                .collect::<Vec<_>>()
-        };
-        let mut points = cols(&[("point", Int), ("branch", Text)]);
+        let mut points = TableSchema::new("points", &[("point", Int), ("branch", Text)]);
         for a in &self.grid.axes {
-            points.push((a.key.clone(), Float));
+            points.columns.push((a.key.clone(), Float));
         }
-        points.extend(cols(PointResult::COLUMNS));
+        points
+            .columns
+            .extend(TableSchema::new("", PointResult::COLUMNS).columns);
+        let keyed = |name: &str, columns: &[(&str, ColumnType)]| {
+            let mut s = TableSchema::new(name, &[("point", Int), ("branch", Text)]);
+            s.columns.extend(TableSchema::new("", columns).columns);
+            s
+        };
         vec![
-            TableSchema {
-                name: "points",
-                columns: points,
-            },
-            TableSchema {
-                name: "peaks",
-                columns: cols(&[
-                    ("point", Int),
-                    ("branch", Text),
-                    ("axis", Text),
-                    ("value", Float),
-                ]),
-            },
-            TableSchema {
-                name: "poincare",
-                columns: cols(&[
-                    ("point", Int),
-                    ("branch", Text),
+            points,
+            keyed("peaks", &[("axis", Text), ("value", Float)]),
+            keyed(
+                "poincare",
+                &[
                     ("clock", Text),
                     ("t", Float),
                     ("x", Float),
                     ("vx", Float),
                     ("y", Float),
                     ("vy", Float),
-                ]),
-            },
-            TableSchema {
-                name: "spectra",
-                columns: cols(&[
-                    ("point", Int),
-                    ("branch", Text),
+                ],
+            ),
+            keyed(
+                "spectra",
+                &[
                     ("frequency_hz", Float),
                     ("amplitude_x", Float),
                     ("amplitude_y", Float),
-                ]),
-            },
-            TableSchema {
-                name: "timing",
-                columns: cols(&[("point", Int), ("branch", Text), ("wall_seconds", Float)]),
-            },
+                ],
+            ),
+            keyed("timing", &[("wall_seconds", Float)]),
         ]
     }
 
@@ -276,8 +263,8 @@ pub const COMPANION_TABLES: &[&str] = &["peaks", "poincare", "spectra"];
 enum Sink {
     /// Appended to its partial CSV file (the journal --resume reads).
     File(std::io::BufWriter<std::fs::File>),
-    /// Collected as CSV text, converted to Parquet at the end.
-    Memory(String),
+    /// Collected in memory, written as Parquet at the end.
+    Memory(Table),
 }
 
 /// Table files of a sweep directory.
@@ -331,7 +318,6 @@ pub fn run(
         end_task: end,
         companions_in_memory: options.companions_in_memory,
     };
-    let manifest_path = dir.join("sweep.json");
     let progress_path = dir.join(".progress");
     let schemas = spec.schemas();
     if options.resume && options.companions_in_memory {
@@ -351,108 +337,12 @@ pub fn run(
     std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     let (_lock, stale) = durable::DirLock::acquire(dir)?;
     let mut notices: Vec<String> = stale.into_iter().collect();
-    let mut next = first;
-    let mut lengths: Vec<u64> = Vec::new();
-    let mut progress_keep = 0;
-    if options.resume {
-        let text = std::fs::read_to_string(&manifest_path).map_err(|e| io(&manifest_path, e))?;
-        let old: Manifest = serde_json::from_str(&text).map_err(|e| {
-            Error::invalid(
-                "--resume",
-                dir.display(),
-                format!("sweep.json is unreadable: {e}"),
-            )
-        })?;
-        if old.spec != manifest.spec || old.first_task != first || old.end_task != end {
-            return Err(Error::invalid(
-                "--resume",
-                dir.display(),
-                "the directory holds a different sweep (case, grid, options or shard differ); resume with the same arguments",
-            ));
-        }
-        if old.companions_in_memory {
-            // its companion tables exist only as Parquet, written when it completed
-            let complete = !progress_path.exists()
-                && schemas.iter().all(|s| {
-                    let (_, csv, parquet) = table_paths(dir, s.name);
-                    if COMPANION_TABLES.contains(&s.name) {
-                        parquet.exists()
-                    } else {
-                        csv.exists()
-                    }
-                });
-            if complete {
-                return Ok(RunOutcome { ran: 0, notices });
-            }
-            return Err(Error::invalid(
-                "--resume",
-                dir.display(),
-                "this sweep ran with --parquet-only and was cut short: its companion tables were in memory and are lost; run it again into an empty directory",
-            ));
-        }
-        if schemas.iter().all(|s| table_paths(dir, s.name).1.exists()) && !progress_path.exists() {
-            return Ok(RunOutcome { ran: 0, notices }); // already complete
-        }
-        for s in &schemas {
-            let (partial, csv, _) = table_paths(dir, s.name);
-            if !partial.exists() && csv.exists() {
-                // killed between the final renames: take the finished table back
-                std::fs::rename(&csv, &partial).map_err(|e| io(&partial, e))?;
-            }
-        }
-        let tables: Vec<(PathBuf, String)> = schemas
-            .iter()
-            .map(|s| (table_paths(dir, s.name).0, s.header() + "\n"))
-            .collect();
-        let at = durable::resume_point(&progress_path, &tables, first)?;
-        next = at.next;
-        lengths = at.lengths;
-        progress_keep = at.progress_bytes;
-        notices.extend(at.damaged);
-    } else {
-        if manifest_path.exists() {
-            return Err(Error::invalid(
-                "--out",
-                dir.display(),
-                "already holds a sweep; pass --resume to continue it or choose another directory",
-            ));
-        }
-        let tmp = dir.join(".sweep.json.partial");
-        std::fs::write(
-            &tmp,
-            serde_json::to_string_pretty(&manifest).expect("serialisable") + "\n",
-        )
-        .map_err(|e| io(&tmp, e))?;
-        std::fs::rename(&tmp, &manifest_path).map_err(|e| io(&manifest_path, e))?;
-        durable::checkpoint();
-    }
-    // Open (and truncate to the verified lengths) the partial tables.
-    let mut files = Vec::new();
-    for (k, s) in schemas.iter().enumerate() {
-        let (partial, _, _) = table_paths(dir, s.name);
-        if options.companions_in_memory && COMPANION_TABLES.contains(&s.name) {
-            files.push((partial, Sink::Memory(s.header() + "\n")));
-            continue;
-        }
-        let f = std::fs::OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .read(true)
-            .write(true)
-            .open(&partial)
-            .map_err(|e| io(&partial, e))?;
-        let keep = lengths.get(k).copied().unwrap_or(0);
-        f.set_len(keep).map_err(|e| io(&partial, e))?;
-        let mut w = std::io::BufWriter::new(f);
-        use std::io::Seek;
-        w.seek(std::io::SeekFrom::End(0))
-            .map_err(|e| io(&partial, e))?;
-        if keep == 0 {
-            tables::append(&mut w, &(s.header() + "\n"), &partial)?;
-            w.flush().map_err(|e| io(&partial, e))?;
-        }
-        files.push((partial, Sink::File(w)));
-    }
+    let Some((next, lengths, progress_keep)) =
+        resume_or_start(dir, &manifest, &schemas, options.resume, &mut notices)?
+    else {
+        return Ok(RunOutcome { ran: 0, notices }); // already complete
+    };
+    let mut files = open_sinks(dir, &schemas, &lengths, options.companions_in_memory)?;
     let mut progress_file = std::fs::OpenOptions::new()
         .create(true)
         .append(true)
@@ -526,13 +416,70 @@ pub fn run(
         }
     });
     write_result?;
+    finish_tables(
+        dir,
+        &schemas,
+        files,
+        options.companions_in_memory,
+        &progress_path,
+    )?;
+    Ok(RunOutcome { ran, notices })
+}
+
+/// Opens the partial tables, each truncated to its verified length in `lengths` (none:
+/// empty, with its header), or in memory for a companion table with `companions_in_memory`.
+fn open_sinks(
+    dir: &Path,
+    schemas: &[TableSchema],
+    lengths: &[u64],
+    companions_in_memory: bool,
+) -> Result<Vec<(PathBuf, Sink)>> {
+    let mut files = Vec::new();
+    for (k, s) in schemas.iter().enumerate() {
+        let (partial, _, _) = table_paths(dir, &s.name);
+        if companions_in_memory && COMPANION_TABLES.contains(&s.name.as_str()) {
+            files.push((partial, Sink::Memory(Table::new(s.clone()))));
+            continue;
+        }
+        let f = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .read(true)
+            .write(true)
+            .open(&partial)
+            .map_err(|e| io(&partial, e))?;
+        let keep = lengths.get(k).copied().unwrap_or(0);
+        f.set_len(keep).map_err(|e| io(&partial, e))?;
+        let mut w = std::io::BufWriter::new(f);
+        use std::io::Seek;
+        w.seek(std::io::SeekFrom::End(0))
+            .map_err(|e| io(&partial, e))?;
+        if keep == 0 {
+            w.write_all((s.header() + "\n").as_bytes())
+                .and_then(|()| w.flush())
+                .map_err(|e| io(&partial, e))?;
+        }
+        files.push((partial, Sink::File(w)));
+    }
+    Ok(files)
+}
+
+/// The end of a complete sweep: its tables converted to Parquet and renamed into place, its
+/// `.progress` removed.
+fn finish_tables(
+    dir: &Path,
+    schemas: &[TableSchema],
+    files: Vec<(PathBuf, Sink)>,
+    companions_in_memory: bool,
+    progress_path: &Path,
+) -> Result<()> {
     // Finish: convert every partial CSV to a partial Parquet first, then rename them all, so a
     // kill during the (slow) conversion leaves the partial tables for --resume intact. The
     // tables convert in parallel (one a core; the spectra, the largest, take about as long as
     // the rest together): the first error in table order is the one reported.
     enum Source {
         File(PathBuf),
-        Memory(String),
+        Memory(Table),
     }
     let mut sources = Vec::with_capacity(files.len());
     for (partial, sink) in files {
@@ -543,7 +490,7 @@ pub fn run(
                 drop(w);
                 sources.push(Source::File(partial));
             }
-            Sink::Memory(text) => sources.push(Source::Memory(text)),
+            Sink::Memory(table) => sources.push(Source::Memory(table)),
         }
     }
     let converted: Vec<Result<()>> = sources
@@ -553,11 +500,7 @@ pub fn run(
             let tmp = dir.join(format!(".{}.parquet.partial", s.name));
             match source {
                 Source::File(partial) => tables::csv_to_parquet(s, partial, &tmp)?,
-                Source::Memory(text) => {
-                    // no file holds this table: messages name it as what it would have been
-                    let source = dir.join(format!("{}.csv (held in memory)", s.name));
-                    tables::csv_text_to_parquet(s, text.as_bytes(), &source, &tmp)?;
-                }
+                Source::Memory(table) => tables::write_parquet(table, &tmp)?,
             }
             durable::checkpoint();
             Ok(())
@@ -565,9 +508,9 @@ pub fn run(
         .collect();
     drop(sources);
     converted.into_iter().collect::<Result<()>>()?;
-    for s in &schemas {
-        let (partial, csv, parquet) = table_paths(dir, s.name);
-        if !(options.companions_in_memory && COMPANION_TABLES.contains(&s.name)) {
+    for s in schemas {
+        let (partial, csv, parquet) = table_paths(dir, &s.name);
+        if !(companions_in_memory && COMPANION_TABLES.contains(&s.name.as_str())) {
             std::fs::rename(&partial, &csv).map_err(|e| io(&csv, e))?;
         }
         durable::checkpoint();
@@ -575,9 +518,95 @@ pub fn run(
         std::fs::rename(&tmp, &parquet).map_err(|e| io(&parquet, e))?;
         durable::checkpoint();
     }
-    std::fs::remove_file(&progress_path).map_err(|e| io(&progress_path, e))?;
+    std::fs::remove_file(progress_path).map_err(|e| io(progress_path, e))?;
     durable::checkpoint();
-    Ok(RunOutcome { ran, notices })
+    Ok(())
+}
+
+/// On `--resume`, checks that `dir` holds the sweep of `manifest` and finds where its verified
+/// tables end: (next task, table lengths, `.progress` bytes to keep), `None` when it is
+/// already complete; otherwise writes `manifest` into the fresh directory.
+fn resume_or_start(
+    dir: &Path,
+    manifest: &Manifest,
+    schemas: &[TableSchema],
+    resume: bool,
+    notices: &mut Vec<String>,
+) -> Result<Option<(u64, Vec<u64>, u64)>> {
+    let (first, end) = (manifest.first_task, manifest.end_task);
+    let manifest_path = dir.join("sweep.json");
+    let progress_path = dir.join(".progress");
+    if resume {
+        let text = std::fs::read_to_string(&manifest_path).map_err(|e| io(&manifest_path, e))?;
+        let old: Manifest = serde_json::from_str(&text).map_err(|e| {
+            Error::invalid(
+                "--resume",
+                dir.display(),
+                format!("sweep.json is unreadable: {e}"),
+            )
+        })?;
+        if old.spec != manifest.spec || old.first_task != first || old.end_task != end {
+            return Err(Error::invalid(
+                "--resume",
+                dir.display(),
+                "the directory holds a different sweep (case, grid, options or shard differ); resume with the same arguments",
+            ));
+        }
+        if old.companions_in_memory {
+            // its companion tables exist only as Parquet, written when it completed
+            let complete = !progress_path.exists()
+                && schemas.iter().all(|s| {
+                    let (_, csv, parquet) = table_paths(dir, &s.name);
+                    if COMPANION_TABLES.contains(&s.name.as_str()) {
+                        parquet.exists()
+                    } else {
+                        csv.exists()
+                    }
+                });
+            if complete {
+                return Ok(None);
+            }
+            return Err(Error::invalid(
+                "--resume",
+                dir.display(),
+                "this sweep ran with --parquet-only and was cut short: its companion tables were in memory and are lost; run it again into an empty directory",
+            ));
+        }
+        if schemas.iter().all(|s| table_paths(dir, &s.name).1.exists()) && !progress_path.exists() {
+            return Ok(None); // already complete
+        }
+        for s in schemas {
+            let (partial, csv, _) = table_paths(dir, &s.name);
+            if !partial.exists() && csv.exists() {
+                // killed between the final renames: take the finished table back
+                std::fs::rename(&csv, &partial).map_err(|e| io(&partial, e))?;
+            }
+        }
+        let tables: Vec<(PathBuf, String)> = schemas
+            .iter()
+            .map(|s| (table_paths(dir, &s.name).0, s.header() + "\n"))
+            .collect();
+        let at = durable::resume_point(&progress_path, &tables, first)?;
+        notices.extend(at.damaged);
+        Ok(Some((at.next, at.lengths, at.progress_bytes)))
+    } else {
+        if manifest_path.exists() {
+            return Err(Error::invalid(
+                "--out",
+                dir.display(),
+                "already holds a sweep; pass --resume to continue it or choose another directory",
+            ));
+        }
+        let tmp = dir.join(".sweep.json.partial");
+        std::fs::write(
+            &tmp,
+            serde_json::to_string_pretty(&manifest).expect("serialisable") + "\n",
+        )
+        .map_err(|e| io(&tmp, e))?;
+        std::fs::rename(&tmp, &manifest_path).map_err(|e| io(&manifest_path, e))?;
+        durable::checkpoint();
+        Ok(Some((manifest.first_task, Vec::new(), 0)))
+    }
 }
 
 fn write_task(
@@ -588,27 +617,31 @@ fn write_task(
     task: u64,
     rows: &[PointResult],
 ) -> Result<()> {
-    let texts = PointResult::rows_text(rows);
-    debug_assert_eq!(texts.len(), schemas.len());
+    let tables = PointResult::tables(rows, schemas);
     let mut entry = durable::ProgressEntry {
         task,
-        lengths: Vec::with_capacity(texts.len()),
-        checksums: Vec::with_capacity(texts.len()),
+        lengths: Vec::with_capacity(tables.len()),
+        checksums: Vec::with_capacity(tables.len()),
     };
-    for ((path, sink), text) in files.iter_mut().zip(&texts) {
-        let len = match sink {
+    for ((path, sink), table) in files.iter_mut().zip(tables) {
+        // a journaled table's length and checksum of its bytes; an in-memory table (which
+        // cannot resume) its rows and 0
+        let (len, checksum) = match sink {
             Sink::File(w) => {
-                tables::append(w, text, path)?;
-                w.flush().map_err(|e| io(path, e))?;
-                w.get_ref().metadata().map_err(|e| io(path, e))?.len()
+                let text = table.csv_rows();
+                w.write_all(text.as_bytes())
+                    .and_then(|()| w.flush())
+                    .map_err(|e| io(path, e))?;
+                let len = w.get_ref().metadata().map_err(|e| io(path, e))?.len();
+                (len, durable::fnv1a64(text.as_bytes()))
             }
             Sink::Memory(m) => {
-                m.push_str(text);
-                m.len() as u64
+                m.extend(table);
+                (m.rows() as u64, 0)
             }
         };
         entry.lengths.push(len);
-        entry.checksums.push(durable::fnv1a64(text.as_bytes()));
+        entry.checksums.push(checksum);
         durable::checkpoint();
     }
     progress_file
@@ -713,16 +746,18 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
     let schemas = first.spec.schemas();
     for s in &schemas {
-        let (partial, csv, parquet) = table_paths(out, s.name);
+        let (partial, csv, parquet) = table_paths(out, &s.name);
         let mut w =
             std::io::BufWriter::new(std::fs::File::create(&partial).map_err(|e| io(&partial, e))?);
-        tables::append(&mut w, &(s.header() + "\n"), &partial)?;
+        w.write_all((s.header() + "\n").as_bytes())
+            .map_err(|e| io(&partial, e))?;
         for (d, _) in &manifests {
             let src = d.join(format!("{}.csv", s.name));
             let r = std::io::BufReader::new(std::fs::File::open(&src).map_err(|e| io(&src, e))?);
             for line in r.lines().skip(1) {
                 let line = line.map_err(|e| io(&src, e))?;
-                tables::append(&mut w, &(line + "\n"), &partial)?;
+                w.write_all((line + "\n").as_bytes())
+                    .map_err(|e| io(&partial, e))?;
             }
         }
         w.flush().map_err(|e| io(&partial, e))?;
