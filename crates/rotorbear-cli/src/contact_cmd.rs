@@ -129,8 +129,7 @@ pub fn contact(a: ContactArgs) -> Result<(), CliError> {
     let mut out = OutputDir::create(dir)?;
     out.write("contact.csv", csv.as_bytes())?;
     let figures = dir.join("figures");
-    std::fs::create_dir_all(&figures)
-        .map_err(|e| CliError::Other(format!("{}: {e}", figures.display())))?;
+    std::fs::create_dir_all(&figures).map_err(|e| CliError::io(&figures, e))?;
     let opts = FigureOptions {
         format,
         title: Some(plot::case_title(

@@ -5,17 +5,18 @@
 
 mod analyze_cmd;
 mod args;
-mod assumptions;
 mod bounds;
 mod calibrate_cmd;
 mod contact_cmd;
 mod modes_cmd;
 mod output;
 mod plot_cmd;
+mod report;
 mod reproduce;
 mod simulate_cmd;
 mod sweep_cmd;
 
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -57,19 +58,52 @@ fn run() -> Result<(), CliError> {
 }
 
 /// An error that ends the program.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum CliError {
     /// From the library.
-    Library(rotorbear::Error),
-    /// Bad command-line usage that clap could not catch.
+    #[error("{0}")]
+    Library(#[from] rotorbear::Error),
+    /// Bad command-line usage that clap could not catch: the message names the flag, the value
+    /// and the rule.
+    #[error("{0}")]
     Usage(String),
     /// From the figure library.
-    Plot(rotorbear_plot::PlotError),
-    /// Anything else (I/O).
-    Other(String),
+    #[error("{0}")]
+    Plot(#[from] rotorbear_plot::PlotError),
+    /// Reading or writing a file (or directory) failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file or directory.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// `rotorbear slurm` could not find its own binary to write into the job scripts.
+    #[error("cannot locate the rotorbear binary: {0}")]
+    CurrentExe(#[source] std::io::Error),
+    /// `rotorbear slurm --submit` could not start `sbatch`.
+    #[error("cannot run sbatch: {0} (is Slurm installed?)")]
+    SbatchMissing(#[source] std::io::Error),
+    /// `sbatch` refused a job.
+    #[error("sbatch {args}: {stderr}")]
+    SbatchFailed {
+        /// The arguments given to sbatch, space-separated.
+        args: String,
+        /// What sbatch wrote to standard error, trimmed.
+        stderr: String,
+    },
 }
 
 impl CliError {
+    /// A failed read or write of `path`.
+    pub fn io(path: &Path, source: std::io::Error) -> Self {
+        CliError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+
     fn exit_code(&self) -> u8 {
         match self {
             CliError::Library(e) if e.is_input_error() => 2,
@@ -83,21 +117,5 @@ impl CliError {
             ) => 2,
             _ => 1,
         }
-    }
-}
-
-impl std::fmt::Display for CliError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            CliError::Library(e) => write!(f, "{e}"),
-            CliError::Plot(e) => write!(f, "{e}"),
-            CliError::Usage(s) | CliError::Other(s) => write!(f, "{s}"),
-        }
-    }
-}
-
-impl From<rotorbear::Error> for CliError {
-    fn from(e: rotorbear::Error) -> Self {
-        CliError::Library(e)
     }
 }

@@ -16,7 +16,7 @@ pub struct OutputDir {
 }
 
 fn io_err(path: &Path, e: std::io::Error) -> crate::CliError {
-    crate::CliError::Other(format!("{}: {e}", path.display()))
+    crate::CliError::io(path, e)
 }
 
 impl OutputDir {

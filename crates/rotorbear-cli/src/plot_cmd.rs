@@ -244,8 +244,8 @@ pub(crate) fn plot_run_with(
         req.figures.clone()
     };
     let (case, steady_start) = {
-        let text = std::fs::read_to_string(dir.join("summary.json"))
-            .map_err(|e| CliError::Other(e.to_string()))?;
+        let path = dir.join("summary.json");
+        let text = std::fs::read_to_string(&path).map_err(|e| CliError::io(&path, e))?;
         let v: serde_json::Value = serde_json::from_str(&text)
             .map_err(|e| CliError::Usage(format!("{}/summary.json: {e}", dir.display())))?;
         let case: Case = serde_json::from_value(v["case"].clone()).map_err(|e| {
@@ -523,8 +523,8 @@ fn class_of(label: &str) -> MotionClass {
 }
 
 fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError> {
-    let text = std::fs::read_to_string(dir.join("sweep.json"))
-        .map_err(|e| CliError::Other(e.to_string()))?;
+    let path = dir.join("sweep.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| CliError::io(&path, e))?;
     let manifest: Manifest = serde_json::from_str(&text)
         .map_err(|e| CliError::Usage(format!("{}/sweep.json: {e}", dir.display())))?;
     let axes = &manifest.spec.grid.axes;

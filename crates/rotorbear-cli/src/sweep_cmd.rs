@@ -172,12 +172,11 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
     if a.tasks == 0 {
         return Err(CliError::Usage("--tasks must be ≥ 1".into()));
     }
-    let other = |e: std::io::Error, p: &Path| CliError::Other(format!("{}: {e}", p.display()));
+    let other = |e: std::io::Error, p: &Path| CliError::io(p, e);
     let out = std::path::absolute(&a.sweep.out).map_err(|e| other(e, &a.sweep.out))?;
     let dir = out.join("slurm");
     std::fs::create_dir_all(&dir).map_err(|e| other(e, &dir))?;
-    let exe = std::env::current_exe()
-        .map_err(|e| CliError::Other(format!("cannot locate the rotorbear binary: {e}")))?;
+    let exe = std::env::current_exe().map_err(CliError::CurrentExe)?;
     let case_path = dir.join("case.toml");
     std::fs::write(&case_path, spec.case.to_toml()).map_err(|e| other(e, &case_path))?;
     let mut common = vec![
@@ -295,15 +294,12 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
                 .args(args)
                 .current_dir(&dir)
                 .output()
-                .map_err(|e| {
-                    CliError::Other(format!("cannot run sbatch: {e} (is Slurm installed?)"))
-                })?;
+                .map_err(CliError::SbatchMissing)?;
             if !o.status.success() {
-                return Err(CliError::Other(format!(
-                    "sbatch {}: {}",
-                    args.join(" "),
-                    String::from_utf8_lossy(&o.stderr).trim()
-                )));
+                return Err(CliError::SbatchFailed {
+                    args: args.join(" "),
+                    stderr: String::from_utf8_lossy(&o.stderr).trim().to_string(),
+                });
             }
             let id = String::from_utf8_lossy(&o.stdout).trim().to_string();
             Ok(id.split(';').next().unwrap_or("").to_string())

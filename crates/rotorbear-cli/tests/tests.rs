@@ -1,39 +1,17 @@
 //! Integration tests of the `rotorbear` binary (one test binary, as in ripgrep).
 
 mod reliability;
+mod util;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn rotorbear(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotorbear"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use std::process::Command;
+use util::{rotorbear, stderr, stdout, Cmd};
 
 #[test]
 fn simulate_writes_timeseries_and_summary() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let o = rotorbear(&[
-        "simulate",
-        "--case",
-        "paper-6804",
-        "--set",
-        "simulation.duration=0.1",
-        "--set",
-        "rotor.mass=1.5",
-        "--decimate",
-        "10",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    rotorbear("simulate --case paper-6804 --set simulation.duration=0.1 --set rotor.mass=1.5 --decimate 10").out(&out).ok();
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     for key in [
@@ -73,19 +51,12 @@ fn parquet_time_series_hold_the_csv_values_and_analyze_and_plot_read_them() {
     let dir = tempfile::tempdir().unwrap();
     let run = |format: &str| {
         let out = dir.path().join(format);
-        let o = rotorbear(&[
-            "simulate",
-            "--set",
-            "simulation.duration=0.3",
-            "--set",
-            "rotor.mass=1.6",
-            "--timeseries",
-            format,
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert!(o.status.success(), "{}", stderr(&o));
-        assert!(String::from_utf8_lossy(&o.stdout).contains(&format!("timeseries.{format}")));
+        let o =
+            rotorbear("simulate --set simulation.duration=0.3 --set rotor.mass=1.6 --timeseries")
+                .arg(format)
+                .out(&out)
+                .ok();
+        assert!(stdout(&o).contains(&format!("timeseries.{format}")));
         out
     };
     let (csv, pq) = (run("csv"), run("parquet"));
@@ -100,40 +71,28 @@ fn parquet_time_series_hold_the_csv_values_and_analyze_and_plot_read_them() {
         "Parquet should be well under half the CSV"
     );
     for d in [&csv, &pq] {
-        let o = rotorbear(&["analyze", d.to_str().unwrap(), "--quiet"]);
-        assert!(o.status.success(), "{}", stderr(&o));
+        rotorbear("analyze").arg(&d).words("--quiet").ok();
     }
     assert_eq!(
         std::fs::read(csv.join("analysis.json")).unwrap(),
         std::fs::read(pq.join("analysis.json")).unwrap()
     );
-    let o = rotorbear(&["plot", pq.to_str().unwrap(), "--figure", "timeseries"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    rotorbear("plot").arg(&pq).words("--figure timeseries").ok();
     assert!(png_width(&pq.join("figures/timeseries.png")) >= 1600);
     // a file that is not a time series: a clear error naming it
     std::fs::write(pq.join("timeseries.parquet"), b"not parquet").unwrap();
-    let o = rotorbear(&["analyze", pq.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("timeseries.parquet"), "{}", stderr(&o));
-    let o = rotorbear(&["simulate", "--timeseries", "hdf5"]);
-    assert_eq!(o.status.code(), Some(2));
+    rotorbear("analyze").arg(&pq).fails(2, "timeseries.parquet");
+    rotorbear("simulate --timeseries hdf5").exits(2);
 }
 
 #[test]
 fn the_summary_repeats_the_resolved_case_so_a_run_can_be_repeated() {
     let dir = tempfile::tempdir().unwrap();
     let a = dir.path().join("a");
-    let o = rotorbear(&[
-        "simulate",
-        "--set",
-        "simulation.duration=0.05",
-        "--set",
-        "speed.rpm=3000",
-        "--summary-only",
-        "--out",
-        a.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+
+    rotorbear("simulate --set simulation.duration=0.05 --set speed.rpm=3000 --summary-only")
+        .out(&a)
+        .ok();
     assert!(!a.join("timeseries.csv").exists());
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
@@ -141,15 +100,11 @@ fn the_summary_repeats_the_resolved_case_so_a_run_can_be_repeated() {
     let file = dir.path().join("case.toml");
     std::fs::write(&file, case.to_toml()).unwrap();
     let b = dir.path().join("b");
-    let o = rotorbear(&[
-        "simulate",
-        "--case",
-        file.to_str().unwrap(),
-        "--summary-only",
-        "--out",
-        b.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    rotorbear("simulate --case")
+        .arg(&file)
+        .words("--summary-only")
+        .out(&b)
+        .ok();
     let again: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(b.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["final_state"], again["final_state"]);
@@ -160,8 +115,7 @@ fn assert_input_error(args: &[&str], needle: &str) {
     let out = dir.path().join("out");
     let mut full: Vec<&str> = args.to_vec();
     full.extend(["--out", out.to_str().unwrap()]);
-    let o = rotorbear(&full);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    let o = rotorbear("").args(&full).exits(2);
     let msg = stderr(&o);
     assert!(
         msg.contains(needle),
@@ -215,20 +169,7 @@ fn bad_input_is_a_clear_error_with_exit_code_2_and_no_output() {
 fn dopri5_reports_its_switches_and_stops_at_its_step_budget() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let o = rotorbear(&[
-        "simulate",
-        "--summary-only",
-        "--quiet",
-        "--set",
-        "solver.method=dopri5",
-        "--set",
-        "rotor.damping=100",
-        "--set",
-        "simulation.duration=0.5",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    rotorbear("simulate --summary-only --quiet --set solver.method=dopri5 --set rotor.damping=100 --set simulation.duration=0.5").out(&out).exits(0);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let n = |k: &str| {
@@ -273,10 +214,8 @@ fn a_case_file_with_an_unknown_field_is_rejected() {
 
 #[test]
 fn unknown_flags_exit_with_code_2() {
-    let o = rotorbear(&["simulate", "--speed", "3"]);
-    assert_eq!(o.status.code(), Some(2));
-    let o = rotorbear(&["frobnicate"]);
-    assert_eq!(o.status.code(), Some(2));
+    rotorbear("simulate --speed 3").exits(2);
+    rotorbear("frobnicate").exits(2);
 }
 
 const DETERMINISTIC_TABLES: [&str; 8] = [
@@ -290,31 +229,24 @@ const DETERMINISTIC_TABLES: [&str; 8] = [
     "spectra.parquet",
 ];
 
-/// A small, quick sweep: 8 masses, short runs.
-fn small_sweep_args(out: &Path) -> Vec<String> {
-    [
-        "sweep",
-        "--quiet",
-        "--param",
-        "rotor.mass=1.0:1.7:0.1",
-        "--set",
-        "simulation.duration=0.3",
-        "--set",
-        "rotor.damping=50",
-        "--out",
-        out.to_str().unwrap(),
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect()
+/// The arguments of a quiet, damped sweep over `masses` (a `--param` range) with runs of
+/// `duration` (a `--set`) into `out`: the range at index 3, the duration at 5.
+fn sweep_args(out: &Path, masses: &str, duration: &str) -> Vec<String> {
+    let mut args: Vec<String> = ["sweep", "--quiet", "--param", masses, "--set", duration]
+        .map(String::from)
+        .into();
+    args.extend(["--set", "rotor.damping=50", "--out"].map(String::from));
+    args.push(out.to_str().unwrap().to_string());
+    args
 }
 
-fn run_with_threads(args: &[String], threads: &str) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotorbear"))
-        .args(args)
-        .env("RAYON_NUM_THREADS", threads)
-        .output()
-        .unwrap()
+/// A small, quick sweep: 8 masses, short runs.
+fn small_sweep_args(out: &Path) -> Vec<String> {
+    sweep_args(out, "rotor.mass=1.0:1.7:0.1", "simulation.duration=0.3")
+}
+
+fn with_threads(args: &[String], threads: &str) -> Cmd {
+    rotorbear("").args(args).env("RAYON_NUM_THREADS", threads)
 }
 
 fn assert_same_tables(a: &Path, b: &Path) {
@@ -334,10 +266,8 @@ fn assert_same_tables(a: &Path, b: &Path) {
 fn sweeps_are_byte_identical_on_one_thread_and_many() {
     let dir = tempfile::tempdir().unwrap();
     let (one, many) = (dir.path().join("one"), dir.path().join("many"));
-    let o = run_with_threads(&small_sweep_args(&one), "1");
-    assert!(o.status.success(), "{}", stderr(&o));
-    let o = run_with_threads(&small_sweep_args(&many), "4");
-    assert!(o.status.success(), "{}", stderr(&o));
+    with_threads(&small_sweep_args(&one), "1").ok();
+    with_threads(&small_sweep_args(&many), "4").ok();
     assert_same_tables(&one, &many);
     let points = std::fs::read_to_string(one.join("points.csv")).unwrap();
     let mut lines = points.lines();
@@ -357,21 +287,17 @@ fn sweeps_are_byte_identical_on_one_thread_and_many() {
 fn shards_merge_into_the_single_machine_tables() {
     let dir = tempfile::tempdir().unwrap();
     let whole = dir.path().join("whole");
-    assert!(rotorbear(
-        &small_sweep_args(&whole)
-            .iter()
-            .map(|s| s.as_str())
-            .collect::<Vec<_>>()
-    )
-    .status
-    .success());
+    assert!(rotorbear("")
+        .args(small_sweep_args(&whole))
+        .output()
+        .status
+        .success());
     let mut shard_dirs = Vec::new();
     for k in 1..=3 {
         let d = dir.path().join(format!("shard-{k}"));
         let mut args = small_sweep_args(&d);
         args.extend(["--shard".into(), format!("{k}/3")]);
-        let o = rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
-        assert!(o.status.success(), "{}", stderr(&o));
+        rotorbear("").args(&args).ok();
         shard_dirs.push(d);
     }
     let merged = dir.path().join("merged");
@@ -386,19 +312,14 @@ fn shards_merge_into_the_single_machine_tables() {
             .rev()
             .map(|d| d.to_str().unwrap().to_string()),
     );
-    let o = rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
-    assert!(o.status.success(), "{}", stderr(&o));
+    rotorbear("").args(&args).ok();
     assert_same_tables(&whole, &merged);
     // Missing shard, and a shard of another sweep, are refused.
-    let o = rotorbear(&[
-        "merge",
-        "--out",
-        dir.path().join("m2").to_str().unwrap(),
-        shard_dirs[0].to_str().unwrap(),
-        shard_dirs[2].to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("missing"), "{}", stderr(&o));
+    rotorbear("merge")
+        .out(dir.path().join("m2"))
+        .arg(&shard_dirs[0])
+        .arg(&shard_dirs[2])
+        .fails(2, "missing");
     let other = dir.path().join("other");
     let mut args = small_sweep_args(&other);
     args.extend([
@@ -407,21 +328,13 @@ fn shards_merge_into_the_single_machine_tables() {
         "--shard".into(),
         "2/3".into(),
     ]);
-    assert!(
-        rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>())
-            .status
-            .success()
-    );
-    let o = rotorbear(&[
-        "merge",
-        "--out",
-        dir.path().join("m3").to_str().unwrap(),
-        shard_dirs[0].to_str().unwrap(),
-        other.to_str().unwrap(),
-        shard_dirs[2].to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("different sweep"), "{}", stderr(&o));
+    assert!(rotorbear("").args(&args).output().status.success());
+    rotorbear("merge")
+        .out(dir.path().join("m3"))
+        .arg(&shard_dirs[0])
+        .arg(&other)
+        .arg(&shard_dirs[2])
+        .fails(2, "different sweep");
 }
 
 #[test]
@@ -433,19 +346,9 @@ fn a_sweep_killed_midway_resumes_to_the_uninterrupted_tables() {
         a[3] = "rotor.mass=0.5:2.4:0.1".into(); // 20 points
         a
     };
-    let o = rotorbear(
-        &mk(&reference)
-            .iter()
-            .map(|s| s.as_str())
-            .collect::<Vec<_>>(),
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
+    rotorbear("").args(mk(&reference)).ok();
     let killed = dir.path().join("killed");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rotorbear"))
-        .args(mk(&killed))
-        .env("RAYON_NUM_THREADS", "2")
-        .spawn()
-        .unwrap();
+    let mut child = with_threads(&mk(&killed), "2").command().spawn().unwrap();
     // Wait until a few tasks are on disk, then SIGKILL.
     let progress = killed.join(".progress");
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
@@ -467,12 +370,10 @@ fn a_sweep_killed_midway_resumes_to_the_uninterrupted_tables() {
     // Resuming with other arguments is refused; with the same ones it completes.
     let mut wrong = mk(&killed);
     wrong.extend(["--resume".into(), "--set".into(), "speed.rpm=3000".into()]);
-    let o = rotorbear(&wrong.iter().map(|s| s.as_str()).collect::<Vec<_>>());
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    rotorbear("").args(&wrong).exits(2);
     let mut args = mk(&killed);
     args.push("--resume".into());
-    let o = rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
-    assert!(o.status.success(), "{}", stderr(&o));
+    rotorbear("").args(&args).ok();
     assert_same_tables(&reference, &killed);
     assert!(!progress.exists());
 }
@@ -483,8 +384,7 @@ fn continuation_both_ways_marks_every_point() {
     let out = dir.path().join("both");
     let mut args = small_sweep_args(&out);
     args.extend(["--follow".into(), "both".into()]);
-    let o = rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
-    assert!(o.status.success(), "{}", stderr(&o));
+    rotorbear("").args(&args).ok();
     let points = std::fs::read_to_string(out.join("points.csv")).unwrap();
     let rows: Vec<&str> = points.lines().skip(1).collect();
     assert_eq!(rows.len(), 16, "8 points, two branches");
@@ -508,24 +408,15 @@ fn bad_sweep_input_is_refused_with_exit_code_2_and_nothing_written() {
     ] {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("s");
-        let o = rotorbear(&["sweep", "--param", param, "--out", out.to_str().unwrap()]);
-        assert_eq!(o.status.code(), Some(2), "{param}: {}", stderr(&o));
+        let o = rotorbear("sweep --param").arg(param).out(&out).exits(2);
         assert!(stderr(&o).contains(needle), "{param}: {}", stderr(&o));
         assert!(!out.exists(), "{param} left output behind");
     }
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("big");
-    let o = rotorbear(&[
-        "sweep",
-        "--param",
-        "rotor.mass=0:1:1e-4",
-        "--param",
-        "speed.rpm=0:10000:1",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
+    rotorbear("sweep --param rotor.mass=0:1:1e-4 --param speed.rpm=0:10000:1")
+        .out(&out)
+        .fails(2, "--force");
     assert!(!out.exists());
 }
 
@@ -548,7 +439,7 @@ fn slurm_available() -> Result<std::sync::MutexGuard<'static, ()>, String> {
         Some(0) => Ok(guard),
         code => Err(format!(
             "scripts/slurm-local.sh exited with {code:?}: {}{}",
-            String::from_utf8_lossy(&o.stdout),
+            stdout(&o),
             String::from_utf8_lossy(&o.stderr)
         )),
     }
@@ -576,7 +467,7 @@ fn wait_for_job(id: &str) -> String {
             .args(["show", "job", "-o", id])
             .output()
             .unwrap();
-        let text = String::from_utf8_lossy(&o.stdout).into_owned();
+        let text = stdout(&o);
         let active = [
             "PENDING",
             "RUNNING",
@@ -604,21 +495,17 @@ fn a_sweep_runs_through_a_real_slurm_job_array_and_merges_like_a_local_run() {
     };
     let dir = tempfile::tempdir().unwrap();
     let local = dir.path().join("local");
-    assert!(rotorbear(
-        &small_sweep_args(&local)
-            .iter()
-            .map(|s| s.as_str())
-            .collect::<Vec<_>>()
-    )
-    .status
-    .success());
+    assert!(rotorbear("")
+        .args(small_sweep_args(&local))
+        .output()
+        .status
+        .success());
     let cluster = dir.path().join("cluster");
     let mut args = small_sweep_args(&cluster);
     args[0] = "slurm".into();
     args.extend(["--tasks".into(), "3".into(), "--submit".into()]);
-    let o = rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
-    assert!(o.status.success(), "{}", stderr(&o));
-    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    let o = rotorbear("").args(&args).ok();
+    let stdout = stdout(&o);
     let id = |key: &str| {
         stdout
             .lines()
@@ -687,17 +574,10 @@ fn png_width(path: &Path) -> u32 {
 fn plot_draws_every_figure_of_a_run_and_names_missing_data() {
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("run");
-    let o = rotorbear(&[
-        "simulate",
-        "--set",
-        "simulation.duration=0.4",
-        "--set",
-        "rotor.damping=100",
-        "--out",
-        run.to_str().unwrap(),
-        "--plot",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    rotorbear("simulate --set simulation.duration=0.4 --set rotor.damping=100")
+        .out(&run)
+        .words("--plot")
+        .ok();
     for f in [
         "timeseries",
         "orbit",
@@ -711,17 +591,10 @@ fn plot_draws_every_figure_of_a_run_and_names_missing_data() {
             "{f}"
         );
     }
-    let o = rotorbear(&[
-        "plot",
-        run.to_str().unwrap(),
-        "--figure",
-        "spectrum",
-        "--format",
-        "both",
-        "--fmax",
-        "500",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    rotorbear("plot")
+        .arg(&run)
+        .words("--figure spectrum --format both --fmax 500")
+        .ok();
     let svg = std::fs::read_to_string(run.join("figures/spectrum.svg")).unwrap();
     assert!(
         svg.contains("Frequency") && svg.contains("µm"),
@@ -729,17 +602,19 @@ fn plot_draws_every_figure_of_a_run_and_names_missing_data() {
     );
     // A run without its analysis files: the error names the missing file, exit 2.
     std::fs::remove_file(run.join("spectrum.csv")).unwrap();
-    let o = rotorbear(&["plot", run.to_str().unwrap(), "--figure", "spectrum"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("spectrum.csv"), "{}", stderr(&o));
-    let o = rotorbear(&["plot", run.to_str().unwrap(), "--figure", "bifurcation"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("sweep"), "{}", stderr(&o));
-    let o = rotorbear(&["plot", run.to_str().unwrap(), "--figure", "histogram"]);
-    assert_eq!(o.status.code(), Some(2));
-    let o = rotorbear(&["plot", dir.path().to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("summary.json"), "{}", stderr(&o));
+    rotorbear("plot")
+        .arg(&run)
+        .words("--figure spectrum")
+        .fails(2, "spectrum.csv");
+    rotorbear("plot")
+        .arg(&run)
+        .words("--figure bifurcation")
+        .fails(2, "sweep");
+    rotorbear("plot")
+        .arg(&run)
+        .words("--figure histogram")
+        .exits(2);
+    rotorbear("plot").arg(dir.path()).fails(2, "summary.json");
 }
 
 #[test]
@@ -774,9 +649,10 @@ fn a_faulty_bearing_gets_its_envelope_spectrum_as_a_table_and_a_figure() {
     // a run without faults writes no envelope table, and the figure names what it needs
     let plain = short_paper_run(&dir.path().join("plain"));
     assert!(!plain.join("envelope.csv").exists());
-    let o = rotorbear(&["plot", plain.to_str().unwrap(), "--figure", "envelope"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("envelope.csv"), "{}", stderr(&o));
+    rotorbear("plot")
+        .arg(&plain)
+        .words("--figure envelope")
+        .fails(2, "envelope.csv");
 }
 
 #[test]
@@ -785,8 +661,7 @@ fn plot_draws_the_sweep_figures() {
     let out = dir.path().join("sweep");
     let mut args = small_sweep_args(&out);
     args.push("--plot".into());
-    let o = rotorbear(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
-    assert!(o.status.success(), "{}", stderr(&o));
+    rotorbear("").args(&args).ok();
     for f in [
         "bifurcation",
         "waterfall",
@@ -799,51 +674,36 @@ fn plot_draws_the_sweep_figures() {
             "{f}"
         );
     }
-    let o = rotorbear(&["plot", out.to_str().unwrap(), "--figure", "regime-map"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("2-D"), "{}", stderr(&o));
+    rotorbear("plot")
+        .arg(&out)
+        .words("--figure regime-map")
+        .fails(2, "2-D");
 }
 
 #[test]
 fn calibrate_finds_the_yield_stress_of_a_target_onset_mass() {
-    let o = rotorbear(&[
-        "calibrate",
-        "--set",
-        "simulation.duration=0.4",
-        "--param",
-        "contact.yield_stress",
-        "--target",
-        "onset-mass=1.0",
-        "--at",
-        "speed.rpm=2500",
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = rotorbear("calibrate --set simulation.duration=0.4 --param contact.yield_stress --target onset-mass=1.0 --at speed.rpm=2500 --json").ok();
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let onset = r["onset_mass"].as_f64().unwrap();
     assert!((1.0..1.05).contains(&onset), "{r}");
     // Re-check independently: at the calibrated value a 1.0 kg rotor is elastoplastic, and at the
     // low end of the bracket a 0.99 kg rotor is not.
     let check = |sy: f64, mass: &str| -> u64 {
-        let o = rotorbear(&[
-            "simulate",
-            "--set",
-            "simulation.duration=0.4",
-            "--set",
-            &format!("contact.yield_stress={sy:?}"),
-            "--set",
-            &format!("rotor.mass={mass}"),
-            "--summary-only",
-            "--out",
-            tempfile::tempdir()
-                .unwrap()
-                .path()
-                .join("c")
-                .to_str()
-                .unwrap(),
-        ]);
-        assert!(o.status.success(), "{}", stderr(&o));
-        let text = String::from_utf8_lossy(&o.stdout).into_owned();
+        let o = rotorbear("simulate --set simulation.duration=0.4 --set")
+            .arg(&format!("contact.yield_stress={sy:?}"))
+            .words("--set")
+            .arg(&format!("rotor.mass={mass}"))
+            .words("--summary-only")
+            .out(
+                tempfile::tempdir()
+                    .unwrap()
+                    .path()
+                    .join("c")
+                    .to_str()
+                    .unwrap(),
+            )
+            .ok();
+        let text = stdout(&o);
         text.split("max elastoplastic balls ")
             .nth(1)
             .unwrap()
@@ -862,16 +722,8 @@ fn calibrate_finds_the_yield_stress_of_a_target_onset_mass() {
         ),
         0
     );
-    let o = rotorbear(&["calibrate", "--target", "onset-weight=1"]);
-    assert_eq!(o.status.code(), Some(2));
-    let o = rotorbear(&[
-        "calibrate",
-        "--target",
-        "onset-mass=9",
-        "--set",
-        "simulation.duration=0.1",
-    ]);
-    assert_eq!(o.status.code(), Some(2));
+    rotorbear("calibrate --target onset-weight=1").exits(2);
+    let o = rotorbear("calibrate --target onset-mass=9 --set simulation.duration=0.1").exits(2);
     assert!(
         stderr(&o).contains("inside the scanned range"),
         "{}",
@@ -886,25 +738,14 @@ fn calibrate_finds_the_yield_stress_of_a_target_onset_mass() {
 fn reproduce_quick_writes_every_figure_and_a_complete_report() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("repro");
-    let run = |threads: &str, keep: bool| {
-        Command::new(env!("CARGO_BIN_EXE_rotorbear"))
-            .args([
-                "reproduce",
-                "--quick",
-                "--quiet",
-                "--assumptions",
-                "--assumption-variants",
-                "whole-c30-pitch-diameter",
-                "--out",
-                out.to_str().unwrap(),
-            ])
-            .args(keep.then_some("--keep"))
+    // the study of one variant, into `out` on `threads`
+    let reproduce = |out: &Path, threads: &str| {
+        rotorbear("reproduce --quick --quiet --assumptions")
+            .words("--assumption-variants whole-c30-pitch-diameter")
+            .out(out)
             .env("RAYON_NUM_THREADS", threads)
-            .output()
-            .unwrap()
     };
-    let o = run("2", true);
-    assert!(o.status.success(), "{}", stderr(&o));
+    reproduce(&out, "2").arg("--keep").ok();
     // --keep: the intermediates stay; detail time series are Parquet, figures were moved
     let detail = out.join("paper/details/mass-1.46");
     for f in [
@@ -944,8 +785,12 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
         ),
         (detail.clone(), "panel", panel),
     ] {
-        let o = rotorbear(&["plot", run.to_str().unwrap(), "--figure", figure, "--quiet"]);
-        assert!(o.status.success(), "{}", stderr(&o));
+        rotorbear("plot")
+            .arg(&run)
+            .words("--figure")
+            .arg(figure)
+            .words("--quiet")
+            .ok();
         let from_files = std::fs::read(run.join("figures").join(format!("{figure}.png"))).unwrap();
         assert!(
             std::fs::read(out.join("figures").join(file)).unwrap() == from_files,
@@ -1036,24 +881,7 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
     // study rows, and the bulky intermediates never written.
     let kept = out.clone();
     let out = dir.path().join("lean");
-    let run = |threads: &str| {
-        Command::new(env!("CARGO_BIN_EXE_rotorbear"))
-            .args([
-                "reproduce",
-                "--quick",
-                "--quiet",
-                "--assumptions",
-                "--assumption-variants",
-                "whole-c30-pitch-diameter",
-                "--out",
-                out.to_str().unwrap(),
-            ])
-            .env("RAYON_NUM_THREADS", threads)
-            .output()
-            .unwrap()
-    };
-    let o = run("1");
-    assert!(o.status.success(), "{}", stderr(&o));
+    reproduce(&out, "1").ok();
     assert_eq!(std::fs::read(out.join("assumptions.csv")).unwrap(), csv);
     for f in &figures {
         let a = std::fs::read(kept.join("figures").join(f)).unwrap();
@@ -1118,8 +946,7 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
     let points = std::fs::read(sweep.join("points.csv")).unwrap();
     std::fs::remove_file(sweep.join("points.csv")).unwrap();
     std::fs::write(sweep.join(".progress"), "").unwrap();
-    let o = run("2");
-    assert!(o.status.success(), "{}", stderr(&o));
+    reproduce(&out, "2").ok();
     assert!(
         std::fs::read(out.join("figures").join(panel)).unwrap()
             == std::fs::read(kept.join("figures").join(panel)).unwrap()
@@ -1150,23 +977,7 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
 fn companion_tables_keep_at_most_the_requested_rows_per_point() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("caps");
-    let o = rotorbear(&[
-        "sweep",
-        "--quiet",
-        "--param",
-        "rotor.mass=1,2",
-        "--set",
-        "simulation.duration=0.3",
-        "--max-poincare",
-        "5",
-        "--max-peaks",
-        "3",
-        "--spectrum-bins",
-        "7",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    rotorbear("sweep --quiet --param rotor.mass=1,2 --set simulation.duration=0.3 --max-poincare 5 --max-peaks 3 --spectrum-bins 7").out(&out).ok();
     let rows = |t: &str| {
         std::fs::read_to_string(out.join(t))
             .unwrap()
@@ -1181,17 +992,10 @@ fn companion_tables_keep_at_most_the_requested_rows_per_point() {
 
 #[test]
 fn modes_prints_the_json_point_and_scans_write_tables_and_a_figure() {
-    let o = rotorbear(&[
-        "modes",
-        "--set",
-        "rotor.mass=1.42",
-        "--set",
-        "contact.deflection_sharing=whole",
-        "--positions",
-        "8",
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = rotorbear(
+        "modes --set rotor.mass=1.42 --set contact.deflection_sharing=whole --positions 8 --json",
+    )
+    .ok();
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     for key in ["x", "y"] {
         assert!(v["static_displacement_m"][key].is_f64(), "{v}");
@@ -1208,19 +1012,10 @@ fn modes_prints_the_json_point_and_scans_write_tables_and_a_figure() {
 
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("campbell");
-    let o = rotorbear(&[
-        "modes",
-        "--set",
-        "rotor.mass=1.42",
-        "--positions",
-        "4",
-        "--param",
-        "speed.rpm=0:20000:1000",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = String::from_utf8_lossy(&o.stdout);
+    let o = rotorbear("modes --set rotor.mass=1.42 --positions 4 --param speed.rpm=0:20000:1000")
+        .out(&out)
+        .ok();
+    let text = stdout(&o);
     assert!(
         text.contains("predicted critical speeds: f_x = 1X"),
         "{text}"
@@ -1274,8 +1069,7 @@ fn modes_rejects_bad_input_with_exit_code_2_and_writes_nothing() {
             "--out needs --param",
         ),
     ] {
-        let o = rotorbear(&args);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let o = rotorbear("").args(&args).exits(2);
         assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
         assert!(!out.exists(), "{args:?} wrote {}", out.display());
     }
@@ -1285,19 +1079,10 @@ fn modes_rejects_bad_input_with_exit_code_2_and_writes_nothing() {
 fn contact_writes_the_load_unload_curve_with_the_closed_form_thornton_residual() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("contact");
-    let o = rotorbear(&[
-        "contact",
-        "--law",
-        "thornton,kogut-etsion",
-        "--max-interference",
-        "1e-4",
-        "--points",
-        "50",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    rotorbear("contact --law thornton,kogut-etsion --max-interference 1e-4 --points 50")
+        .out(&out)
+        .words("--quiet")
+        .exits(0);
     assert!(out.join("figures/contact.png").is_file());
     let csv = std::fs::read_to_string(out.join("contact.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv
@@ -1356,8 +1141,8 @@ fn output_into_a_closed_pipe_ends_quietly_instead_of_panicking() {
     // `rotorbear modes … | head -1`: the reader is gone before the first line is printed
     // (its end of the pipe is closed right after the spawn; the scan takes ~0.1 s).
     use std::os::unix::process::ExitStatusExt;
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_rotorbear"))
-        .args(["modes", "--param", "rotor.mass=0.2:2.5:0.01"])
+    let mut child = rotorbear("modes --param rotor.mass=0.2:2.5:0.01")
+        .command()
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -1380,8 +1165,7 @@ fn parquet_only_sweep_writes_the_same_tables_without_their_csv_journal() {
         args.extend(extra.iter().map(|s| s.to_string()));
         args.push("--plot".into());
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let o = rotorbear(&args);
-        assert!(o.status.success(), "{}", stderr(&o));
+        rotorbear("").args(&args).ok();
         out
     };
     let journaled = run("journaled", &[]);
@@ -1429,14 +1213,11 @@ fn parquet_only_sweep_writes_the_same_tables_without_their_csv_journal() {
     let mut again = small_sweep_args(&lean);
     again.push("--resume".into());
     let again: Vec<&str> = again.iter().map(String::as_str).collect();
-    let o = rotorbear(&again);
-    assert!(o.status.success(), "{}", stderr(&o));
+    rotorbear("").args(&again).ok();
     assert_eq!(std::fs::read(lean.join("points.csv")).unwrap(), points);
     // cut short (its .progress still there): refused, naming why, and nothing touched
     std::fs::write(lean.join(".progress"), "").unwrap();
-    let o = rotorbear(&again);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("--parquet-only"), "{}", stderr(&o));
+    let o = rotorbear("").args(&again).fails(2, "--parquet-only");
     assert!(stderr(&o).contains("cut short"), "{}", stderr(&o));
     assert_eq!(std::fs::read(lean.join("points.csv")).unwrap(), points);
     // shards are merged from CSV: --parquet-only with --shard or on Slurm is refused
@@ -1450,9 +1231,7 @@ fn parquet_only_sweep_writes_the_same_tables_without_their_csv_journal() {
         args.extend(["--param", "rotor.mass=1,2", "--parquet-only", "--out"]);
         args.push(out.to_str().unwrap());
         args.extend(extra);
-        let o = rotorbear(&args);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
-        assert!(stderr(&o).contains("--parquet-only"), "{}", stderr(&o));
+        rotorbear("").args(&args).fails(2, "--parquet-only");
         assert!(!out.join("sweep.json").exists());
     }
 }
@@ -1483,9 +1262,10 @@ fn a_run_up_draws_its_run_up_figure_and_order_waterfall() {
     assert!((speed[0] - 5000.0).abs() < 1e-9, "{}", speed[0]);
     assert!((speed.last().unwrap() - 11000.0).abs() < 1e-9);
     let plain = short_paper_run(&dir.path().join("plain"));
-    let o = rotorbear(&["plot", plain.to_str().unwrap(), "--figure", "run-up"]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("shaft_speed_rpm"), "{}", stderr(&o));
+    rotorbear("plot")
+        .arg(&plain)
+        .words("--figure run-up")
+        .fails(2, "shaft_speed_rpm");
     assert!(!plain.join("figures/run-up.png").exists());
 }
 
@@ -1494,27 +1274,18 @@ fn simulate_shipped_case(file: &str, out: &Path) -> std::path::PathBuf {
     let case = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../cases")
         .join(file);
-    let o = rotorbear(&[
-        "simulate",
-        "--case",
-        case.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--plot",
-    ]);
-    assert!(o.status.success(), "{file}: {}", stderr(&o));
+    rotorbear("simulate --case")
+        .arg(&case)
+        .out(out)
+        .words("--plot")
+        .ok();
     out.to_path_buf()
 }
 
 /// A 0.2 s run of the built-in paper case into `out` (constant speed, no faults); returns OUT.
 fn short_paper_run(out: &Path) -> std::path::PathBuf {
-    let o = rotorbear(&[
-        "simulate",
-        "--set",
-        "simulation.duration=0.2",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    rotorbear("simulate --set simulation.duration=0.2")
+        .out(&out)
+        .ok();
     out.to_path_buf()
 }

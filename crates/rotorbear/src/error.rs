@@ -101,6 +101,24 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// A table of a run directory lacks a column this version reads.
+    #[error("{path}: no column {column}")]
+    MissingColumn {
+        /// The table.
+        path: String,
+        /// The column's header.
+        column: String,
+    },
+    /// A table of a run directory was written by another version: its columns differ.
+    #[error("{path}: not {kind} of this version (columns {columns})")]
+    ForeignTable {
+        /// The table.
+        path: String,
+        /// What it should be, e.g. `an assumptions table`.
+        kind: &'static str,
+        /// The columns this version writes, comma-separated.
+        columns: String,
+    },
 }
 
 impl Error {
@@ -116,7 +134,13 @@ impl Error {
     /// True for errors caused by the input (case, overrides, or a run that the input made
     /// diverge), which the CLI reports with exit code 2.
     pub fn is_input_error(&self) -> bool {
-        !matches!(self, Error::Io { .. } | Error::Interrupted)
+        !matches!(
+            self,
+            Error::Io { .. }
+                | Error::Interrupted
+                | Error::MissingColumn { .. }
+                | Error::ForeignTable { .. }
+        )
     }
 }
 

@@ -32,6 +32,7 @@ pub mod model;
 pub mod modes;
 pub mod simulate;
 pub mod solver;
+pub mod study;
 pub mod sweep;
 pub mod test_problems;
 pub mod timeseries;

@@ -3,7 +3,8 @@
 //! task, and a sample of fuzzed case files through the binary. The figures of
 //! docs/reliability.md come from these tests.
 
-use super::{assert_same_tables, slurm_or_skip, stderr, wait_for_job};
+use super::util::{rotorbear, stderr};
+use super::{assert_same_tables, slurm_or_skip, sweep_args, wait_for_job};
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -12,27 +13,9 @@ use std::process::{Command, Output};
 #[allow(dead_code)]
 mod cases;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_rotorbear"))
-}
-
 /// Four points, short runs: a sweep of well under a second.
 fn quick_sweep(out: &Path) -> Vec<String> {
-    [
-        "sweep",
-        "--quiet",
-        "--param",
-        "rotor.mass=1.0:1.3:0.1",
-        "--set",
-        "simulation.duration=0.1",
-        "--set",
-        "rotor.damping=50",
-        "--out",
-        out.to_str().unwrap(),
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect()
+    sweep_args(out, "rotor.mass=1.0:1.3:0.1", "simulation.duration=0.1")
 }
 
 /// Durable steps of `quick_sweep` (the checkpoints of `sweep::durable`): the manifest, then per
@@ -48,12 +31,11 @@ fn with_resume(mut args: Vec<String>) -> Vec<String> {
 }
 
 fn run(args: &[String], kill_at: Option<u64>) -> Output {
-    let mut c = bin();
-    c.args(args).env("RAYON_NUM_THREADS", "2");
+    let mut c = rotorbear("").args(args).env("RAYON_NUM_THREADS", "2");
     if let Some(k) = kill_at {
-        c.env("ROTORBEAR_FAULT_KILL_AT", k.to_string());
+        c = c.env("ROTORBEAR_FAULT_KILL_AT", k.to_string());
     }
-    c.output().unwrap()
+    c.output()
 }
 
 fn assert_ok(o: &Output, what: &str) {
@@ -290,9 +272,10 @@ fn a_second_sweep_into_the_same_out_is_refused_and_a_stale_lock_is_taken_over() 
     let reference = dir.path().join("reference");
     assert_ok(&run(&mk(&reference), None), "reference");
     let shared = dir.path().join("shared");
-    let mut first = bin()
+    let mut first = rotorbear("")
         .args(mk(&shared))
         .env("RAYON_NUM_THREADS", "1")
+        .command()
         .spawn()
         .unwrap();
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
@@ -480,41 +463,17 @@ fn runs_that_cannot_fit_are_refused_up_front_with_the_estimate() {
     let dir = tempfile::tempdir().unwrap();
     // memory: the analysis window of 5e9 samples
     let out = dir.path().join("mem");
-    let o = bin()
-        .args([
-            "simulate",
-            "--out",
-            out.to_str().unwrap(),
-            "--decimate",
-            "100000000",
-        ])
-        .args([
-            "--set",
-            "simulation.duration=1e5",
-            "--set",
-            "solver.dt=1e-5",
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("5000000001 samples") && stderr(&o).contains("of memory"),
-        "{}",
-        stderr(&o)
-    );
+    let o = rotorbear("simulate")
+        .out(&out)
+        .words("--decimate 100000000 --set simulation.duration=1e5 --set solver.dt=1e-5")
+        .fails(2, "5000000001 samples");
+    assert!(stderr(&o).contains("of memory"), "{}", stderr(&o));
     assert!(!out.exists());
     // a 1e8-point grid without --force: the estimate is quoted
-    let o = bin()
-        .args(["sweep", "--out", dir.path().join("big").to_str().unwrap()])
-        .args([
-            "--param",
-            "rotor.mass=0.5:1.4999:1e-4",
-            "--param",
-            "speed.rpm=1:10000:1",
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = rotorbear("sweep")
+        .out(dir.path().join("big"))
+        .words("--param rotor.mass=0.5:1.4999:1e-4 --param speed.rpm=1:10000:1")
+        .exits(2);
     let e = stderr(&o);
     assert!(
         e.contains("1.000e8 points") && e.contains("TB of tables") && e.contains("--force"),
@@ -525,17 +484,10 @@ fn runs_that_cannot_fit_are_refused_up_front_with_the_estimate() {
         return;
     };
     let out = fs.path().join("long");
-    let o = bin()
-        .args([
-            "simulate",
-            "--out",
-            out.to_str().unwrap(),
-            "--set",
-            "simulation.duration=1000",
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = rotorbear("simulate")
+        .out(&out)
+        .words("--set simulation.duration=1000")
+        .exits(2);
     let e = stderr(&o);
     // 3e7 rows of 110 B
     assert!(
@@ -544,19 +496,10 @@ fn runs_that_cannot_fit_are_refused_up_front_with_the_estimate() {
     );
     assert!(!out.exists());
     let out = fs.path().join("wide");
-    let o = bin()
-        .args([
-            "sweep",
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
-            "--param",
-            "rotor.mass=0.5:2.5:0.01",
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("tables need up to"), "{}", stderr(&o));
+    rotorbear("sweep --quiet")
+        .out(&out)
+        .words("--param rotor.mass=0.5:2.5:0.01")
+        .fails(2, "tables need up to");
     assert!(!out.exists());
 }
 
@@ -607,14 +550,15 @@ fn a_cancelled_slurm_array_task_is_named_by_the_merge_and_its_rerun_completes_th
     let shards = cluster.join("shards");
     assert!(!shards.join("shard-2").exists(), "the cancelled task ran");
     let merge = || {
-        let mut c = bin();
-        c.args(["merge", "--quiet", "--out", cluster.to_str().unwrap()]);
         let mut given: Vec<PathBuf> = std::fs::read_dir(&shards)
             .unwrap()
             .map(|e| e.unwrap().path())
             .collect();
         given.sort();
-        c.args(given).output().unwrap()
+        rotorbear("merge --quiet")
+            .out(&cluster)
+            .args(given)
+            .output()
     };
     let o = merge();
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
@@ -655,25 +599,11 @@ fn fuzzed_case_files_through_the_binary_run_or_exit_2_naming_a_key() {
         std::fs::write(&path, &c.bytes).unwrap();
         // a short run of whatever the file holds: the overrides keep it to 1000 RK4 steps
         // (an adaptive run of an extreme case may take up to its step budget, ≥ 1e5 steps)
-        let mut child = bin()
-            .args([
-                "simulate",
-                "--summary-only",
-                "--case",
-                path.to_str().unwrap(),
-            ])
-            .args([
-                "--set",
-                "simulation.duration=1e-2",
-                "--set",
-                "solver.dt=1e-5",
-            ])
-            .args([
-                "--set",
-                "solver.method=rk4",
-                "--set",
-                "analysis.lyapunov_interval=1e-3",
-            ])
+        let mut child = rotorbear("simulate --summary-only --case")
+            .arg(&path)
+            .words("--set simulation.duration=1e-2 --set solver.dt=1e-5")
+            .words("--set solver.method=rk4 --set analysis.lyapunov_interval=1e-3")
+            .command()
             .stdout(std::process::Stdio::null())
             .stderr(std::process::Stdio::piped())
             .spawn()

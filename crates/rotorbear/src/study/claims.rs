@@ -1,0 +1,327 @@
+//! The paper's claims of Section 3, judged on one variant's outputs (the directory its
+//! [`super::VariantRuns`] filled), with fixed thresholds: none is tuned per variant.
+
+use super::plan::detail_dir;
+use crate::sweep::tables::{split_csv, unquote};
+use crate::{Error, Result};
+use std::path::Path;
+
+/// Motion classes the paper reports at its detail masses (kg, 2500 rpm; Section 3;
+/// "quasiperiodic-n" is compared as quasi-periodic).
+pub const MASS_CLAIMS: &[(f64, &str)] = &[
+    (1.0, "quasi-periodic"),
+    (1.46, "chaotic"),
+    (1.47, "quasi-periodic"),
+    (1.48, "chaotic"),
+    (1.63, "period-3"),
+    (1.64, "chaotic"),
+    (1.67, "period-3"),
+    (1.69, "period-4"),
+    (1.72, "quasi-periodic"),
+    (2.5, "quasi-periodic"),
+];
+
+/// Motion classes the paper reports at its detail speeds (rpm, 1.42 kg).
+pub const SPEED_CLAIMS: &[(f64, &str)] = &[
+    (700.0, "period-4"),
+    (1250.0, "period-3"),
+    (2500.0, "period-2"),
+    (3750.0, "quasi-periodic"),
+    (4950.0, "quasi-periodic"),
+    (5000.0, "chaotic"),
+    (5050.0, "quasi-periodic"),
+    (7500.0, "period-1"),
+    (9600.0, "chaotic"),
+    (10500.0, "period-1"),
+    (12500.0, "quasi-periodic"),
+    (15000.0, "quasi-periodic"),
+    (17500.0, "quasi-periodic"),
+];
+
+/// One claim of the paper and what a variant's runs found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Claim {
+    /// The claim, e.g. `elastoplastic onset mass (2500 rpm)`.
+    pub statement: String,
+    /// The paper's value, e.g. `1.46 kg`.
+    pub paper: String,
+    /// What the runs found, with its unit, e.g. `1.46 kg`.
+    pub found: String,
+    /// Whether the finding agrees with the paper within the claim's threshold.
+    pub agrees: bool,
+}
+
+/// One row of a sweep's points table, the columns the claims read.
+#[derive(Debug, Clone)]
+struct Point {
+    param: f64,
+    x_pp: f64,
+    y_pp: f64,
+    balls: u32,
+    motion: String,
+}
+
+fn read_points(dir: &Path, key: &str) -> Result<Vec<Point>> {
+    let path = dir.join("points.csv");
+    let text = std::fs::read_to_string(&path).map_err(|source| Error::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = |n: &str| {
+        header
+            .iter()
+            .position(|h| *h == n)
+            .ok_or_else(|| Error::MissingColumn {
+                path: path.display().to_string(),
+                column: n.to_string(),
+            })
+    };
+    let (k, xp, yp, b, m) = (
+        col(key)?,
+        col("x_pp")?,
+        col("y_pp")?,
+        col("max_elastoplastic_balls")?,
+        col("motion")?,
+    );
+    Ok(lines
+        .map(|l| {
+            let c = split_csv(l);
+            Point {
+                param: c[k].parse().unwrap_or(f64::NAN),
+                x_pp: c[xp].parse().unwrap_or(f64::NAN),
+                y_pp: c[yp].parse().unwrap_or(f64::NAN),
+                balls: c[b].parse().unwrap_or(0),
+                motion: unquote(c[m]),
+            }
+        })
+        .collect())
+}
+
+fn argmax(rows: &[Point], f: impl Fn(&Point) -> f64) -> f64 {
+    rows.iter()
+        .filter(|r| f(r).is_finite())
+        .max_by(|a, b| f(a).total_cmp(&f(b)))
+        .map(|r| r.param)
+        .unwrap_or(f64::NAN)
+}
+
+fn dominant_lines(dir: &Path) -> Vec<(f64, String)> {
+    std::fs::read_to_string(dir.join("analysis.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| {
+            v["spectrum"]["dominant_lines"].as_array().map(|a| {
+                a.iter()
+                    .map(|l| {
+                        (
+                            l["frequency_hz"].as_f64().unwrap_or(f64::NAN),
+                            l["label"].as_str().unwrap_or("").to_string(),
+                        )
+                    })
+                    .collect()
+            })
+        })
+        .unwrap_or_default()
+}
+
+/// A detail run's classification as its analysis.json holds it.
+struct Motion {
+    label: String,
+    confidence: f64,
+    decided_by: String,
+}
+
+impl Motion {
+    fn of(dir: &Path) -> Motion {
+        std::fs::read_to_string(dir.join("analysis.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|v| {
+                let c = &v["classification"];
+                Some(Motion {
+                    label: c["label"].as_str()?.to_string(),
+                    confidence: c["confidence"].as_f64().unwrap_or(f64::NAN),
+                    decided_by: c["decided_by"].as_str().unwrap_or("").to_string(),
+                })
+            })
+            .unwrap_or_else(|| Motion {
+                label: "missing".into(),
+                confidence: f64::NAN,
+                decided_by: String::new(),
+            })
+    }
+
+    fn text(&self) -> String {
+        let (label, confidence) = (&self.label, self.confidence);
+        if self.decided_by.is_empty() {
+            format!("{label} (confidence {confidence:.2})")
+        } else {
+            format!("{label} (confidence {confidence:.2}, {})", self.decided_by)
+        }
+    }
+}
+
+/// The claims, evaluated on one variant's outputs under `root` (its `mass/` and `speed/`
+/// sweeps and `details/` runs), in the report's order.
+pub fn claims(root: &Path) -> Result<Vec<Claim>> {
+    let mass = read_points(&root.join("mass"), "rotor.mass")?;
+    let speed = read_points(&root.join("speed"), "speed.rpm")?;
+    let mut out = Vec::new();
+    let mut push = |statement: &str, paper: &str, found: String, agrees: bool| {
+        out.push(Claim {
+            statement: statement.to_string(),
+            paper: paper.to_string(),
+            found,
+            agrees,
+        })
+    };
+    spectral_claims(root, &mut push);
+    mass_claims(&mass, &mut push);
+    speed_claims(&speed, &mut push);
+    for (m, class) in MASS_CLAIMS {
+        let got = Motion::of(&detail_dir(root, "mass", *m));
+        push(
+            &format!("motion at {m} kg, 2500 rpm"),
+            class,
+            got.text(),
+            got.label == *class,
+        );
+    }
+    for (n, class) in SPEED_CLAIMS {
+        let got = Motion::of(&detail_dir(root, "speed", *n));
+        push(
+            &format!("motion at {n} rpm, 1.42 kg"),
+            class,
+            got.text(),
+            got.label == *class,
+        );
+    }
+    Ok(out)
+}
+
+/// A judged claim handed to the list: (claim, paper's value, found, agrees).
+type Push<'a> = dyn FnMut(&str, &str, String, bool) + 'a;
+
+fn spectral_claims(root: &Path, push: &mut Push) {
+    let lines = dominant_lines(&detail_dir(root, "mass", 1.46));
+    for (label, paper) in [
+        ("BPF", 198.0),
+        ("2BPF", 396.0),
+        ("3BPF", 594.0),
+        ("1X", 41.6),
+    ] {
+        let f = lines.iter().find(|(_, l)| l == label).map(|(f, _)| *f);
+        push(
+            &format!("spectral line {label} at 2500 rpm (M = 1.46 kg)"),
+            &format!("{paper} Hz"),
+            f.map(|f| format!("{f:.2} Hz"))
+                .unwrap_or_else(|| "not among the dominant lines".into()),
+            f.is_some_and(|f| (f - paper).abs() <= 0.01 * paper),
+        );
+    }
+}
+
+fn mass_claims(mass: &[Point], push: &mut Push) {
+    let onset = mass.iter().find(|r| r.balls > 0).map(|r| r.param);
+    push(
+        "elastoplastic onset mass (2500 rpm)",
+        "1.46 kg",
+        onset
+            .map(|m| format!("{m:.2} kg"))
+            .unwrap_or_else(|| "none up to 2.5 kg".into()),
+        onset.is_some_and(|m| (m - 1.46).abs() <= 0.011),
+    );
+    let elastic_below = mass
+        .iter()
+        .filter(|r| r.param < 1.455)
+        .all(|r| r.balls == 0);
+    push(
+        "all balls elastic for 0.2–1.45 kg",
+        "yes",
+        if elastic_below {
+            "yes".into()
+        } else {
+            "no".into()
+        },
+        elastic_below,
+    );
+    let window: Vec<&Point> = mass
+        .iter()
+        .filter(|r| (1.475..=1.625).contains(&r.param))
+        .collect();
+    let chaotic = window.iter().filter(|r| r.motion == "chaotic").count();
+    push(
+        "chaotic window 1.48–1.62 kg",
+        "chaotic throughout",
+        format!("{chaotic} of {} grid masses chaotic", window.len()),
+        !window.is_empty() && chaotic * 10 >= window.len() * 8,
+    );
+    let ry = argmax(
+        &mass
+            .iter()
+            .filter(|r| r.param <= 1.3)
+            .cloned()
+            .collect::<Vec<_>>(),
+        |r| r.y_pp,
+    );
+    push(
+        "y resonance (peak of y peak-to-peak, masses ≤ 1.3 kg)",
+        "0.92 kg",
+        format!("{ry:.2} kg"),
+        (ry - 0.92).abs() <= 0.05,
+    );
+    let rx = argmax(mass, |r| r.x_pp);
+    push(
+        "x resonance (peak of x peak-to-peak)",
+        "1.66 kg",
+        format!("{rx:.2} kg"),
+        (rx - 1.66).abs() <= 0.05,
+    );
+}
+
+fn speed_claims(speed: &[Point], push: &mut Push) {
+    let cx = argmax(speed, |r| r.x_pp);
+    let cy = argmax(speed, |r| r.y_pp);
+    push(
+        "critical speed, x (peak of x peak-to-peak, 1.42 kg)",
+        "12 000 rpm",
+        format!("{cx:.0} rpm"),
+        (cx - 12000.0).abs() <= 250.0,
+    );
+    push(
+        "critical speed, y (peak of y peak-to-peak, 1.42 kg)",
+        "10 050 rpm",
+        format!("{cy:.0} rpm"),
+        (cy - 10050.0).abs() <= 250.0,
+    );
+    let first = speed.iter().find(|r| r.balls > 0).map(|r| r.param);
+    push(
+        "first elastoplastic ball (1.42 kg)",
+        "4950 rpm",
+        first
+            .map(|s| format!("{s:.0} rpm"))
+            .unwrap_or_else(|| "none up to 20 000 rpm".into()),
+        first.is_some_and(|s| (s - 4950.0).abs() <= 50.0),
+    );
+    // the smallest speed from which every grid speed has an elastoplastic ball
+    let from = match speed.last() {
+        Some(last) if last.balls > 0 => {
+            let i = speed
+                .iter()
+                .rposition(|r| r.balls == 0)
+                .map(|i| i + 1)
+                .unwrap_or(0);
+            Some(speed[i].param)
+        }
+        _ => None,
+    };
+    push(
+        "elastoplastic contact at every speed from",
+        "9600 rpm",
+        from.map(|s| format!("{s:.0} rpm"))
+            .unwrap_or_else(|| "never".into()),
+        from.is_some_and(|s| (s - 9600.0).abs() <= 100.0),
+    );
+}
