@@ -3,12 +3,14 @@
 use crate::args::{resolve_case, ModesArgs};
 use crate::output::OutputDir;
 use crate::CliError;
+use rotorbear::case::Case;
 use rotorbear::modes::{self, point_json, Modes, Prediction};
 use rotorbear_plot::{
     self as plot, Axis, Crossing, Excitation, FigureOptions, Format, ModeLine, ModePoint,
     NaturalFrequencies, SweepParameter,
 };
 use std::fmt::Write as _;
+use std::path::Path;
 
 fn unit_of(key: &str) -> &'static str {
     match key {
@@ -65,88 +67,7 @@ pub fn modes(a: ModesArgs) -> Result<(), CliError> {
         );
     }
     if let Some(dir) = &a.out {
-        let mut out = OutputDir::create(dir)?;
-        let mut csv = format!(
-            "{},x_static_m,y_static_m,k_xx_n_per_m,k_xy_n_per_m,k_yy_n_per_m,k_xx_min_n_per_m,k_xx_max_n_per_m,k_yy_min_n_per_m,k_yy_max_n_per_m,f_x_hz,f_x_min_hz,f_x_max_hz,f_y_hz,f_y_min_hz,f_y_max_hz,shaft_hz,ball_pass_hz,elastoplastic_balls\n",
-            axis.key
-        );
-        for (v, m) in values.iter().zip(&scan) {
-            let (k, lo, hi) = (
-                m.stiffness_n_per_m,
-                m.stiffness_min_n_per_m,
-                m.stiffness_max_n_per_m,
-            );
-            let (f, fl, fh) = (
-                m.natural_frequencies_hz,
-                m.natural_frequencies_min_hz,
-                m.natural_frequencies_max_hz,
-            );
-            let _ = writeln!(
-                csv,
-                "{v:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{}",
-                m.static_displacement_m.x,
-                m.static_displacement_m.y,
-                k.xx,
-                k.xy,
-                k.yy,
-                lo.xx,
-                hi.xx,
-                lo.yy,
-                hi.yy,
-                f.x,
-                fl.x,
-                fh.x,
-                f.y,
-                fl.y,
-                fh.y,
-                m.shaft_frequency_hz,
-                m.ball_pass_frequency_hz,
-                m.elastoplastic_balls
-            );
-        }
-        out.write("modes.csv", csv.as_bytes())?;
-        let mut cx = format!("mode,line,{},frequency_hz\n", axis.key);
-        for p in &predictions {
-            let _ = writeln!(
-                cx,
-                "{},{},{:?},{:?}",
-                p.mode, p.line, p.parameter, p.frequency_hz
-            );
-        }
-        out.write("crossings.csv", cx.as_bytes())?;
-        let data = figure_data(&axis.key, &values, &scan, &predictions);
-        let fig_dir = dir.join("figures");
-        let speed = axis.key == "speed.rpm";
-        let name = if speed {
-            "campbell"
-        } else {
-            "natural-frequencies"
-        };
-        let path = fig_dir.join(format!("{name}.png"));
-        let mut fixed: Vec<(&str, String)> = Vec::new();
-        if axis.key != "rotor.mass" {
-            fixed.push(("M", format!("{} kg", case.rotor.mass)));
-        }
-        if !speed {
-            fixed.push(("N", format!("{} rpm", case.speed.rpm)));
-        }
-        fixed.push((
-            "deflection",
-            case.contact.deflection_sharing.label().to_string(),
-        ));
-        let fixed_ref: Vec<(&str, &str)> = fixed.iter().map(|(k, v)| (*k, v.as_str())).collect();
-        let opts = FigureOptions {
-            format: Format::Png,
-            title: Some(plot::case_title(&case.name, &fixed_ref)),
-            ..Default::default()
-        };
-        let drawn = if speed {
-            plot::render_campbell(&data, &opts, &path)
-        } else {
-            plot::render_natural_frequencies(&data, &opts, &path)
-        };
-        drawn.map_err(CliError::Plot)?;
-        out.commit()?;
+        write_scan(dir, &case, &axis.key, &values, &scan, &predictions)?;
     }
     if !a.json {
         println!(
@@ -192,6 +113,100 @@ pub fn modes(a: ModesArgs) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+/// Writes a scan's `modes.csv`, `crossings.csv` and its figure (a Campbell diagram over speed,
+/// natural frequencies over anything else) into `dir`.
+fn write_scan(
+    dir: &Path,
+    case: &Case,
+    key: &str,
+    values: &[f64],
+    scan: &[Modes],
+    predictions: &[Prediction],
+) -> Result<(), CliError> {
+    let mut out = OutputDir::create(dir)?;
+    let mut csv = format!(
+        "{},x_static_m,y_static_m,k_xx_n_per_m,k_xy_n_per_m,k_yy_n_per_m,k_xx_min_n_per_m,k_xx_max_n_per_m,k_yy_min_n_per_m,k_yy_max_n_per_m,f_x_hz,f_x_min_hz,f_x_max_hz,f_y_hz,f_y_min_hz,f_y_max_hz,shaft_hz,ball_pass_hz,elastoplastic_balls\n",
+        key
+    );
+    for (v, m) in values.iter().zip(scan) {
+        let (k, lo, hi) = (
+            m.stiffness_n_per_m,
+            m.stiffness_min_n_per_m,
+            m.stiffness_max_n_per_m,
+        );
+        let (f, fl, fh) = (
+            m.natural_frequencies_hz,
+            m.natural_frequencies_min_hz,
+            m.natural_frequencies_max_hz,
+        );
+        let _ = writeln!(
+            csv,
+            "{v:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{}",
+            m.static_displacement_m.x,
+            m.static_displacement_m.y,
+            k.xx,
+            k.xy,
+            k.yy,
+            lo.xx,
+            hi.xx,
+            lo.yy,
+            hi.yy,
+            f.x,
+            fl.x,
+            fh.x,
+            f.y,
+            fl.y,
+            fh.y,
+            m.shaft_frequency_hz,
+            m.ball_pass_frequency_hz,
+            m.elastoplastic_balls
+        );
+    }
+    out.write("modes.csv", csv.as_bytes())?;
+    let mut cx = format!("mode,line,{},frequency_hz\n", key);
+    for p in predictions {
+        let _ = writeln!(
+            cx,
+            "{},{},{:?},{:?}",
+            p.mode, p.line, p.parameter, p.frequency_hz
+        );
+    }
+    out.write("crossings.csv", cx.as_bytes())?;
+    let data = figure_data(key, values, scan, predictions);
+    let fig_dir = dir.join("figures");
+    let speed = key == "speed.rpm";
+    let name = if speed {
+        "campbell"
+    } else {
+        "natural-frequencies"
+    };
+    let path = fig_dir.join(format!("{name}.png"));
+    let mut fixed: Vec<(&str, String)> = Vec::new();
+    if key != "rotor.mass" {
+        fixed.push(("M", format!("{} kg", case.rotor.mass)));
+    }
+    if !speed {
+        fixed.push(("N", format!("{} rpm", case.speed.rpm)));
+    }
+    fixed.push((
+        "deflection",
+        case.contact.deflection_sharing.label().to_string(),
+    ));
+    let fixed_ref: Vec<(&str, &str)> = fixed.iter().map(|(k, v)| (*k, v.as_str())).collect();
+    let opts = FigureOptions {
+        format: Format::Png,
+        title: Some(plot::case_title(&case.name, &fixed_ref)),
+        ..Default::default()
+    };
+    let drawn = if speed {
+        plot::render_campbell(&data, &opts, &path)
+    } else {
+        plot::render_natural_frequencies(&data, &opts, &path)
+    };
+    drawn.map_err(CliError::Plot)?;
+    out.commit()
 }
 
 fn fmt_param(v: f64) -> String {
