@@ -34,6 +34,7 @@ pub mod simulate;
 pub mod solver;
 pub mod study;
 pub mod sweep;
+pub mod tables;
 pub mod test_problems;
 pub mod timeseries;
 
