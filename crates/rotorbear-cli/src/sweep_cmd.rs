@@ -289,30 +289,37 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
         dir.display()
     );
     if a.submit {
-        let run = |args: &[&str]| -> Result<String, CliError> {
-            let o = std::process::Command::new("sbatch")
-                .args(args)
-                .current_dir(&dir)
-                .output()
-                .map_err(CliError::SbatchMissing)?;
-            if !o.status.success() {
-                return Err(CliError::SbatchFailed {
-                    args: args.join(" "),
-                    stderr: String::from_utf8_lossy(&o.stderr).trim().to_string(),
-                });
-            }
-            let id = String::from_utf8_lossy(&o.stdout).trim().to_string();
-            Ok(id.split(';').next().unwrap_or("").to_string())
-        };
-        let array = run(&["--parsable", "sweep.sbatch"])?;
-        let merge = run(&[
-            "--parsable",
-            &format!("--dependency=afterok:{array}"),
-            "merge.sbatch",
-        ])?;
-        println!("submitted: sweep array job {array}, merge job {merge}");
-        println!("array_job_id={array}");
-        println!("merge_job_id={merge}");
+        submit_jobs(&dir)?;
     }
+    Ok(())
+}
+
+/// Submits the shard array and the merge job that waits for it (`sbatch` in `dir`), and prints
+/// their job ids.
+fn submit_jobs(dir: &Path) -> Result<(), CliError> {
+    let run = |args: &[&str]| -> Result<String, CliError> {
+        let o = std::process::Command::new("sbatch")
+            .args(args)
+            .current_dir(dir)
+            .output()
+            .map_err(CliError::SbatchMissing)?;
+        if !o.status.success() {
+            return Err(CliError::SbatchFailed {
+                args: args.join(" "),
+                stderr: String::from_utf8_lossy(&o.stderr).trim().to_string(),
+            });
+        }
+        let id = String::from_utf8_lossy(&o.stdout).trim().to_string();
+        Ok(id.split(';').next().unwrap_or("").to_string())
+    };
+    let array = run(&["--parsable", "sweep.sbatch"])?;
+    let merge = run(&[
+        "--parsable",
+        &format!("--dependency=afterok:{array}"),
+        "merge.sbatch",
+    ])?;
+    println!("submitted: sweep array job {array}, merge job {merge}");
+    println!("array_job_id={array}");
+    println!("merge_job_id={merge}");
     Ok(())
 }

@@ -11,7 +11,7 @@ use super::{claims, Plan};
 use crate::calibrate::{calibrate_onset, OnsetCalibration};
 use crate::case::{CageKinematics, Case, DeflectionSharing};
 use crate::modes;
-use crate::sweep::tables::{quote, split_csv, unquote};
+use crate::tables::{quote, split_csv, unquote};
 use crate::{Error, Result};
 use std::fmt::Display;
 use std::path::{Path, PathBuf};

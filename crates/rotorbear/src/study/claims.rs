@@ -2,7 +2,6 @@
 //! [`super::VariantRuns`] filled), with fixed thresholds: none is tuned per variant.
 
 use super::plan::detail_dir;
-use crate::sweep::tables::{split_csv, unquote};
 use crate::{Error, Result};
 use std::path::Path;
 
@@ -62,39 +61,24 @@ struct Point {
 }
 
 fn read_points(dir: &Path, key: &str) -> Result<Vec<Point>> {
-    let path = dir.join("points.csv");
-    let text = std::fs::read_to_string(&path).map_err(|source| Error::Io {
-        path: path.display().to_string(),
-        source,
-    })?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let col = |n: &str| {
-        header
-            .iter()
-            .position(|h| *h == n)
-            .ok_or_else(|| Error::MissingColumn {
-                path: path.display().to_string(),
-                column: n.to_string(),
-            })
+    let table = crate::sweep::read_points(dir)?;
+    let missing = |column: &str| Error::MissingColumn {
+        path: dir.join("points.csv").display().to_string(),
+        column: column.to_string(),
     };
-    let (k, xp, yp, b, m) = (
-        col(key)?,
-        col("x_pp")?,
-        col("y_pp")?,
-        col("max_elastoplastic_balls")?,
-        col("motion")?,
-    );
-    Ok(lines
-        .map(|l| {
-            let c = split_csv(l);
-            Point {
-                param: c[k].parse().unwrap_or(f64::NAN),
-                x_pp: c[xp].parse().unwrap_or(f64::NAN),
-                y_pp: c[yp].parse().unwrap_or(f64::NAN),
-                balls: c[b].parse().unwrap_or(0),
-                motion: unquote(c[m]),
-            }
+    let floats = |n: &str| table.floats(n).ok_or_else(|| missing(n));
+    let (param, x_pp, y_pp) = (floats(key)?, floats("x_pp")?, floats("y_pp")?);
+    let balls = table
+        .ints("max_elastoplastic_balls")
+        .ok_or_else(|| missing("max_elastoplastic_balls"))?;
+    let motion = table.texts("motion").ok_or_else(|| missing("motion"))?;
+    Ok((0..table.rows())
+        .map(|i| Point {
+            param: param[i],
+            x_pp: x_pp[i],
+            y_pp: y_pp[i],
+            balls: u32::try_from(balls[i]).unwrap_or(0),
+            motion: motion[i].clone(),
         })
         .collect())
 }
