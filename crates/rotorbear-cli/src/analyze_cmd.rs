@@ -104,10 +104,9 @@ pub fn load_run(dir: &std::path::Path) -> Result<(Case, Vec<StoredSample>), CliE
             "no summary.json: not a `rotorbear simulate --out` directory",
         )
     })?;
-    let summary: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| missing(dir, &format!("summary.json is not valid JSON: {e}")))?;
-    let case: Case = serde_json::from_value(summary["case"].clone())
-        .map_err(|e| missing(dir, &format!("summary.json holds no valid case: {e}")))?;
+    let summary = rotorbear::simulate::Summary::from_json(&text, &summary_path)
+        .map_err(|e| missing(dir, &format!("summary.json: {e}")))?;
+    let case: Case = summary.case.into_owned();
     case.validate()?;
     let (format, ts_path) = rotorbear::timeseries::find(dir).ok_or_else(|| {
         missing(dir, "no timeseries.parquet or timeseries.csv (the run was made with --summary-only); re-run `rotorbear simulate` without it")

@@ -71,7 +71,7 @@ fn parquet_time_series_hold_the_csv_values_and_analyze_and_plot_read_them() {
         "Parquet should be well under half the CSV"
     );
     for d in [&csv, &pq] {
-        rotorbear("analyze").arg(&d).words("--quiet").ok();
+        rotorbear("analyze").arg(d).words("--quiet").ok();
     }
     assert_eq!(
         std::fs::read(csv.join("analysis.json")).unwrap(),
@@ -690,9 +690,9 @@ fn calibrate_finds_the_yield_stress_of_a_target_onset_mass() {
     // low end of the bracket a 0.99 kg rotor is not.
     let check = |sy: f64, mass: &str| -> u64 {
         let o = rotorbear("simulate --set simulation.duration=0.4 --set")
-            .arg(&format!("contact.yield_stress={sy:?}"))
+            .arg(format!("contact.yield_stress={sy:?}"))
             .words("--set")
-            .arg(&format!("rotor.mass={mass}"))
+            .arg(format!("rotor.mass={mass}"))
             .words("--summary-only")
             .out(
                 tempfile::tempdir()
@@ -1285,7 +1285,7 @@ fn simulate_shipped_case(file: &str, out: &Path) -> std::path::PathBuf {
 /// A 0.2 s run of the built-in paper case into `out` (constant speed, no faults); returns OUT.
 fn short_paper_run(out: &Path) -> std::path::PathBuf {
     rotorbear("simulate --set simulation.duration=0.2")
-        .out(&out)
+        .out(out)
         .ok();
     out.to_path_buf()
 }

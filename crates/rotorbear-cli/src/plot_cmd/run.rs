@@ -3,6 +3,7 @@
 use super::{columns, missing, num, read_csv, rpm, write, PlotRequest};
 use crate::CliError;
 use rotorbear::case::Case;
+use rotorbear::simulate::{Summary, SUMMARY_FILE};
 use rotorbear_plot::{
     self as plot, case_title, Figure, Line, PoincareSet, Spectrum, StatePoint, TimeSeries,
 };
@@ -158,7 +159,7 @@ impl RunSource<'_> {
                     .collect()
             })
             .unwrap_or_default();
-        s.lines = with_defect_frequencies(self.dir, &analysis, lines);
+        s.lines = with_defect_frequencies(&self.case, &analysis, lines);
         Ok(s)
     }
 
@@ -205,6 +206,11 @@ pub(crate) fn plot_run_with(
     req: &PlotRequest,
     memory: Option<&RunInMemory>,
 ) -> Result<Vec<PathBuf>, CliError> {
+    let summary = {
+        let path = dir.join(SUMMARY_FILE);
+        let text = std::fs::read_to_string(&path).map_err(|e| CliError::io(&path, e))?;
+        Summary::from_json(&text, &path).map_err(|e| CliError::Usage(e.to_string()))?
+    };
     let figures = if req.figures.is_empty() {
         let mut f = Figure::SINGLE_RUN.to_vec();
         if dir.join("race.csv").exists() {
@@ -213,9 +219,7 @@ pub(crate) fn plot_run_with(
         if dir.join("envelope.csv").exists() {
             f.push(Figure::Envelope);
         }
-        if std::fs::read_to_string(dir.join("summary.json"))
-            .is_ok_and(|t| t.contains("\"speed_profile\""))
-        {
+        if summary.speed_profile.is_some() {
             f.push(Figure::RunUp);
             f.push(Figure::OrderWaterfall);
         }
@@ -223,19 +227,10 @@ pub(crate) fn plot_run_with(
     } else {
         req.figures.clone()
     };
-    let (case, steady_start) = {
-        let path = dir.join("summary.json");
-        let text = std::fs::read_to_string(&path).map_err(|e| CliError::io(&path, e))?;
-        let v: serde_json::Value = serde_json::from_str(&text)
-            .map_err(|e| CliError::Usage(format!("{}/summary.json: {e}", dir.display())))?;
-        let case: Case = serde_json::from_value(v["case"].clone()).map_err(|e| {
-            CliError::Usage(format!(
-                "{}/summary.json holds no valid case: {e}",
-                dir.display()
-            ))
-        })?;
-        (case, v["steady_window_start"].as_f64())
-    };
+    // a NaN start (written as null) marks no steady window
+    let start = summary.steady_window_start;
+    let steady_start = (!start.is_nan()).then_some(start);
+    let case: Case = summary.case.into_owned();
     let title = case_title(
         &case.name,
         &[
@@ -346,20 +341,11 @@ pub(crate) fn plot_run_with(
 /// BPFI, BSF and 2×BSF (`analysis.json` `characteristic.frequencies`), replacing a line of
 /// the same frequency; fault-free runs keep their figures as they were.
 fn with_defect_frequencies(
-    dir: &Path,
+    case: &Case,
     analysis: &serde_json::Value,
     mut lines: Vec<Line>,
 ) -> Vec<Line> {
-    let faulty = std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .is_some_and(|s| {
-            ["defects", "waviness"].iter().any(|k| {
-                s["case"]["bearing"][k]
-                    .as_array()
-                    .is_some_and(|a| !a.is_empty())
-            })
-        });
+    let faulty = !case.bearing.defects.is_empty() || !case.bearing.waviness.is_empty();
     if !faulty {
         return lines;
     }
