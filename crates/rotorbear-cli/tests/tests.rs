@@ -278,7 +278,8 @@ fn sweeps_are_byte_identical_on_one_thread_and_many() {
     );
     assert_eq!(lines.clone().count(), 8);
     let first: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(first[2], "1e0");
+    // an integral mass is written as a person writes it (issue 30), not `1e0`
+    assert_eq!(first[2], "1");
     assert!(points.contains(",ok,"), "every point succeeded");
     assert!(one.join("timing.csv").exists());
 }

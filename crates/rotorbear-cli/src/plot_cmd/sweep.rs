@@ -1,9 +1,9 @@
 //! The figures of a sweep's directory (`rotorbear sweep --out`).
 
-use super::{column, columns, missing, num, read_csv, rpm, write, PlotRequest};
+use super::{column, columns, missing, rpm, write, PlotRequest};
 use crate::CliError;
-use rotorbear::sweep::tables::Cell;
 use rotorbear::sweep::Manifest;
+use rotorbear::tables::Cell;
 use rotorbear_plot::{
     self as plot, case_title, Axis, Bifurcation, BifurcationPoint, ClassAt, ElastoplasticBalls,
     ElastoplasticPoint, Figure, MotionClass, PeakToPeak, PeakToPeakPoint, RegimeCell, RegimeMap,
@@ -13,26 +13,24 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// A sweep table `STEM.csv`, or its Parquet copy when there is no CSV (`sweep
-/// --parquet-only`, `reproduce` without `--keep`): the same header and cells either way.
-/// `Ok(None)` when neither exists; a Parquet file that cannot be read is an error naming it.
-/// Parquet cells come typed (no float is formatted to be parsed again: that was a fifth of
-/// `reproduce`'s figure stage), CSV cells as text.
-type Table = (PathBuf, Vec<String>, Vec<Vec<Cell>>);
-fn read_table(dir: &Path, stem: &str) -> Result<Option<Table>, CliError> {
-    let csv = dir.join(format!("{stem}.csv"));
-    if let Some((h, rows)) = read_csv(&csv) {
-        let rows = rows
-            .into_iter()
-            .map(|r| r.into_iter().map(Cell::Text).collect())
-            .collect();
-        return Ok(Some((csv, h, rows)));
-    }
-    let parquet = dir.join(format!("{stem}.parquet"));
-    if !parquet.exists() {
+/// --parquet-only`, `reproduce` without `--keep`), typed either way
+/// ([`rotorbear::sweep::read_table`]): (the file named in messages, header, rows of cells).
+/// `Ok(None)` when neither exists; a file that cannot be read is an error naming it.
+type Rows = (PathBuf, Vec<String>, Vec<Vec<Cell>>);
+fn read_table(dir: &Path, stem: &str) -> Result<Option<Rows>, CliError> {
+    let Some(table) = rotorbear::sweep::read_table(dir, stem)? else {
         return Ok(None);
-    }
-    let (h, rows) = rotorbear::sweep::tables::read_parquet_rows(&parquet)?;
-    Ok(Some((parquet, h, rows)))
+    };
+    let csv = dir.join(format!("{stem}.csv"));
+    let file = if csv.is_file() {
+        csv
+    } else {
+        dir.join(format!("{stem}.parquet"))
+    };
+    let rows = (0..table.rows())
+        .map(|i| table.columns.iter().map(|c| c.cell(i)).collect())
+        .collect();
+    Ok(Some((file, table.header(), rows)))
 }
 
 /// Display name and unit of a swept case key.
@@ -95,8 +93,9 @@ pub(super) fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, 
                 Ok(())
             }
         };
-        let points = || -> Result<(Vec<String>, Vec<Vec<String>>), CliError> {
-            read_csv(&points_path).ok_or_else(|| {
+        let points = || -> Result<(Vec<String>, Vec<Vec<Cell>>), CliError> {
+            let table = read_table(dir, "points")?;
+            table.map(|(_, h, rows)| (h, rows)).ok_or_else(|| {
                 missing(
                     f,
                     dir,
@@ -113,8 +112,8 @@ pub(super) fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, 
                 let (pb, pm, pk) = (column(&ph, "branch", f, &points_path)?, column(&ph, "motion", f, &points_path)?, column(&ph, &axes[0].key, f, &points_path)?);
                 let classes = prow
                     .iter()
-                    .filter(|r| keep(&r[pb]))
-                    .map(|r| ClassAt { parameter: num(&r[pk]), class: class_of(&r[pm]) })
+                    .filter(|r| keep(&r[pb].text()))
+                    .map(|r| ClassAt { parameter: r[pk].number(), class: class_of(&r[pm].text()) })
                     .collect();
                 let b = Bifurcation { parameter: param, points: pts, classes };
                 write(f, dir, req, &title, &|o, p| plot::render_bifurcation(&b, o, p))?
@@ -140,8 +139,8 @@ pub(super) fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, 
                     parameter: param,
                     points: rows
                         .iter()
-                        .filter(|r| keep(&r[c[0]]))
-                        .map(|r| PeakToPeakPoint { parameter: num(&r[c[1]]), x: num(&r[c[2]]), y: num(&r[c[3]]) })
+                        .filter(|r| keep(&r[c[0]].text()))
+                        .map(|r| PeakToPeakPoint { parameter: r[c[1]].number(), x: r[c[2]].number(), y: r[c[3]].number() })
                         .collect(),
                 };
                 write(f, dir, req, &title, &|o, p| plot::render_peak_to_peak(&pp, o, p))?
@@ -154,8 +153,8 @@ pub(super) fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, 
                     parameter: param,
                     points: rows
                         .iter()
-                        .filter(|r| keep(&r[c[0]]))
-                        .map(|r| ElastoplasticPoint { parameter: num(&r[c[1]]), balls: r[c[2]].parse().unwrap_or(0) })
+                        .filter(|r| keep(&r[c[0]].text()))
+                        .map(|r| ElastoplasticPoint { parameter: r[c[1]].number(), balls: r[c[2]].text().parse().unwrap_or(0) })
                         .collect(),
                     ball_count: Some(case.bearing.ball_count),
                 };
@@ -176,8 +175,8 @@ pub(super) fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, 
                     parameter_b: parameter(&axes[1].key),
                     cells: rows
                         .iter()
-                        .filter(|r| keep(&r[c[0]]))
-                        .map(|r| RegimeCell { a: num(&r[c[1]]), b: num(&r[c[2]]), class: class_of(&r[c[3]]) })
+                        .filter(|r| keep(&r[c[0]].text()))
+                        .map(|r| RegimeCell { a: r[c[1]].number(), b: r[c[2]].number(), class: class_of(&r[c[3]].text()) })
                         .collect(),
                 };
                 write(f, dir, req, &title, &|o, p| plot::render_regime_map(&m, o, p))?
