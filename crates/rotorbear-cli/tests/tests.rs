@@ -565,6 +565,16 @@ fn base64_decode(s: &str) -> Vec<u8> {
     out
 }
 
+/// Every one of `figures` is a PNG in `dir/figures/` at least 1600 px wide.
+fn assert_full_size_figures(dir: &Path, figures: &[&str]) {
+    for f in figures {
+        assert!(
+            png_width(&dir.join(format!("figures/{f}.png"))) >= 1600,
+            "{f}"
+        );
+    }
+}
+
 fn png_width(path: &Path) -> u32 {
     let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     assert_eq!(&bytes[1..4], b"PNG", "{} is not a PNG", path.display());
@@ -579,19 +589,17 @@ fn plot_draws_every_figure_of_a_run_and_names_missing_data() {
         .out(&run)
         .words("--plot")
         .ok();
-    for f in [
-        "timeseries",
-        "orbit",
-        "phase",
-        "poincare",
-        "spectrum",
-        "panel",
-    ] {
-        assert!(
-            png_width(&run.join(format!("figures/{f}.png"))) >= 1600,
-            "{f}"
-        );
-    }
+    assert_full_size_figures(
+        &run,
+        &[
+            "timeseries",
+            "orbit",
+            "phase",
+            "poincare",
+            "spectrum",
+            "panel",
+        ],
+    );
     rotorbear("plot")
         .arg(&run)
         .words("--figure spectrum --format both --fmax 500")
@@ -663,18 +671,16 @@ fn plot_draws_the_sweep_figures() {
     let mut args = small_sweep_args(&out);
     args.push("--plot".into());
     rotorbear("").args(&args).ok();
-    for f in [
-        "bifurcation",
-        "waterfall",
-        "waterfall-heatmap",
-        "peak-to-peak",
-        "elastoplastic-balls",
-    ] {
-        assert!(
-            png_width(&out.join(format!("figures/{f}.png"))) >= 1600,
-            "{f}"
-        );
-    }
+    assert_full_size_figures(
+        &out,
+        &[
+            "bifurcation",
+            "waterfall",
+            "waterfall-heatmap",
+            "peak-to-peak",
+            "elastoplastic-balls",
+        ],
+    );
     rotorbear("plot")
         .arg(&out)
         .words("--figure regime-map")
@@ -957,8 +963,8 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
     let text = String::from_utf8(csv).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 2, "{text}");
-    let header = rotorbear::sweep::tables::split_csv(lines[0]);
-    let row = rotorbear::sweep::tables::split_csv(lines[1]);
+    let header = rotorbear::tables::split_csv(lines[0]);
+    let row = rotorbear::tables::split_csv(lines[1]);
     assert_eq!(header.len(), row.len());
     assert_eq!(row[0], "whole-c30-pitch-diameter");
     assert_eq!(row[2], "whole");

@@ -101,9 +101,9 @@ fn read_csv(path: &Path) -> Option<(Vec<String>, Vec<Vec<String>>)> {
     let header: Vec<String> = lines.next()?.split(',').map(str::to_string).collect();
     let rows = lines
         .map(|l| {
-            rotorbear::sweep::tables::split_csv(l)
+            rotorbear::tables::split_csv(l)
                 .into_iter()
-                .map(rotorbear::sweep::tables::unquote)
+                .map(rotorbear::tables::unquote)
                 .collect()
         })
         .collect();
