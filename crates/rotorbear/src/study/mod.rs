@@ -1,6 +1,6 @@
 //! The source paper's study (Kalkan & co., Section 3) as data in, data out: its grids and run
 //! lengths ([`plan`]), the runs one variant of the model needs ([`plan::VariantRuns`]), the
-//! paper's claims judged on a variant's run directory ([`claims`]), and the factorial over the
+//! paper's claims judged on a variant's run directory ([`mod@claims`]), and the factorial over the
 //! choices the paper leaves open ([`assumptions`]).
 //!
 //! The runs themselves write files (sweep tables, run directories) and, in the CLI, draw figures
