@@ -89,7 +89,6 @@ fn parquet_time_series_hold_the_csv_values_and_analyze_and_plot_read_them() {
 fn the_summary_repeats_the_resolved_case_so_a_run_can_be_repeated() {
     let dir = tempfile::tempdir().unwrap();
     let a = dir.path().join("a");
-
     rotorbear("simulate --set simulation.duration=0.05 --set speed.rpm=3000 --summary-only")
         .out(&a)
         .ok();
