@@ -172,12 +172,11 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
     if a.tasks == 0 {
         return Err(CliError::Usage("--tasks must be ≥ 1".into()));
     }
-    let other = |e: std::io::Error, p: &Path| CliError::Other(format!("{}: {e}", p.display()));
+    let other = |e: std::io::Error, p: &Path| CliError::io(p, e);
     let out = std::path::absolute(&a.sweep.out).map_err(|e| other(e, &a.sweep.out))?;
     let dir = out.join("slurm");
     std::fs::create_dir_all(&dir).map_err(|e| other(e, &dir))?;
-    let exe = std::env::current_exe()
-        .map_err(|e| CliError::Other(format!("cannot locate the rotorbear binary: {e}")))?;
+    let exe = std::env::current_exe().map_err(CliError::CurrentExe)?;
     let case_path = dir.join("case.toml");
     std::fs::write(&case_path, spec.case.to_toml()).map_err(|e| other(e, &case_path))?;
     let mut common = vec![
@@ -290,33 +289,37 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
         dir.display()
     );
     if a.submit {
-        let run = |args: &[&str]| -> Result<String, CliError> {
-            let o = std::process::Command::new("sbatch")
-                .args(args)
-                .current_dir(&dir)
-                .output()
-                .map_err(|e| {
-                    CliError::Other(format!("cannot run sbatch: {e} (is Slurm installed?)"))
-                })?;
-            if !o.status.success() {
-                return Err(CliError::Other(format!(
-                    "sbatch {}: {}",
-                    args.join(" "),
-                    String::from_utf8_lossy(&o.stderr).trim()
-                )));
-            }
-            let id = String::from_utf8_lossy(&o.stdout).trim().to_string();
-            Ok(id.split(';').next().unwrap_or("").to_string())
-        };
-        let array = run(&["--parsable", "sweep.sbatch"])?;
-        let merge = run(&[
-            "--parsable",
-            &format!("--dependency=afterok:{array}"),
-            "merge.sbatch",
-        ])?;
-        println!("submitted: sweep array job {array}, merge job {merge}");
-        println!("array_job_id={array}");
-        println!("merge_job_id={merge}");
+        submit_jobs(&dir)?;
     }
+    Ok(())
+}
+
+/// Submits the shard array and the merge job that waits for it (`sbatch` in `dir`), and prints
+/// their job ids.
+fn submit_jobs(dir: &Path) -> Result<(), CliError> {
+    let run = |args: &[&str]| -> Result<String, CliError> {
+        let o = std::process::Command::new("sbatch")
+            .args(args)
+            .current_dir(dir)
+            .output()
+            .map_err(CliError::SbatchMissing)?;
+        if !o.status.success() {
+            return Err(CliError::SbatchFailed {
+                args: args.join(" "),
+                stderr: String::from_utf8_lossy(&o.stderr).trim().to_string(),
+            });
+        }
+        let id = String::from_utf8_lossy(&o.stdout).trim().to_string();
+        Ok(id.split(';').next().unwrap_or("").to_string())
+    };
+    let array = run(&["--parsable", "sweep.sbatch"])?;
+    let merge = run(&[
+        "--parsable",
+        &format!("--dependency=afterok:{array}"),
+        "merge.sbatch",
+    ])?;
+    println!("submitted: sweep array job {array}, merge job {merge}");
+    println!("array_job_id={array}");
+    println!("merge_job_id={merge}");
     Ok(())
 }

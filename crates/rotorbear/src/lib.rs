@@ -33,6 +33,7 @@ pub mod modes;
 pub mod orbit;
 pub mod simulate;
 pub mod solver;
+pub mod study;
 pub mod sweep;
 pub mod tables;
 #[cfg(any(test, feature = "test-problems"))]
