@@ -327,6 +327,10 @@ pub fn run_model(
     })
 }
 
+/// The column a ramp run's time series appends after `t, x, vx, y, vy, elastoplastic_balls`:
+/// the instantaneous shaft speed (rpm).
+pub const SPEED_COLUMN: &str = "shaft_speed_rpm";
+
 /// The summary of a run as `rotorbear simulate` writes it to `summary.json` (and the Python
 /// package returns as `Run.summary`): one flat record, lengths in m, frequencies in Hz.
 ///
@@ -437,7 +441,7 @@ impl<'a> Summary<'a> {
                 rpm_end: case.speed.rpm_end.unwrap_or(f64::NAN),
                 ramp_duration_s: r.duration,
                 angular_acceleration_rad_per_s2: r.acceleration(),
-                timeseries_speed_column: crate::timeseries::SPEED_COLUMN.to_string(),
+                timeseries_speed_column: SPEED_COLUMN.to_string(),
             }),
             case: Cow::Borrowed(case),
         }

@@ -24,8 +24,9 @@ pub const ROW_GROUP_ROWS: usize = 65_536;
 /// The column names, in file order.
 pub const COLUMNS: [&str; 6] = ["t", "x", "vx", "y", "vy", "elastoplastic_balls"];
 
-/// The column a ramp run appends after [`COLUMNS`]: instantaneous shaft speed (rpm).
-pub const SPEED_COLUMN: &str = "shaft_speed_rpm";
+/// The column a ramp run appends after [`COLUMNS`]: instantaneous shaft speed (rpm). Defined
+/// beside the run's [`crate::simulate::Summary`], which names it.
+pub use crate::simulate::SPEED_COLUMN;
 
 /// Shaft speed (rpm) of a ramp at `t` (s).
 pub fn speed_rpm(ramp: &crate::case::SpeedRamp, t: f64) -> f64 {

@@ -7,6 +7,7 @@ mod kernel;
 
 mod faults;
 mod fuzz;
+mod layering;
 mod ramp;
 
 use rotorbear::{case::Case, simulate};

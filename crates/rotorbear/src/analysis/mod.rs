@@ -23,6 +23,7 @@ pub mod classify;
 pub mod convergence;
 pub mod envelope;
 mod fft_cache;
+pub mod frequencies;
 pub mod geometry;
 pub mod lyapunov;
 pub mod peaks;

@@ -1,5 +1,5 @@
 //! Forced systems with known periodic orbits and multipliers, for the orbit tools' tests and
-//! benchmarks (in the style of [`crate::test_problems`]: each problem comes with its exact or
+//! benchmarks (in the style of `crate::test_problems`: each problem comes with its exact or
 //! published answer, computed here without the shooting code).
 
 use super::linalg::Complex;
