@@ -1,6 +1,6 @@
 //! Jackson–Green elasto-plastic hemispherical contact with the Jackson–Chusoipin–Green residual.
 
-use super::ratio_law::InterferenceRatioLaw;
+use super::ratio_law::{fit_law_accessors, InterferenceRatioLaw};
 use std::f64::consts::PI;
 
 /// Interference ratio ω* below which Jackson–Green's load is Hertz's.
@@ -104,24 +104,7 @@ impl JacksonGreen {
 impl InterferenceRatioLaw for JacksonGreen {
     const HERTZ_LIMIT: f64 = JG_HERTZ_LIMIT;
 
-    #[inline(always)]
-    fn sphere(&self) -> (f64, f64, f64) {
-        (self.radius, self.modulus, self.yield_stress)
-    }
-
-    #[inline(always)]
-    fn critical(&self) -> (f64, f64) {
-        (self.critical_interference, self.critical_load)
-    }
-
-    #[inline(always)]
-    fn dimensionless_load(&self, ratio: f64) -> f64 {
-        JacksonGreen::dimensionless_load(self, ratio)
-    }
-
-    fn residual_ratio(ratio_max: f64) -> f64 {
-        JacksonGreen::residual_ratio(ratio_max)
-    }
+    fit_law_accessors!(JacksonGreen);
 
     fn unloading_exponent(_ratio_max: f64) -> f64 {
         1.5

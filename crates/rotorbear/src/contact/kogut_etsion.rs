@@ -1,6 +1,6 @@
 //! Kogut–Etsion elastic–plastic sphere-on-flat contact with Etsion–Kligerman–Kadin unloading.
 
-use super::ratio_law::InterferenceRatioLaw;
+use super::ratio_law::{fit_law_accessors, InterferenceRatioLaw};
 use std::f64::consts::PI;
 
 /// Kogut & Etsion, "Elastic–plastic contact analysis of a sphere and a rigid flat",
@@ -102,24 +102,7 @@ impl KogutEtsion {
 impl InterferenceRatioLaw for KogutEtsion {
     const HERTZ_LIMIT: f64 = 1.0;
 
-    #[inline(always)]
-    fn sphere(&self) -> (f64, f64, f64) {
-        (self.radius, self.modulus, self.yield_stress)
-    }
-
-    #[inline(always)]
-    fn critical(&self) -> (f64, f64) {
-        (self.critical_interference, self.critical_load)
-    }
-
-    #[inline(always)]
-    fn dimensionless_load(&self, ratio: f64) -> f64 {
-        KogutEtsion::dimensionless_load(self, ratio)
-    }
-
-    fn residual_ratio(ratio_max: f64) -> f64 {
-        KogutEtsion::residual_ratio(ratio_max)
-    }
+    fit_law_accessors!(KogutEtsion);
 
     fn unloading_exponent(ratio_max: f64) -> f64 {
         1.5 * ratio_max.powf(-0.0331)

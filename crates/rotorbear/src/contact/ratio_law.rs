@@ -24,6 +24,34 @@ pub(super) trait InterferenceRatioLaw {
     fn unloading_exponent(ratio_max: f64) -> f64;
 }
 
+/// The [`InterferenceRatioLaw`] methods every fit law writes alike, inside its `impl
+/// InterferenceRatioLaw for $law` block: the sphere and critical values from the law's fields
+/// (`radius`, `modulus`, `yield_stress`, `critical_interference`, `critical_load`) and the fit's
+/// own `dimensionless_load` and `residual_ratio`.
+macro_rules! fit_law_accessors {
+    ($law:ident) => {
+        #[inline(always)]
+        fn sphere(&self) -> (f64, f64, f64) {
+            (self.radius, self.modulus, self.yield_stress)
+        }
+
+        #[inline(always)]
+        fn critical(&self) -> (f64, f64) {
+            (self.critical_interference, self.critical_load)
+        }
+
+        #[inline(always)]
+        fn dimensionless_load(&self, ratio: f64) -> f64 {
+            $law::dimensionless_load(self, ratio)
+        }
+
+        fn residual_ratio(ratio_max: f64) -> f64 {
+            $law::residual_ratio(ratio_max)
+        }
+    };
+}
+pub(super) use fit_law_accessors;
+
 impl<L: InterferenceRatioLaw> ContactLaw for L {
     #[inline]
     fn evaluate(&self, delta: f64) -> Result<ContactEval, ContactFault> {

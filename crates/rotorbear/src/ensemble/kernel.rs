@@ -183,24 +183,41 @@ pub(super) trait Evaluator {
     );
 }
 
+/// Writes the signature of [`Evaluator::rhs`] (always inlined) around a body, inside an `impl
+/// Evaluator for …` block: `evaluator_rhs_fn!(self, rotors, law, t, y, dydt, record, step, stage
+/// { … })` (`self` and the argument names, or `_`, come from the caller, so the body can use
+/// them).
+macro_rules! evaluator_rhs_fn {
+    (
+        $this:ident, $rotors:ident, $law:ident, $t:ident, $y:ident, $dydt:ident, $record:ident,
+        $step:tt, $stage:tt $body:block
+    ) => {
+        #[inline(always)]
+        unsafe fn rhs<
+            E: $crate::ensemble::kernel::Eval,
+            C: $crate::ensemble::lane_contact::LaneContact,
+        >(
+            &mut $this,
+            $rotors: &mut $crate::ensemble::rotor_rhs::LaneRotors,
+            $law: &C,
+            $t: f64,
+            $y: &[$crate::ensemble::simd::PerLane; 4],
+            $dydt: &mut [$crate::ensemble::simd::PerLane; 4],
+            $record: bool,
+            $step: u64,
+            $stage: u8,
+        ) $body
+    };
+}
+pub(super) use evaluator_rhs_fn;
+
 /// The right-hand side and nothing else.
 pub(super) struct Plain;
 
 impl Evaluator for Plain {
-    #[inline(always)]
-    unsafe fn rhs<E: Eval, C: LaneContact>(
-        &mut self,
-        rotors: &mut LaneRotors,
-        law: &C,
-        t: f64,
-        y: &[PerLane; 4],
-        dydt: &mut [PerLane; 4],
-        record: bool,
-        _: u64,
-        _: u8,
-    ) {
+    evaluator_rhs_fn!(self, rotors, law, t, y, dydt, record, _, _ {
         E::rhs(rotors, law, t, y, dydt, record)
-    }
+    });
 }
 
 /// An [`Eval`] that calls one form of [`LaneRotors`]' right-hand side.

@@ -554,13 +554,7 @@ impl RotorBearing {
 /// `−ΔF/(M|δ̇|) n (n·w_pos)`, with `δ̇ = n·v + ω_c (−x sin θ + y cos θ)` (the saltation matrix of
 /// [`crate::solver::TangentRk4`]'s module docs with `g = δ_j − δ*`).
 impl Variational<4> for RotorBearing {
-    fn rhs_jacobian(
-        &mut self,
-        t: f64,
-        y: &[f64; 4],
-        dydt: &mut [f64; 4],
-        jacobian: &mut [[f64; 4]; 4],
-    ) -> std::result::Result<(), RotorFault> {
+    crate::solver::rhs_jacobian_fn!(self, t, y, dydt, jacobian; 4, RotorFault {
         let [cw, sw, cc, sc] = self.clock.at(t);
         let (mut fx, mut fy) = (0.0, 0.0);
         let (mut kxx, mut kxy, mut kyy) = (0.0, 0.0, 0.0);
@@ -592,7 +586,7 @@ impl Variational<4> for RotorBearing {
             [-kxy * inv_m, 0.0, -kyy * inv_m, -c],
         ];
         Ok(())
-    }
+    });
 
     fn saltation(
         &mut self,

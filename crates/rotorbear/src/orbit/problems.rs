@@ -3,7 +3,7 @@
 //! published answer, computed here without the shooting code).
 
 use super::linalg::Complex;
-use crate::solver::{OdeSystem, Variational};
+use crate::solver::{rhs_jacobian_fn, second_order_jacobian, OdeSystem, Variational};
 use std::convert::Infallible;
 use std::f64::consts::{PI, TAU};
 
@@ -156,20 +156,11 @@ impl OdeSystem<2> for ForcedDuffing {
 }
 
 impl Variational<2> for ForcedDuffing {
-    fn rhs_jacobian(
-        &mut self,
-        t: f64,
-        y: &[f64; 2],
-        d: &mut [f64; 2],
-        j: &mut [[f64; 2]; 2],
-    ) -> Result<(), Infallible> {
+    rhs_jacobian_fn!(self, t, y, d, j; 2, Infallible {
         let x = y[0];
-        *j = [
-            [0.0, 1.0],
-            [-self.linear - 3.0 * self.cubic * x * x, -self.damping],
-        ];
+        *j = second_order_jacobian(-self.linear - 3.0 * self.cubic * x * x, -self.damping);
         self.rhs(t, y, d)
-    }
+    });
 }
 
 /// The Mathieu equation `ẍ + (a − 2q cos 2t) x = 0`, state `[x, ẋ]`, period π.
@@ -215,19 +206,10 @@ impl OdeSystem<2> for Mathieu {
 }
 
 impl Variational<2> for Mathieu {
-    fn rhs_jacobian(
-        &mut self,
-        t: f64,
-        y: &[f64; 2],
-        d: &mut [f64; 2],
-        j: &mut [[f64; 2]; 2],
-    ) -> Result<(), Infallible> {
-        *j = [
-            [0.0, 1.0],
-            [-(self.a - 2.0 * self.q * (2.0 * t).cos()), 0.0],
-        ];
+    rhs_jacobian_fn!(self, t, y, d, j; 2, Infallible {
+        *j = second_order_jacobian(-(self.a - 2.0 * self.q * (2.0 * t).cos()), 0.0);
         self.rhs(t, y, d)
-    }
+    });
 }
 
 /// A forced oscillator linear on each side of x = 0:
@@ -448,19 +430,10 @@ impl OdeSystem<2> for PiecewiseOscillator {
 }
 
 impl Variational<2> for PiecewiseOscillator {
-    fn rhs_jacobian(
-        &mut self,
-        t: f64,
-        y: &[f64; 2],
-        d: &mut [f64; 2],
-        j: &mut [[f64; 2]; 2],
-    ) -> Result<(), Infallible> {
-        *j = [
-            [0.0, 1.0],
-            [-self.stiffness[Self::side(y[0])], -self.damping],
-        ];
+    rhs_jacobian_fn!(self, t, y, d, j; 2, Infallible {
+        *j = second_order_jacobian(-self.stiffness[Self::side(y[0])], -self.damping);
         self.rhs(t, y, d)
-    }
+    });
 
     /// A side change over the last step moved the acceleration at x = 0 by
     /// `Δ = −(s_new − s_old)` (the stiffness term vanishes there): `w_v += Δ w_x / v`.

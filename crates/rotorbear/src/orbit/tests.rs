@@ -545,15 +545,9 @@ impl crate::solver::OdeSystem<2> for WithoutSaltation {
     }
 }
 impl crate::solver::Variational<2> for WithoutSaltation {
-    fn rhs_jacobian(
-        &mut self,
-        t: f64,
-        y: &[f64; 2],
-        d: &mut [f64; 2],
-        j: &mut [[f64; 2]; 2],
-    ) -> Result<(), Self::Fault> {
+    crate::solver::rhs_jacobian_fn!(self, t, y, d, j; 2, Self::Fault {
         self.0.rhs_jacobian(t, y, d, j)
-    }
+    });
 }
 
 /// ẍ + 0.1ẋ + x + 0.3 sgn x = cos 0.8t: the restoring force jumps by 0.6 at x = 0, so the

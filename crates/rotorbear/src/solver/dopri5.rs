@@ -506,14 +506,7 @@ fn accepted_factor(
 }
 
 impl<const N: usize> Integrator<N> for Dopri5 {
-    fn integrate<S: OdeSystem<N>, K: StepSink<N, S>>(
-        &mut self,
-        sys: &mut S,
-        t0: f64,
-        y0: [f64; N],
-        t_end: f64,
-        sink: &mut K,
-    ) -> Result<([f64; N], SolverStats), SolveError<S::Fault>> {
+    super::integrate_fn!(self, sys, t0, y0, t_end, sink {
         let mut stats = SolverStats::default();
         let (mut t, mut y) = (t0, y0);
         let span = t_end - t0;
@@ -654,5 +647,5 @@ impl<const N: usize> Integrator<N> for Dopri5 {
             }
         }
         Ok((y, stats))
-    }
+    });
 }

@@ -17,7 +17,7 @@ mod variational;
 pub use dopri5::Dopri5;
 pub(crate) use illinois::Illinois;
 pub use rk4::Rk4;
-pub(crate) use variational::mat_vec;
+pub(crate) use variational::{mat_vec, rhs_jacobian_fn, second_order_jacobian};
 pub use variational::{TangentRk4, Variational};
 
 /// A first-order system `dy/dt = f(t, y)` with a fixed state dimension `N`.
@@ -219,6 +219,23 @@ pub trait StepSink<const N: usize, S: OdeSystem<N>> {
         Ok(())
     }
 }
+
+/// Writes the signature of [`Integrator::integrate`] around a body, inside an
+/// `impl<const N: usize> Integrator<N> for …` block: `integrate_fn!(self, sys, t0, y0, t_end,
+/// sink { … })` (`self` and the argument names come from the caller, so the body can use them).
+macro_rules! integrate_fn {
+    ($this:ident, $sys:ident, $t0:ident, $y0:ident, $t_end:ident, $sink:ident $body:block) => {
+        fn integrate<S: OdeSystem<N>, K: StepSink<N, S>>(
+            &mut $this,
+            $sys: &mut S,
+            $t0: f64,
+            $y0: [f64; N],
+            $t_end: f64,
+            $sink: &mut K,
+        ) -> Result<([f64; N], SolverStats), SolveError<S::Fault>> $body
+    };
+}
+use integrate_fn;
 
 /// A time integrator.
 pub trait Integrator<const N: usize> {

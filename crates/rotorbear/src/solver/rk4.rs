@@ -24,14 +24,7 @@ impl Rk4 {
 }
 
 impl<const N: usize> Integrator<N> for Rk4 {
-    fn integrate<S: OdeSystem<N>, K: StepSink<N, S>>(
-        &mut self,
-        sys: &mut S,
-        t0: f64,
-        y0: [f64; N],
-        t_end: f64,
-        sink: &mut K,
-    ) -> Result<([f64; N], SolverStats), SolveError<S::Fault>> {
+    super::integrate_fn!(self, sys, t0, y0, t_end, sink {
         let h = self.step;
         let n = ((t_end - t0) / h).round().max(0.0) as u64;
         sys.set_time_grid(t0, 0.5 * h);
@@ -88,5 +81,5 @@ impl<const N: usize> Integrator<N> for Rk4 {
             k1 = f1;
         }
         Ok((y, stats))
-    }
+    });
 }

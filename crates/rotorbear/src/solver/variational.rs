@@ -44,6 +44,27 @@ pub trait Variational<const N: usize>: OdeSystem<N> {
     }
 }
 
+/// Writes the signature of [`Variational::rhs_jacobian`] around a body, inside an
+/// `impl Variational<N> for …` block: `rhs_jacobian_fn!(self, t, y, dydt, jacobian; N, Fault {
+/// … })` (`self` and the argument names come from the caller, so the body can use them).
+macro_rules! rhs_jacobian_fn {
+    ($this:ident, $t:ident, $y:ident, $d:ident, $j:ident; $n:literal, $fault:ty $body:block) => {
+        fn rhs_jacobian(
+            &mut $this,
+            $t: f64,
+            $y: &[f64; $n],
+            $d: &mut [f64; $n],
+            $j: &mut [[f64; $n]; $n],
+        ) -> ::std::result::Result<(), $fault> $body
+    };
+}
+pub(crate) use rhs_jacobian_fn;
+
+/// The Jacobian of a second-order system in the state `[x, ẋ]`: `[[0, 1], [∂ẍ/∂x, ∂ẍ/∂ẋ]]`.
+pub(crate) fn second_order_jacobian(dacc_dx: f64, dacc_dv: f64) -> [[f64; 2]; 2] {
+    [[0.0, 1.0], [dacc_dx, dacc_dv]]
+}
+
 /// Fixed-step classical RK4 on a state and `K` deviation vectors.
 #[derive(Debug, Clone, Copy)]
 pub struct TangentRk4 {
@@ -192,16 +213,10 @@ mod tests {
         }
     }
     impl Variational<2> for Harmonic {
-        fn rhs_jacobian(
-            &mut self,
-            t: f64,
-            y: &[f64; 2],
-            d: &mut [f64; 2],
-            j: &mut [[f64; 2]; 2],
-        ) -> Result<(), ()> {
-            *j = [[0.0, 1.0], [-self.0 * self.0, 0.0]];
+        rhs_jacobian_fn!(self, t, y, d, j; 2, () {
+            *j = second_order_jacobian(-self.0 * self.0, 0.0);
             self.rhs(t, y, d)
-        }
+        });
     }
 
     #[test]

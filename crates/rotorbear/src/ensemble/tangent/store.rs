@@ -199,18 +199,7 @@ impl WindowKeeper {
 
 #[cfg(target_arch = "x86_64")]
 impl Evaluator for WindowKeeper {
-    #[inline(always)]
-    unsafe fn rhs<E: kernel::Eval, C: LaneContact>(
-        &mut self,
-        rotors: &mut LaneRotors,
-        law: &C,
-        t: f64,
-        y: &[PerLane; 4],
-        dydt: &mut [PerLane; 4],
-        record: bool,
-        step: u64,
-        stage: u8,
-    ) {
+    kernel::evaluator_rhs_fn!(self, rotors, law, t, y, dydt, record, step, stage {
         if step < self.store.first_step {
             return E::rhs(rotors, law, t, y, dydt, record);
         }
@@ -228,7 +217,7 @@ impl Evaluator for WindowKeeper {
         }
         self.store.keep(step, stage, sums);
         self.harvest(rotors, step, stage, t, y);
-    }
+    });
 }
 
 /// The stiffness part of [`LaneRotors::rhs_jacobian_avx`] as a [`BallHook`]: each
