@@ -260,6 +260,20 @@ fn finish(
 }
 
 #[cfg(test)]
+impl BallContact {
+    /// A test's series contact of two Komvopoulos–Ye laws.
+    pub(crate) fn komvopoulos_ye_series(
+        inner: &super::KomvopoulosYe,
+        outer: &super::KomvopoulosYe,
+    ) -> Self {
+        BallContact::Series {
+            inner: Law::KomvopoulosYe(inner.clone()),
+            outer: Law::KomvopoulosYe(outer.clone()),
+        }
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
     use crate::contact::komvopoulos_ye::Q_SMALL_LIMIT;
@@ -334,10 +348,7 @@ mod tests {
         // iterate's two forces and flipped by ≈ 2 % with the last bits of δ.
         let li = KomvopoulosYe::new(1.5e-3, 3.126e9, 2e7, 2.9);
         let lo = KomvopoulosYe::new(2.5e-3, 3.126e9, 2e7, 2.9);
-        let b = BallContact::Series {
-            inner: Law::KomvopoulosYe(li.clone()),
-            outer: Law::KomvopoulosYe(lo.clone()),
-        };
+        let b = BallContact::komvopoulos_ye_series(&li, &lo);
         let s_star = li.interference_at_q(Q_SMALL_LIMIT);
         let f_below = li.evaluate(s_star * (1.0 - 1e-12)).unwrap().force;
         let f_above = li.evaluate(s_star * (1.0 + 1e-12)).unwrap().force;
@@ -408,10 +419,7 @@ mod tests {
     fn the_bracketed_solve_balances_forces_for_unequal_komvopoulos_ye_contacts() {
         let li = KomvopoulosYe::new(1.5e-3, 3.126e9, 1.0e8, 2.9);
         let lo = KomvopoulosYe::new(2.5e-3, 3.126e9, 1.0e8, 2.9);
-        let b = BallContact::Series {
-            inner: Law::KomvopoulosYe(li.clone()),
-            outer: Law::KomvopoulosYe(lo.clone()),
-        };
+        let b = BallContact::komvopoulos_ye_series(&li, &lo);
         for d in [1e-7, 5e-6, 4e-5, 1e-4] {
             let e = b.evaluate(d).unwrap();
             let fi = li.evaluate(e.inner_interference).unwrap().force;

@@ -282,10 +282,7 @@ mod tests {
     fn series_levels_hold_each_race_boundary() {
         let inner = KomvopoulosYe::new(1e-3, 3e9, 1e6, 2.9);
         let outer = KomvopoulosYe::new(2e-3, 3e9, 1e6, 2.9);
-        let contact = BallContact::Series {
-            inner: Law::KomvopoulosYe(inner.clone()),
-            outer: Law::KomvopoulosYe(outer.clone()),
-        };
+        let contact = BallContact::komvopoulos_ye_series(&inner, &outer);
         let levels = regime_levels(&contact);
         // every level is a change of one race's regime, or (the upward jumps of Eq. 9 at
         // Q = 21 and of Eq. 10 at Q = 400) the δ at which a race's own interference reaches its
