@@ -85,6 +85,40 @@ pub(crate) fn mat_vec<const N: usize>(j: &[[f64; N]; N], v: &[f64; N]) -> [f64; 
     out
 }
 
+/// `out[v] = J·vs[v]` for every deviation vector.
+#[inline(always)]
+fn mat_vecs<const N: usize, const K: usize>(
+    j: &[[f64; N]; N],
+    vs: &[[f64; N]; K],
+    out: &mut [[f64; N]; K],
+) {
+    for (o, v) in out.iter_mut().zip(vs) {
+        *o = mat_vec(j, v);
+    }
+}
+
+/// The point of an RK4 stage: `tmp = y + a·k` and `wtmp[v] = deviations[v] + a·w[v]`.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // one index across several arrays reads as the formula
+fn stage_point<const N: usize, const K: usize>(
+    y: &[f64; N],
+    k: &[f64; N],
+    deviations: &[[f64; N]; K],
+    w: &[[f64; N]; K],
+    a: f64,
+    tmp: &mut [f64; N],
+    wtmp: &mut [[f64; N]; K],
+) {
+    for i in 0..N {
+        tmp[i] = y[i] + a * k[i];
+    }
+    for v in 0..K {
+        for i in 0..N {
+            wtmp[v][i] = deviations[v][i] + a * w[v][i];
+        }
+    }
+}
+
 impl TangentRk4 {
     /// RK4 with step `step` (s).
     pub fn new(step: f64) -> Self {
@@ -134,48 +168,19 @@ impl TangentRk4 {
             let t_next = t0 + (k + 1) as f64 * h;
             let err = |time| move |fault| SolveError::Rhs { time, fault };
             sys.rhs_jacobian(t, &y, &mut k1, &mut jac).map_err(err(t))?;
-            for v in 0..K {
-                w1[v] = mat_vec(&jac, &deviations[v]);
-            }
-            for i in 0..N {
-                tmp[i] = y[i] + 0.5 * h * k1[i];
-            }
-            for v in 0..K {
-                for i in 0..N {
-                    wtmp[v][i] = deviations[v][i] + 0.5 * h * w1[v][i];
-                }
-            }
+            mat_vecs(&jac, deviations, &mut w1);
+            stage_point(&y, &k1, deviations, &w1, 0.5 * h, &mut tmp, &mut wtmp);
             sys.rhs_jacobian(t_mid, &tmp, &mut k2, &mut jac)
                 .map_err(err(t_mid))?;
-            for v in 0..K {
-                w2[v] = mat_vec(&jac, &wtmp[v]);
-            }
-            for i in 0..N {
-                tmp[i] = y[i] + 0.5 * h * k2[i];
-            }
-            for v in 0..K {
-                for i in 0..N {
-                    wtmp[v][i] = deviations[v][i] + 0.5 * h * w2[v][i];
-                }
-            }
+            mat_vecs(&jac, &wtmp, &mut w2);
+            stage_point(&y, &k2, deviations, &w2, 0.5 * h, &mut tmp, &mut wtmp);
             sys.rhs_jacobian(t_mid, &tmp, &mut k3, &mut jac)
                 .map_err(err(t_mid))?;
-            for v in 0..K {
-                w3[v] = mat_vec(&jac, &wtmp[v]);
-            }
-            for i in 0..N {
-                tmp[i] = y[i] + h * k3[i];
-            }
-            for v in 0..K {
-                for i in 0..N {
-                    wtmp[v][i] = deviations[v][i] + h * w3[v][i];
-                }
-            }
+            mat_vecs(&jac, &wtmp, &mut w3);
+            stage_point(&y, &k3, deviations, &w3, h, &mut tmp, &mut wtmp);
             sys.rhs_jacobian(t_next, &tmp, &mut k4, &mut jac)
                 .map_err(err(t_next))?;
-            for v in 0..K {
-                w4[v] = mat_vec(&jac, &wtmp[v]);
-            }
+            mat_vecs(&jac, &wtmp, &mut w4);
             for i in 0..N {
                 y[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
             }
