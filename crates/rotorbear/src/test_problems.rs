@@ -8,8 +8,41 @@
 //! with its analytic steady state, the Lorenz system and the Hénon and logistic maps with their
 //! published largest Lyapunov exponents.
 
+use crate::case::Case;
 use crate::solver::OdeSystem;
 use std::convert::Infallible;
+
+/// The built-in case `paper-6804` with `settings` applied in order, each a key and its TOML
+/// value as [`Case::set`] takes them.
+///
+/// # Panics
+/// If a key or value is refused: a fixture's settings are fixed in the test that uses them.
+pub fn paper_6804_with(settings: &[(&str, &str)]) -> Case {
+    let mut case = Case::builtin("paper-6804").unwrap();
+    for (key, value) in settings {
+        case.set(key, value).unwrap();
+    }
+    case
+}
+
+/// Implements [`Variational`](crate::solver::Variational) for a smooth problem of dimension
+/// `$n` from its `jacobian(&self, state)` method and its [`OdeSystem::rhs`].
+macro_rules! variational_from_jacobian {
+    ($problem:ty, $n:literal) => {
+        impl crate::solver::Variational<$n> for $problem {
+            fn rhs_jacobian(
+                &mut self,
+                t: f64,
+                y: &[f64; $n],
+                d: &mut [f64; $n],
+                j: &mut [[f64; $n]; $n],
+            ) -> Result<(), Infallible> {
+                *j = self.jacobian(y);
+                self.rhs(t, y, d)
+            }
+        }
+    };
+}
 
 /// Damped, harmonically forced linear oscillator
 /// `ẍ + 2ζω_n ẋ + ω_n² x = (F/m) cos(Ω t)`, state `[x, ẋ]`.
@@ -197,22 +230,18 @@ impl TwoTone {
     }
 }
 
-impl crate::solver::Variational<3> for Lorenz {
-    fn rhs_jacobian(
-        &mut self,
-        t: f64,
-        y: &[f64; 3],
-        d: &mut [f64; 3],
-        j: &mut [[f64; 3]; 3],
-    ) -> Result<(), Infallible> {
-        *j = [
+impl Lorenz {
+    /// Jacobian ∂f_i/∂y_j of the right-hand side at state y.
+    pub fn jacobian(&self, y: &[f64; 3]) -> [[f64; 3]; 3] {
+        [
             [-self.sigma, self.sigma, 0.0],
             [self.rho - y[2], -1.0, -y[0]],
             [y[1], y[0], -self.beta],
-        ];
-        self.rhs(t, y, d)
+        ]
     }
 }
+
+variational_from_jacobian!(Lorenz, 3);
 
 /// Chirikov's standard map on the torus,
 /// `p' = p + K sin θ (mod 2π)`, `θ' = θ + p' (mod 2π)`, state `[θ, p]`.
@@ -273,24 +302,20 @@ impl OdeSystem<4> for HenonHeiles {
     }
 }
 
-impl crate::solver::Variational<4> for HenonHeiles {
-    fn rhs_jacobian(
-        &mut self,
-        t: f64,
-        s: &[f64; 4],
-        d: &mut [f64; 4],
-        j: &mut [[f64; 4]; 4],
-    ) -> Result<(), Infallible> {
+impl HenonHeiles {
+    /// Jacobian ∂f_i/∂s_j of the right-hand side at state s.
+    pub fn jacobian(&self, s: &[f64; 4]) -> [[f64; 4]; 4] {
         let [x, y, _, _] = *s;
-        *j = [
+        [
             [0.0, 0.0, 1.0, 0.0],
             [0.0, 0.0, 0.0, 1.0],
             [-1.0 - 2.0 * y, -2.0 * x, 0.0, 0.0],
             [-2.0 * x, -1.0 + 2.0 * y, 0.0, 0.0],
-        ];
-        self.rhs(t, s, d)
+        ]
     }
 }
+
+variational_from_jacobian!(HenonHeiles, 4);
 
 /// Two forced Duffing oscillators (uncoupled),
 /// `ẍ + c ẋ + a x + b x³ = F cos(Ω t)` per axis, state `[x, ẋ, y, ẏ]`.
@@ -359,21 +384,18 @@ impl OdeSystem<4> for Duffing {
     }
 }
 
-impl crate::solver::Variational<4> for Duffing {
-    fn rhs_jacobian(
-        &mut self,
-        t: f64,
-        s: &[f64; 4],
-        d: &mut [f64; 4],
-        j: &mut [[f64; 4]; 4],
-    ) -> Result<(), Infallible> {
-        *j = [[0.0; 4]; 4];
+impl Duffing {
+    /// Jacobian ∂f_i/∂s_j of the right-hand side at state s (independent of the time).
+    pub fn jacobian(&self, s: &[f64; 4]) -> [[f64; 4]; 4] {
+        let mut j = [[0.0; 4]; 4];
         for k in 0..2 {
             let x = s[2 * k];
             j[2 * k][2 * k + 1] = 1.0;
             j[2 * k + 1][2 * k] = -self.linear[k] - 3.0 * self.cubic[k] * x * x;
             j[2 * k + 1][2 * k + 1] = -self.damping[k];
         }
-        self.rhs(t, s, d)
+        j
     }
 }
+
+variational_from_jacobian!(Duffing, 4);
