@@ -127,8 +127,6 @@ pub fn period_test<const D: usize>(
     max_period: u32,
 ) -> PeriodTest {
     let used: Vec<usize> = (0..D).filter(|&i| scale[i] > 0.0).collect();
-    let mut residuals = Vec::new();
-    let mut period = None;
     let mut harmonics_n1 = 0;
     let n_pts = points.len();
     // harmonics such that a class of `len` points has ≥ 2 points per unknown
@@ -151,13 +149,8 @@ pub fn period_test<const D: usize>(
     let mut fit = FitScratch::default();
     let mut values: Vec<f64> = Vec::with_capacity(n_pts * used.len());
     let mut class: Vec<usize> = Vec::with_capacity(n_pts);
-    for n in 1..=max_period as usize {
-        if n_pts / n < 4 {
-            break;
-        }
-        let mut sum_sq = 0.0;
-        let mut count = 0usize;
-        for r in 0..n {
+    let (period, residuals) =
+        scan_periods(n_pts, used.len(), tolerance, max_period, |n, r, sum_sq| {
             class.clear();
             class.extend((r..n_pts).step_by(n));
             let len = class.len();
@@ -181,10 +174,40 @@ pub fn period_test<const D: usize>(
                     h -= 1;
                 }
                 for res in &fit.sum_sq {
-                    sum_sq += res;
+                    *sum_sq += res;
                 }
             }
-            count += len * used.len().max(1);
+            len
+        });
+    PeriodTest {
+        period,
+        residuals,
+        harmonics: harmonics_n1,
+        points: n_pts,
+    }
+}
+
+/// The search of [`period_test`] over n = 1 … `max_period` (while every residue class keeps
+/// ≥ 4 of the `n_pts` points): `class_fit(n, r, sum_sq)` fits residue class r mod n, adds its
+/// squared residuals (of `used` components each) to `sum_sq` and returns the class's size.
+/// Returns the first n whose relative residual is ≤ `tolerance` and the residuals up to it.
+fn scan_periods(
+    n_pts: usize,
+    used: usize,
+    tolerance: f64,
+    max_period: u32,
+    mut class_fit: impl FnMut(usize, usize, &mut f64) -> usize,
+) -> (Option<u32>, Vec<f64>) {
+    let mut residuals = Vec::new();
+    let mut period = None;
+    for n in 1..=max_period as usize {
+        if n_pts / n < 4 {
+            break;
+        }
+        let mut sum_sq = 0.0;
+        let mut count = 0usize;
+        for r in 0..n {
+            count += class_fit(n, r, &mut sum_sq) * used.max(1);
         }
         let rel = (sum_sq / count as f64).sqrt();
         residuals.push(rel);
@@ -193,12 +216,7 @@ pub fn period_test<const D: usize>(
             break;
         }
     }
-    PeriodTest {
-        period,
-        residuals,
-        harmonics: harmonics_n1,
-        points: n_pts,
-    }
+    (period, residuals)
 }
 
 /// Buffers of the class fits of [`period_test`], reused from class to class.
@@ -609,8 +627,6 @@ mod tests {
         max_period: u32,
     ) -> PeriodTest {
         let used: Vec<usize> = (0..D).filter(|&i| scale[i] > 0.0).collect();
-        let mut residuals = Vec::new();
-        let mut period = None;
         let mut harmonics_n1 = 0;
         let n_pts = points.len();
         // cos, sin of j·2π·phase for every point and harmonic, computed once for all n (each class
@@ -627,13 +643,8 @@ mod tests {
                 })
                 .collect()
         });
-        for n in 1..=max_period as usize {
-            if n_pts / n < 4 {
-                break;
-            }
-            let mut sum_sq = 0.0;
-            let mut count = 0usize;
-            for r in 0..n {
+        let (period, residuals) =
+            scan_periods(n_pts, used.len(), tolerance, max_period, |n, r, sum_sq| {
                 let idx: Vec<usize> = (r..n_pts).step_by(n).collect();
                 let phases: Option<Vec<&Harmonics>> =
                     trig.as_ref().map(|t| idx.iter().map(|&i| &t[i]).collect());
@@ -660,17 +671,10 @@ mod tests {
                     }
                 };
                 for res in &sum_sq_per_component {
-                    sum_sq += res;
+                    *sum_sq += res;
                 }
-                count += idx.len() * used.len().max(1);
-            }
-            let rel = (sum_sq / count as f64).sqrt();
-            residuals.push(rel);
-            if rel <= tolerance && period.is_none() {
-                period = Some(n as u32);
-                break;
-            }
-        }
+                idx.len()
+            });
         PeriodTest {
             period,
             residuals,
