@@ -22,6 +22,7 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use std::sync::Arc;
 
+#[derive(Default)]
 pub(super) struct FftCache {
     plan: Option<Arc<dyn RealToComplex<f64>>>,
     /// Hann window of length `plan.len()`.
@@ -36,14 +37,7 @@ pub(super) struct FftCache {
 }
 
 thread_local! {
-    static CACHE: RefCell<FftCache> = RefCell::new(FftCache {
-        plan: None,
-        window: Vec::new(),
-        gain: 0.0,
-        input: Vec::new(),
-        output: Vec::new(),
-        scratch: Vec::new(),
-    });
+    static CACHE: RefCell<FftCache> = RefCell::new(FftCache::default());
 }
 
 impl FftCache {
@@ -79,6 +73,7 @@ fn hann(n: usize) -> (Vec<f64>, f64) {
 
 /// Per-thread reuse for the complex FFT of a pair of real records: the planner, the plan, Hann
 /// window and buffers of the last length.
+#[derive(Default)]
 pub(super) struct PairCache {
     plan: Option<Arc<dyn Fft<f64>>>,
     /// Hann window of length `plan.len()`.
@@ -91,13 +86,7 @@ pub(super) struct PairCache {
 }
 
 thread_local! {
-    static PAIR: RefCell<PairCache> = RefCell::new(PairCache {
-        plan: None,
-        window: Vec::new(),
-        gain: 0.0,
-        buffer: Vec::new(),
-        scratch: Vec::new(),
-    });
+    static PAIR: RefCell<PairCache> = RefCell::new(PairCache::default());
 }
 
 impl PairCache {
