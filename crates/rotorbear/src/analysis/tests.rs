@@ -10,7 +10,7 @@ use super::*;
 use crate::case::Case;
 use crate::simulate::{run, Recorder, StoredSample};
 use crate::solver::{Integrator, Rk4, Sampler};
-use crate::test_problems::{Henon, LinearOscillator, Logistic, Lorenz, TwoTone};
+use crate::test_problems::{paper_6804_with, Henon, LinearOscillator, Logistic, Lorenz, TwoTone};
 
 fn within(value: f64, reference: f64, rel: f64) -> bool {
     (value - reference).abs() <= rel * reference.abs()
@@ -468,6 +468,30 @@ fn flow_samples<S: crate::solver::OdeSystem<4>>(
     out
 }
 
+/// The alignment indices of the flow `sys` from `(t0, y0)` (deviations scaled by `metric`, on
+/// `schedule`) and the analysis of `samples` under `settings` given them.
+fn analyze_with_indices<S: crate::solver::Variational<4>>(
+    sys: &mut S,
+    (t0, y0): (f64, [f64; 4]),
+    metric: [f64; 4],
+    schedule: RenormalisationSchedule,
+    samples: &[StoredSample],
+    settings: &AnalysisSettings,
+) -> (super::alignment::AlignmentIndices, AnalysisReport)
+where
+    S::Fault: std::fmt::Debug,
+{
+    let ind = flow_indices(sys, t0, y0, metric, schedule).unwrap();
+    let r = analyze_series(
+        samples,
+        settings,
+        Some(ind.lyapunov.clone()),
+        Some(ind.clone()),
+    )
+    .unwrap();
+    (ind, r)
+}
+
 fn autonomous_settings() -> AnalysisSettings {
     AnalysisSettings {
         clocks: Vec::new(),
@@ -485,26 +509,20 @@ fn henon_heiles_regular_and_chaotic_orbits_at_one_eighth() {
         assert!((HenonHeiles::energy(&x0) - 0.125).abs() < 1e-4);
         let (dt, t_end) = (0.01, 2000.0);
         let samples = flow_samples(&mut HenonHeiles, x0, 0.05, 0.0, t_end, [0, 2, 1, 3]);
-        let ind = flow_indices(
+        let schedule = RenormalisationSchedule {
+            step: dt,
+            steps_per_renormalisation: 10,
+            transient_renormalisations: 2000,
+            renormalisations: 18_000,
+        };
+        let (ind, r) = analyze_with_indices(
             &mut HenonHeiles,
-            0.0,
-            x0,
+            (0.0, x0),
             [1.0; 4],
-            RenormalisationSchedule {
-                step: dt,
-                steps_per_renormalisation: 10,
-                transient_renormalisations: 2000,
-                renormalisations: 18_000,
-            },
-        )
-        .unwrap();
-        let r = analyze_series(
+            schedule,
             &samples,
             &autonomous_settings(),
-            Some(ind.lyapunov.clone()),
-            Some(ind.clone()),
-        )
-        .unwrap();
+        );
         let c = &r.classification;
         let t = ind.sali_trend.clone().unwrap();
         eprintln!(
@@ -531,26 +549,20 @@ fn ueda_attractor_is_chaotic_with_exponent_0_10_and_weak_forcing_is_period_1() {
         let samples = flow_samples(&mut sys, x0, dt, t_start, t_end, [0, 1, 2, 3]);
         let s0 = samples[0];
         let scale = state_ranges(&samples);
-        let ind = flow_indices(
+        let schedule = RenormalisationSchedule {
+            step: dt,
+            steps_per_renormalisation: 20,
+            transient_renormalisations: 1000,
+            renormalisations: 9000,
+        };
+        let (ind, r) = analyze_with_indices(
             &mut sys,
-            s0.t,
-            s0.state,
+            (s0.t, s0.state),
             scale,
-            RenormalisationSchedule {
-                step: dt,
-                steps_per_renormalisation: 20,
-                transient_renormalisations: 1000,
-                renormalisations: 9000,
-            },
-        )
-        .unwrap();
-        let r = analyze_series(
+            schedule,
             &samples,
             &forcing_settings(period),
-            Some(ind.lyapunov.clone()),
-            Some(ind.clone()),
-        )
-        .unwrap();
+        );
         let c = &r.classification;
         eprintln!(
             "Ueda F = {forcing}: {} ({:.2}, {}), λ = {:.4}, votes {:?}",
@@ -591,26 +603,20 @@ fn sheared_torus_is_quasi_periodic_on_a_window_as_short_as_the_papers() {
     let samples = flow_samples(&mut sys, x0, dt, 0.0, t_end, [0, 1, 2, 3]);
     let scale = state_ranges(&samples);
     let intervals = (t_end / (10.0 * dt)) as usize;
-    let ind = flow_indices(
+    let schedule = RenormalisationSchedule {
+        step: dt,
+        steps_per_renormalisation: 10,
+        transient_renormalisations: intervals / 10,
+        renormalisations: intervals - intervals / 10,
+    };
+    let (ind, r) = analyze_with_indices(
         &mut sys,
-        0.0,
-        x0,
+        (0.0, x0),
         scale,
-        RenormalisationSchedule {
-            step: dt,
-            steps_per_renormalisation: 10,
-            transient_renormalisations: intervals / 10,
-            renormalisations: intervals - intervals / 10,
-        },
-    )
-    .unwrap();
-    let r = analyze_series(
+        schedule,
         &samples,
         &forcing_settings(std::f64::consts::TAU / omega),
-        Some(ind.lyapunov.clone()),
-        Some(ind.clone()),
-    )
-    .unwrap();
+    );
     let c = &r.classification;
     eprintln!(
         "sheared torus: {} ({:.2}, {}), finite-time λ = {:.4}, votes {:?}",
@@ -634,14 +640,11 @@ fn sheared_torus_is_quasi_periodic_on_a_window_as_short_as_the_papers() {
 fn rotor_saltation_matches_finite_differences_across_the_force_jump() {
     use crate::model::RotorBearing;
     use crate::solver::{OdeSystem, TangentRk4, Variational};
-    let mut case = Case::builtin("paper-6804").unwrap();
-    for (k, v) in [
+    let case = paper_6804_with(&[
         ("bearing.ball_count", "3"),
         ("speed.rpm", "0"),
         ("rotor.mass", "1.0"),
-    ] {
-        case.set(k, v).unwrap();
-    }
+    ]);
     let dt = case.solver.dt;
     let t_end = 900.0 * dt; // 30 ms
     let model = RotorBearing::from_case(&case).unwrap();
