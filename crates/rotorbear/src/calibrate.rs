@@ -188,11 +188,15 @@ pub fn calibrate_onset(case: &Case, spec: &OnsetCalibration) -> Result<Calibrate
 mod tests {
     use super::*;
 
+    /// The paper's case over 0.4 s: short undamped runs.
+    fn short_paper_case() -> Case {
+        crate::test_problems::paper_6804_with(&[("simulation.duration", "0.4")])
+    }
+
     #[test]
     fn the_onset_mass_found_is_the_first_elastoplastic_mass() {
         // Independent check by a plain scan on a 0.05 kg grid, short undamped runs.
-        let mut case = Case::builtin("paper-6804").unwrap();
-        case.set("simulation.duration", "0.4").unwrap();
+        let case = short_paper_case();
         let mut sims = 0;
         let m = onset_mass(&case, (0.2, 2.5), 0.01, &mut sims)
             .unwrap()
@@ -205,8 +209,7 @@ mod tests {
 
     #[test]
     fn calibration_brackets_and_hits_the_target() {
-        let mut case = Case::builtin("paper-6804").unwrap();
-        case.set("simulation.duration", "0.4").unwrap();
+        let case = short_paper_case();
         let spec = OnsetCalibration {
             parameter: "contact.yield_stress".into(),
             bracket: (50e6, 60e6),
