@@ -4,6 +4,7 @@
 
 use rotorbear::case::Case;
 use rotorbear::simulate::{self, Observer, Recorder, Sample};
+use rotorbear::test_problems::paper_6804_with;
 use std::f64::consts::PI;
 
 fn paper() -> Case {
@@ -116,15 +117,12 @@ impl Observer for Energy {
 
 #[test]
 fn undamped_hertz_rotor_at_rest_conserves_energy() {
-    let mut case = paper();
-    for (k, v) in [
+    let case = paper_6804_with(&[
         ("contact.law", "hertz"),
         ("speed.rpm", "0"),
         ("simulation.duration", "1"),
         ("simulation.initial_state", "[1e-9, 0.0, 3e-6, 0.0]"),
-    ] {
-        case.set(k, v).unwrap();
-    }
+    ]);
     let n = case.bearing.ball_count as usize;
     let e = 1.0 / ((1.0 - 0.09) / 200e9 + (1.0 - 0.46f64.powi(2)) / 2.5e9);
     let mut obs = Energy {
@@ -195,16 +193,23 @@ fn damped_spectrum_at_2500_rpm_peaks_at_the_ball_pass_frequency() {
     );
 }
 
+/// The runs (nothing recorded) of the paper case damped at 100 N·s/m over 0.5 s and of the
+/// same case with `variant` (keys and values as [`Case::set`] takes them) applied.
+fn damped_and_variant(variant: &[(&str, &str)]) -> (simulate::RunReport, simulate::RunReport) {
+    let base = paper_6804_with(&[("rotor.damping", "100"), ("simulation.duration", "0.5")]);
+    let mut other = base.clone();
+    for (k, v) in variant {
+        other.set(k, v).unwrap();
+    }
+    let a = simulate::run(&base, &mut Recorder::new(f64::INFINITY, 1)).unwrap();
+    let b = simulate::run(&other, &mut Recorder::new(f64::INFINITY, 1)).unwrap();
+    (a, b)
+}
+
 #[test]
 fn groove_geometry_runs_and_is_stiffer_than_sphere_on_flat() {
     // A conforming groove spreads the load: less deflection than the paper's sphere-on-flat.
-    let mut flat = paper();
-    flat.set("rotor.damping", "100").unwrap();
-    flat.set("simulation.duration", "0.5").unwrap();
-    let mut groove = flat.clone();
-    groove.set("contact.geometry", "groove").unwrap();
-    let a = simulate::run(&flat, &mut Recorder::new(f64::INFINITY, 1)).unwrap();
-    let b = simulate::run(&groove, &mut Recorder::new(f64::INFINITY, 1)).unwrap();
+    let (a, b) = damped_and_variant(&[("contact.geometry", "groove")]);
     assert!(
         b.steady.x_mean < a.steady.x_mean,
         "{} vs {}",
@@ -216,14 +221,8 @@ fn groove_geometry_runs_and_is_stiffer_than_sphere_on_flat() {
 
 #[test]
 fn adaptive_and_fixed_step_runs_agree_on_the_damped_paper_case() {
-    let mut rk4 = paper();
-    rk4.set("rotor.damping", "100").unwrap();
-    rk4.set("simulation.duration", "0.5").unwrap();
-    let mut dp = rk4.clone();
-    dp.set("solver.method", "dopri5").unwrap();
-    dp.set("solver.tolerance", "1e-9").unwrap();
-    let a = simulate::run(&rk4, &mut Recorder::new(f64::INFINITY, 1)).unwrap();
-    let b = simulate::run(&dp, &mut Recorder::new(f64::INFINITY, 1)).unwrap();
+    // a: fixed-step RK4, b: DOPRI5
+    let (a, b) = damped_and_variant(&[("solver.method", "dopri5"), ("solver.tolerance", "1e-9")]);
     let rel = (a.steady.x_mean - b.steady.x_mean).abs() / a.steady.x_mean;
     assert!(
         rel < 1e-7,
@@ -241,13 +240,7 @@ fn adaptive_and_fixed_step_runs_agree_on_the_damped_paper_case() {
 
 #[test]
 fn clearance_unloads_the_upper_balls_and_lowers_the_rotor() {
-    let mut base = paper();
-    base.set("rotor.damping", "100").unwrap();
-    base.set("simulation.duration", "0.5").unwrap();
-    let mut loose = base.clone();
-    loose.set("bearing.clearance", "5e-6").unwrap();
-    let a = simulate::run(&base, &mut Recorder::new(f64::INFINITY, 1)).unwrap();
-    let b = simulate::run(&loose, &mut Recorder::new(f64::INFINITY, 1)).unwrap();
+    let (a, b) = damped_and_variant(&[("bearing.clearance", "5e-6")]);
     // With a clearance c the rotor must travel c further before the balls carry the load, and
     // fewer balls share it, so it sits lower by more than c.
     assert!(
@@ -443,17 +436,14 @@ fn modes_frequencies_match_the_free_decay_of_a_lightly_damped_rotor() {
     // Split at 2500 rpm (its modes lie well below the ball-pass line) against the mean over
     // the cage positions; whole at rest against the one cage position it sits at.
     for (sharing, rpm, positions) in [("split", "2500", 24), ("whole", "0", 1)] {
-        let mut case = paper();
-        for (k, v) in [
+        let mut case = paper_6804_with(&[
             ("contact.deflection_sharing", sharing),
             ("speed.rpm", rpm),
             ("rotor.mass", "1.42"),
             ("rotor.unbalance_eccentricity", "0"),
             ("rotor.damping", "3"),
             ("simulation.duration", "1.2"),
-        ] {
-            case.set(k, v).unwrap();
-        }
+        ]);
         let m = rotorbear::modes::linear_modes(&case, positions).unwrap();
         let x0 = m.static_displacement_m.x;
         // Start 2 % off the equilibrium in x and y: small against the static deflection (the

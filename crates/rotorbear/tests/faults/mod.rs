@@ -9,6 +9,7 @@
 use rotorbear::analysis::{self, spectrum::Spectrum, AnalysisReport};
 use rotorbear::case::{Case, Defect, DefectProfile, FaultBody, Waviness};
 use rotorbear::simulate;
+use rotorbear::test_problems::paper_6804_with;
 
 const SHAFT: f64 = 2500.0 / 60.0;
 const BPFO: f64 = 198.6;
@@ -17,18 +18,14 @@ const TWO_BSF: f64 = 307.1;
 const FTF: f64 = 18.06;
 
 fn base() -> Case {
-    let mut case = Case::builtin("paper-6804").unwrap();
-    for (k, v) in [
+    paper_6804_with(&[
         ("rotor.damping", "100"),
         ("simulation.duration", "0.6"),
         ("analysis.lyapunov", "false"),
         ("analysis.zero_one", "false"),
         // above every defect frequency: the impacts' broadband content is demodulated
         ("analysis.envelope_band", "[600, 3000]"),
-    ] {
-        case.set(k, v).unwrap();
-    }
-    case
+    ])
 }
 
 fn defect(race: FaultBody) -> Defect {
@@ -79,6 +76,29 @@ fn near(f: f64, target: f64, r: &AnalysisReport) -> bool {
     (f - target).abs() <= r.spectrum.resolution_hz
 }
 
+/// The analyses of the healthy base case and of the base case with one defect on `race`.
+fn healthy_and_defective(race: FaultBody) -> (AnalysisReport, AnalysisReport) {
+    let mut case = base();
+    case.bearing.defects.push(defect(race));
+    (analyse(&base()), analyse(&case))
+}
+
+/// The raw amplitudes near `f` (m) of the healthy run and of the faulty run `r`.
+fn raw_amplitudes(healthy: &AnalysisReport, r: &AnalysisReport, f: f64) -> (f64, f64) {
+    (
+        amplitude_near(&healthy.spectrum_bins, f),
+        amplitude_near(&r.spectrum_bins, f),
+    )
+}
+
+/// Asserts that every frequency of `lines` is one of the three largest envelope lines of `r`.
+fn assert_envelope_leads(r: &AnalysisReport, lines: [f64; 3]) {
+    let env = top_envelope(r, 3);
+    for f in lines {
+        assert!(env.iter().any(|&e| near(e, f, r)), "{f} Hz not in {env:?}");
+    }
+}
+
 #[test]
 fn zero_size_faults_reproduce_the_fault_free_run_bit_for_bit() {
     let mut case = Case::builtin("paper-6804").unwrap();
@@ -116,10 +136,7 @@ fn zero_size_faults_reproduce_the_fault_free_run_bit_for_bit() {
 
 #[test]
 fn an_outer_race_defect_puts_bpfo_on_top_of_the_raw_and_envelope_spectra() {
-    let healthy = analyse(&base());
-    let mut case = base();
-    case.bearing.defects.push(defect(FaultBody::Outer));
-    let r = analyse(&case);
+    let (healthy, r) = healthy_and_defective(FaultBody::Outer);
     let raw = &r.spectrum.dominant_lines[0];
     assert!(
         near(raw.frequency_hz, BPFO, &r),
@@ -131,10 +148,7 @@ fn an_outer_race_defect_puts_bpfo_on_top_of_the_raw_and_envelope_spectra() {
     assert!(near(env[1], 2.0 * BPFO, &r), "envelope: {env:?}");
     // the healthy bearing's varying compliance also has a BPF line; the defect's impacts add
     // its harmonics: 2·BPFO grows several-fold
-    let (h2, d2) = (
-        amplitude_near(&healthy.spectrum_bins, 2.0 * BPFO),
-        amplitude_near(&r.spectrum_bins, 2.0 * BPFO),
-    );
+    let (h2, d2) = raw_amplitudes(&healthy, &r, 2.0 * BPFO);
     assert!(d2 > 3.0 * h2, "2·BPFO {d2:e} vs healthy {h2:e}");
     let label = &r.envelope.as_ref().unwrap().dominant_lines[0].label;
     assert_eq!(label, "BPFO");
@@ -142,42 +156,24 @@ fn an_outer_race_defect_puts_bpfo_on_top_of_the_raw_and_envelope_spectra() {
 
 #[test]
 fn an_inner_race_defect_shows_bpfi_with_shaft_sidebands() {
-    let healthy = analyse(&base());
-    let mut case = base();
-    case.bearing.defects.push(defect(FaultBody::Inner));
-    let r = analyse(&case);
+    let (healthy, r) = healthy_and_defective(FaultBody::Inner);
     // raw: BPFI and both ±1X sidebands appear where the healthy bearing has none
     for f in [BPFI - SHAFT, BPFI, BPFI + SHAFT] {
-        let (h, d) = (
-            amplitude_near(&healthy.spectrum_bins, f),
-            amplitude_near(&r.spectrum_bins, f),
-        );
+        let (h, d) = raw_amplitudes(&healthy, &r, f);
         assert!(d > 20.0 * h, "{f} Hz: {d:e} vs healthy {h:e}");
     }
     // envelope: the load zone modulates the impacts once per revolution, so 1X, BPFI and
     // BPFI − 1X lead
-    let env = top_envelope(&r, 3);
-    for f in [SHAFT, BPFI, BPFI - SHAFT] {
-        assert!(env.iter().any(|&e| near(e, f, &r)), "{f} Hz not in {env:?}");
-    }
+    assert_envelope_leads(&r, [SHAFT, BPFI, BPFI - SHAFT]);
 }
 
 #[test]
 fn a_ball_defect_shows_twice_the_ball_spin_frequency_with_cage_sidebands() {
-    let healthy = analyse(&base());
-    let mut case = base();
-    case.bearing.defects.push(defect(FaultBody::Ball));
-    let r = analyse(&case);
-    let (h, d) = (
-        amplitude_near(&healthy.spectrum_bins, TWO_BSF),
-        amplitude_near(&r.spectrum_bins, TWO_BSF),
-    );
+    let (healthy, r) = healthy_and_defective(FaultBody::Ball);
+    let (h, d) = raw_amplitudes(&healthy, &r, TWO_BSF);
     assert!(d > 20.0 * h, "2×BSF {d:e} vs healthy {h:e}");
     // envelope: the ball carries its defect round the load zone once per cage revolution
-    let env = top_envelope(&r, 3);
-    for f in [FTF, TWO_BSF, TWO_BSF - FTF] {
-        assert!(env.iter().any(|&e| near(e, f, &r)), "{f} Hz not in {env:?}");
-    }
+    assert_envelope_leads(&r, [FTF, TWO_BSF, TWO_BSF - FTF]);
 }
 
 #[test]
@@ -193,11 +189,8 @@ fn inner_race_waviness_excites_the_orders_of_the_linear_theory() {
         let mut case = base();
         case.bearing.waviness.push(wave(FaultBody::Inner, order));
         let r = analyse(&case);
-        let (h, d, o) = (
-            amplitude_near(&healthy.spectrum_bins, f),
-            amplitude_near(&r.spectrum_bins, f),
-            amplitude_near(&r.spectrum_bins, other),
-        );
+        let (h, d) = raw_amplitudes(&healthy, &r, f);
+        let o = amplitude_near(&r.spectrum_bins, other);
         assert!(d > 20.0 * h, "order {order}: {f} Hz {d:e} vs healthy {h:e}");
         assert!(
             d > 10.0 * o,

@@ -8,6 +8,7 @@ pub mod cases;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use rotorbear::case::Case;
+use rotorbear::test_problems::paper_6804_with;
 use rotorbear::Error;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
@@ -420,8 +421,7 @@ impl<S: rotorbear::solver::OdeSystem<4>> rotorbear::solver::StepSink<4, S> for D
 /// and DOPRI5 stalled at t = 1.724 ms with steps of 2·10⁻¹¹ s (77 315 accepted and 18 546
 /// rejected steps to get there) until the step budget stopped it.
 fn groove_komvopoulos_ye_case_113() -> Case {
-    let mut c = Case::builtin("paper-6804").unwrap();
-    for (k, v) in [
+    paper_6804_with(&[
         ("rotor.mass", "1.0972755509203322"),
         ("speed.rpm", "3.0889441245495025e4"),
         ("materials.ball.youngs_modulus", "4.9201436796696815e10"),
@@ -436,26 +436,29 @@ fn groove_komvopoulos_ye_case_113() -> Case {
         ("simulation.duration", "2.081e-3"),
         ("solver.tolerance", "3.9123272033699837e-10"),
         ("solver.absolute_tolerance", "3.9123272033699837e-16"),
-    ] {
-        c.set(k, v).unwrap();
-    }
-    c
+    ])
 }
 
-#[test]
-fn groove_komvopoulos_ye_case_113_reaches_the_end_and_agrees_with_fine_rk4() {
-    use rotorbear::model::RotorBearing;
-    use rotorbear::solver::{Dopri5, Integrator, Rk4};
-    let c = groove_komvopoulos_ye_case_113();
-    let t_end = c.simulation.duration;
-    let y0 = c.simulation.initial_state;
-    let mut model = RotorBearing::from_case(&c).unwrap();
-    let mut dopri = Dopri5::new(
+/// DOPRI5 with the tolerances and largest step of case `c` and its step budget for `t_end`.
+fn case_dopri5(c: &Case, t_end: f64) -> rotorbear::solver::Dopri5 {
+    let mut dopri = rotorbear::solver::Dopri5::new(
         c.solver.tolerance,
         c.solver.absolute_tolerance,
         c.solver.max_step,
     );
     dopri.max_steps = c.step_budget(t_end);
+    dopri
+}
+
+#[test]
+fn groove_komvopoulos_ye_case_113_reaches_the_end_and_agrees_with_fine_rk4() {
+    use rotorbear::model::RotorBearing;
+    use rotorbear::solver::{Integrator, Rk4};
+    let c = groove_komvopoulos_ye_case_113();
+    let t_end = c.simulation.duration;
+    let y0 = c.simulation.initial_state;
+    let mut model = RotorBearing::from_case(&c).unwrap();
+    let mut dopri = case_dopri5(&c, t_end);
     let (y, stats) = dopri
         .integrate(&mut model, 0.0, y0, t_end, &mut Discard)
         .expect("DOPRI5 reaches the end");
@@ -499,9 +502,8 @@ fn groove_komvopoulos_ye_case_113_reaches_the_end_and_agrees_with_fine_rk4() {
 #[test]
 fn groove_komvopoulos_ye_case_1968_has_separate_levels_and_reaches_the_end() {
     use rotorbear::model::RotorBearing;
-    use rotorbear::solver::{Dopri5, Integrator};
-    let mut c = Case::builtin("paper-6804").unwrap();
-    for (k, v) in [
+    use rotorbear::solver::Integrator;
+    let c = paper_6804_with(&[
         ("rotor.mass", "5.603900212274638e-1"),
         ("speed.rpm", "1.863827319719344e4"),
         ("materials.ball.youngs_modulus", "1.6848686780038306e11"),
@@ -516,9 +518,7 @@ fn groove_komvopoulos_ye_case_1968_has_separate_levels_and_reaches_the_end() {
         ("simulation.duration", "3.771e-3"),
         ("solver.tolerance", "8.285781089157472e-7"),
         ("solver.absolute_tolerance", "8.285781089157472e-13"),
-    ] {
-        c.set(k, v).unwrap();
-    }
+    ]);
     let mut model = RotorBearing::from_case(&c).unwrap();
     let levels = model.switch_levels().to_vec();
     for pair in levels.windows(2) {
@@ -530,12 +530,7 @@ fn groove_komvopoulos_ye_case_1968_has_separate_levels_and_reaches_the_end() {
         );
     }
     let t_end = c.simulation.duration;
-    let mut dopri = Dopri5::new(
-        c.solver.tolerance,
-        c.solver.absolute_tolerance,
-        c.solver.max_step,
-    );
-    dopri.max_steps = c.step_budget(t_end);
+    let mut dopri = case_dopri5(&c, t_end);
     let (_, stats) = dopri
         .integrate(
             &mut model,
