@@ -21,69 +21,88 @@ use crate::{
     Spectrum, TimeSeries, Waterfall,
 };
 
-/// Time history: x and y against time in two panels, steady window shaded (Figs. 3, 4).
-pub fn render_timeseries(
-    ts: &TimeSeries,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    TimeFig(ts).render(opts, path)
+/// Defines the public entry points that take one figure input: each item
+/// `name(input: Type) => spec;` becomes `pub fn name(input, opts, path)` rendering `spec`.
+macro_rules! render_fns {
+    ($($(#[$doc:meta])* $name:ident($input:ident: $ty:ty) => $spec:expr;)+) => {
+        $(
+            $(#[$doc])*
+            pub fn $name(
+                $input: $ty,
+                opts: &FigureOptions,
+                path: impl AsRef<Path>,
+            ) -> Result<(), PlotError> {
+                $spec.render(opts, path)
+            }
+        )+
+    };
 }
 
-/// Orbit: y against x over the steady window, equal scales.
-pub fn render_orbit(
-    ts: &TimeSeries,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    OrbitFig(ts).render(opts, path)
-}
+render_fns! {
+    /// Time history: x and y against time in two panels, steady window shaded (Figs. 3, 4).
+    render_timeseries(ts: &TimeSeries) => TimeFig(ts);
 
-/// Phase portraits x–ẋ and y–ẏ over the steady window, side by side.
-pub fn render_phase(
-    ts: &TimeSeries,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    PhaseFig(ts).render(opts, path)
-}
+    /// Orbit: y against x over the steady window, equal scales.
+    render_orbit(ts: &TimeSeries) => OrbitFig(ts);
 
-/// Poincaré maps: x–ẋ and y–ẏ section points, one row per clock.
-pub fn render_poincare(
-    sets: &[PoincareSet],
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    PoincareFig(sets).render(opts, path)
-}
+    /// Phase portraits x–ẋ and y–ẏ over the steady window, side by side.
+    render_phase(ts: &TimeSeries) => PhaseFig(ts);
 
-/// Amplitude spectra of x and y with labelled lines (1X, ball pass, harmonics).
-pub fn render_spectrum(
-    s: &Spectrum,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    let figure = Figure::Spectrum;
-    SpectrumFig {
-        spectrum: s,
-        figure,
-    }
-    .render(opts, path)
-}
+    /// Poincaré maps: x–ẋ and y–ẏ section points, one row per clock.
+    render_poincare(sets: &[PoincareSet]) => PoincareFig(sets);
 
-/// Envelope spectra of x and y (band-pass, Hilbert envelope, FFT: `envelope.csv`) with the
-/// bearing's characteristic frequencies (FTF, BPFO, BPFI, BSF, 2×BSF) as labelled lines.
-pub fn render_envelope_spectrum(
-    s: &Spectrum,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    let figure = Figure::Envelope;
-    SpectrumFig {
-        spectrum: s,
-        figure,
-    }
-    .render(opts, path)
+    /// Amplitude spectra of x and y with labelled lines (1X, ball pass, harmonics).
+    render_spectrum(s: &Spectrum) => SpectrumFig { spectrum: s, figure: Figure::Spectrum };
+
+    /// Envelope spectra of x and y (band-pass, Hilbert envelope, FFT: `envelope.csv`) with the
+    /// bearing's characteristic frequencies (FTF, BPFO, BPFI, BSF, 2×BSF) as labelled lines.
+    render_envelope_spectrum(s: &Spectrum) => SpectrumFig { spectrum: s, figure: Figure::Envelope };
+
+    /// Bifurcation diagram (Figs. 7, 12): peak dots of x and y against the sweep parameter,
+    /// coloured by motion class when `b.classes` is given. Dots are merged per pixel, so a
+    /// 2000-value sweep with 200 peaks each draws in well under a second.
+    render_bifurcation(b: &Bifurcation) => BifurcationFig::new(b);
+
+    /// Waterfall diagram (Figs. 5, 10): amplitude spectra of x and y stacked along the sweep
+    /// parameter as 3-D lines with hidden parts removed; at most 60 slices are drawn, evenly
+    /// spread. `opts.xlim` limits the parameter, `opts.fmax` the frequency.
+    render_waterfall(w: &Waterfall) => Waterfall3d(w);
+
+    /// Waterfall as a heat map: frequency against the sweep parameter, colour = amplitude
+    /// on a log scale spanning four decades below the maximum (viridis).
+    render_waterfall_heatmap(w: &Waterfall) => Heatmap(w);
+
+    /// Peak-to-peak amplitude of x and y against the sweep parameter (Figs. 6, 11).
+    render_peak_to_peak(p: &PeakToPeak) => PeakToPeakFig(p);
+
+    /// Largest number of balls in elastoplastic contact against the sweep parameter (Fig. 16).
+    render_elastoplastic_balls(e: &ElastoplasticBalls) => BallsFig(e);
+
+    /// Motion class over two swept parameters, one coloured cell per grid point.
+    render_regime_map(r: &RegimeMap) => RegimeFig(r);
+
+    /// Campbell diagram: natural frequencies (with their range over the ball positions shaded)
+    /// against shaft speed, the excitation lines (1X, BPF, 2BPF) and their crossings, the
+    /// predicted critical speeds.
+    render_campbell(d: &NaturalFrequencies) => ModesFig { d, figure: Figure::Campbell };
+
+    /// Natural frequencies against rotor mass with the ball-pass line and the predicted resonance
+    /// masses where they cross.
+    render_natural_frequencies(d: &NaturalFrequencies) => ModesFig { d, figure: Figure::NaturalFrequencies };
+
+    /// Force against interference of one or more contact laws, loading and unloading.
+    render_contact_curves(curves: &[ContactCurve]) => ContactFig(curves);
+
+    /// Residual depth against angle of the inner and outer race.
+    render_race_profiles(profiles: &RaceProfiles) => RaceFig(profiles);
+
+    /// Run-up (or coast-down) figure: per-revolution amplitude of x and y against the
+    /// instantaneous shaft speed, critical speeds dashed.
+    render_run_up(run_up: &RunUp) => RunUpFig(run_up);
+
+    /// Order-tracked waterfall: x spectra over windows of shaft revolutions, orders against speed,
+    /// natural frequencies as the curves order = 60 f/N (circles where they cross 1X).
+    render_order_waterfall(w: &OrderWaterfall) => OrderFig(w);
 }
 
 /// The paper's panel (Figs. 8, 9, 13–15): (a) orbit; (b) phase portraits, (c) Poincaré maps
@@ -114,124 +133,4 @@ pub fn render_panel_cases(
     path: impl AsRef<Path>,
 ) -> Result<(), PlotError> {
     PanelCasesFig { cases, axis }.render(opts, path)
-}
-
-/// Bifurcation diagram (Figs. 7, 12): peak dots of x and y against the sweep parameter,
-/// coloured by motion class when `b.classes` is given. Dots are merged per pixel, so a
-/// 2000-value sweep with 200 peaks each draws in well under a second.
-pub fn render_bifurcation(
-    b: &Bifurcation,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    BifurcationFig::new(b).render(opts, path)
-}
-
-/// Waterfall diagram (Figs. 5, 10): amplitude spectra of x and y stacked along the sweep
-/// parameter as 3-D lines with hidden parts removed; at most 60 slices are drawn, evenly
-/// spread. `opts.xlim` limits the parameter, `opts.fmax` the frequency.
-pub fn render_waterfall(
-    w: &Waterfall,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    Waterfall3d(w).render(opts, path)
-}
-
-/// Waterfall as a heat map: frequency against the sweep parameter, colour = amplitude
-/// on a log scale spanning four decades below the maximum (viridis).
-pub fn render_waterfall_heatmap(
-    w: &Waterfall,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    Heatmap(w).render(opts, path)
-}
-
-/// Peak-to-peak amplitude of x and y against the sweep parameter (Figs. 6, 11).
-pub fn render_peak_to_peak(
-    p: &PeakToPeak,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    PeakToPeakFig(p).render(opts, path)
-}
-
-/// Largest number of balls in elastoplastic contact against the sweep parameter (Fig. 16).
-pub fn render_elastoplastic_balls(
-    e: &ElastoplasticBalls,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    BallsFig(e).render(opts, path)
-}
-
-/// Motion class over two swept parameters, one coloured cell per grid point.
-pub fn render_regime_map(
-    r: &RegimeMap,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    RegimeFig(r).render(opts, path)
-}
-
-/// Campbell diagram: natural frequencies (with their range over the ball positions shaded)
-/// against shaft speed, the excitation lines (1X, BPF, 2BPF) and their crossings, the
-/// predicted critical speeds.
-pub fn render_campbell(
-    d: &NaturalFrequencies,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    let figure = Figure::Campbell;
-    ModesFig { d, figure }.render(opts, path)
-}
-
-/// Natural frequencies against rotor mass with the ball-pass line and the predicted resonance
-/// masses where they cross.
-pub fn render_natural_frequencies(
-    d: &NaturalFrequencies,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    let figure = Figure::NaturalFrequencies;
-    ModesFig { d, figure }.render(opts, path)
-}
-
-/// Force against interference of one or more contact laws, loading and unloading.
-pub fn render_contact_curves(
-    curves: &[ContactCurve],
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    ContactFig(curves).render(opts, path)
-}
-
-/// Residual depth against angle of the inner and outer race.
-pub fn render_race_profiles(
-    profiles: &RaceProfiles,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    RaceFig(profiles).render(opts, path)
-}
-
-/// Run-up (or coast-down) figure: per-revolution amplitude of x and y against the
-/// instantaneous shaft speed, critical speeds dashed.
-pub fn render_run_up(
-    run_up: &RunUp,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    RunUpFig(run_up).render(opts, path)
-}
-
-/// Order-tracked waterfall: x spectra over windows of shaft revolutions, orders against speed,
-/// natural frequencies as the curves order = 60 f/N (circles where they cross 1X).
-pub fn render_order_waterfall(
-    w: &OrderWaterfall,
-    opts: &FigureOptions,
-    path: impl AsRef<Path>,
-) -> Result<(), PlotError> {
-    OrderFig(w).render(opts, path)
 }
