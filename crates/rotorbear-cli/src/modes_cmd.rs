@@ -4,7 +4,7 @@ use crate::args::{resolve_case, ModesArgs};
 use crate::output::OutputDir;
 use crate::CliError;
 use rotorbear::case::Case;
-use rotorbear::modes::{self, point_json, Modes, Prediction};
+use rotorbear::modes::{self, point_json, Modes, Pair, Prediction, Stiffness};
 use rotorbear_plot::{
     self as plot, Axis, Crossing, Excitation, FigureOptions, Format, ModeLine, ModePoint,
     NaturalFrequencies, SweepParameter,
@@ -131,16 +131,7 @@ fn write_scan(
         key
     );
     for (v, m) in values.iter().zip(scan) {
-        let (k, lo, hi) = (
-            m.stiffness_n_per_m,
-            m.stiffness_min_n_per_m,
-            m.stiffness_max_n_per_m,
-        );
-        let (f, fl, fh) = (
-            m.natural_frequencies_hz,
-            m.natural_frequencies_min_hz,
-            m.natural_frequencies_max_hz,
-        );
+        let ((k, lo, hi), (f, fl, fh)) = mean_and_range(m);
         let _ = writeln!(
             csv,
             "{v:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{}",
@@ -287,19 +278,27 @@ fn figure_data(
     }
 }
 
+/// The mean, smallest and largest stiffness and natural frequencies of one point over its
+/// cage positions: `((k, k_min, k_max), (f, f_min, f_max))`.
+fn mean_and_range(m: &Modes) -> ((Stiffness, Stiffness, Stiffness), (Pair, Pair, Pair)) {
+    (
+        (
+            m.stiffness_n_per_m,
+            m.stiffness_min_n_per_m,
+            m.stiffness_max_n_per_m,
+        ),
+        (
+            m.natural_frequencies_hz,
+            m.natural_frequencies_min_hz,
+            m.natural_frequencies_max_hz,
+        ),
+    )
+}
+
 /// The terminal description of one point.
 fn describe(case: &rotorbear::case::Case, m: &Modes) -> String {
     let mut s = String::new();
-    let (k, lo, hi) = (
-        m.stiffness_n_per_m,
-        m.stiffness_min_n_per_m,
-        m.stiffness_max_n_per_m,
-    );
-    let (f, fl, fh) = (
-        m.natural_frequencies_hz,
-        m.natural_frequencies_min_hz,
-        m.natural_frequencies_max_hz,
-    );
+    let ((k, lo, hi), (f, fl, fh)) = mean_and_range(m);
     let _ = writeln!(
         s,
         "{} ({} deflection, {:?} law): M = {} kg, {} rpm; mean over {} cage positions across one ball spacing (range)",
