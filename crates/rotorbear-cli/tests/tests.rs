@@ -287,11 +287,7 @@ fn sweeps_are_byte_identical_on_one_thread_and_many() {
 fn shards_merge_into_the_single_machine_tables() {
     let dir = tempfile::tempdir().unwrap();
     let whole = dir.path().join("whole");
-    assert!(rotorbear("")
-        .args(small_sweep_args(&whole))
-        .output()
-        .status
-        .success());
+    rotorbear("").args(small_sweep_args(&whole)).ok();
     let mut shard_dirs = Vec::new();
     for k in 1..=3 {
         let d = dir.path().join(format!("shard-{k}"));
@@ -328,7 +324,7 @@ fn shards_merge_into_the_single_machine_tables() {
         "--shard".into(),
         "2/3".into(),
     ]);
-    assert!(rotorbear("").args(&args).output().status.success());
+    rotorbear("").args(&args).ok();
     rotorbear("merge")
         .out(dir.path().join("m3"))
         .arg(&shard_dirs[0])
@@ -495,11 +491,7 @@ fn a_sweep_runs_through_a_real_slurm_job_array_and_merges_like_a_local_run() {
     };
     let dir = tempfile::tempdir().unwrap();
     let local = dir.path().join("local");
-    assert!(rotorbear("")
-        .args(small_sweep_args(&local))
-        .output()
-        .status
-        .success());
+    rotorbear("").args(small_sweep_args(&local)).ok();
     let cluster = dir.path().join("cluster");
     let mut args = small_sweep_args(&cluster);
     args[0] = "slurm".into();

@@ -199,6 +199,9 @@ impl RunSource<'_> {
     }
 }
 
+/// One of the figures drawn from the time series alone (time history, orbit, phase).
+type TimeSeriesRender = fn(&TimeSeries, &plot::FigureOptions, &Path) -> Result<(), plot::PlotError>;
+
 /// The figures of the run in `dir`: its summary.json and analysis.json from the directory,
 /// the time series, spectrum and sections from `memory` when given, else from its files.
 pub(crate) fn plot_run_with(
@@ -248,17 +251,14 @@ pub(crate) fn plot_run_with(
     let mut written = Vec::new();
     for f in figures {
         let files = match f {
-            Figure::Timeseries => {
+            Figure::Timeseries | Figure::Orbit | Figure::Phase => {
                 let ts = src.timeseries(f)?;
-                write(f, dir, req, &title, &|o, p| plot::render_timeseries(&ts, o, p))?
-            }
-            Figure::Orbit => {
-                let ts = src.timeseries(f)?;
-                write(f, dir, req, &title, &|o, p| plot::render_orbit(&ts, o, p))?
-            }
-            Figure::Phase => {
-                let ts = src.timeseries(f)?;
-                write(f, dir, req, &title, &|o, p| plot::render_phase(&ts, o, p))?
+                let render: TimeSeriesRender = match f {
+                    Figure::Timeseries => |ts, o, p| plot::render_timeseries(ts, o, p),
+                    Figure::Orbit => |ts, o, p| plot::render_orbit(ts, o, p),
+                    _ => |ts, o, p| plot::render_phase(ts, o, p),
+                };
+                write(f, dir, req, &title, &|o, p| render(&ts, o, p))?
             }
             Figure::Poincare => {
                 let sets = src.poincare(f)?;

@@ -114,6 +114,13 @@ fn sigkill_at_twenty_seeded_moments_then_resume_gives_byte_identical_tables() {
     assert!(finishing >= 6, "{finishing} kills during finalisation");
 }
 
+/// Appends `bytes` to the file at `path`.
+fn append_to(path: &Path, bytes: &[u8]) {
+    use std::io::Write;
+    let mut f = std::fs::OpenOptions::new().append(true).open(path).unwrap();
+    f.write_all(bytes).unwrap();
+}
+
 /// Overwrites one digit in the rows of `task` (0-based data line) of a CSV.
 fn change_a_digit(path: &Path, line: usize) {
     let mut bytes = std::fs::read(path).unwrap();
@@ -171,26 +178,12 @@ fn damaged_rows_found_on_resume_are_re_run_never_merged() {
         ),
         (
             "a torn .progress entry",
-            |d| {
-                use std::io::Write;
-                let mut f = std::fs::OpenOptions::new()
-                    .append(true)
-                    .open(d.join(".progress"))
-                    .unwrap();
-                f.write_all(b"3 4096 81").unwrap();
-            },
+            |d| append_to(&d.join(".progress"), b"3 4096 81"),
             None,
         ),
         (
             "a garbage .progress entry",
-            |d| {
-                use std::io::Write;
-                let mut f = std::fs::OpenOptions::new()
-                    .append(true)
-                    .open(d.join(".progress"))
-                    .unwrap();
-                f.write_all(b"3 1 2 3 4 5 zz zz zz zz zz\n").unwrap();
-            },
+            |d| append_to(&d.join(".progress"), b"3 1 2 3 4 5 zz zz zz zz zz\n"),
             Some("an entry is unreadable"),
         ),
     ];
