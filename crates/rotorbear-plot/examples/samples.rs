@@ -35,64 +35,50 @@ impl Samples {
             title: Some(t.to_string()),
             ..Default::default()
         };
-        let p = |f: Figure| self.dir.join(f.file_name(format));
-        if want(Figure::Timeseries) {
-            render_timeseries(ts, &o(run), p(Figure::Timeseries))?;
-        }
-        if want(Figure::Orbit) {
-            render_orbit(ts, &o(run), p(Figure::Orbit))?;
-        }
-        if want(Figure::Phase) {
-            render_phase(ts, &o(run), p(Figure::Phase))?;
-        }
-        if want(Figure::Poincare) {
-            render_poincare(pc, &o(run), p(Figure::Poincare))?;
-        }
-        if want(Figure::Spectrum) {
-            render_spectrum(sp, &o(run), p(Figure::Spectrum))?;
-        }
-        if want(Figure::Panel) {
-            render_panel(ts, &pc[0], sp, &o(run), p(Figure::Panel))?;
-        }
-        if want(Figure::Bifurcation) {
-            render_bifurcation(
-                &fixtures::bifurcation(400, 60),
-                &o(sweep),
-                p(Figure::Bifurcation),
-            )?;
-        }
+        // Draws figure `f` with the options `opts` when it is wanted.
+        let draw =
+            |f: Figure,
+             opts: &FigureOptions,
+             render: &dyn Fn(&FigureOptions, PathBuf) -> Result<(), PlotError>| {
+                if want(f) {
+                    render(opts, self.dir.join(f.file_name(format)))
+                } else {
+                    Ok(())
+                }
+            };
+        draw(Figure::Timeseries, &o(run), &|o, p| {
+            render_timeseries(ts, o, p)
+        })?;
+        draw(Figure::Orbit, &o(run), &|o, p| render_orbit(ts, o, p))?;
+        draw(Figure::Phase, &o(run), &|o, p| render_phase(ts, o, p))?;
+        draw(Figure::Poincare, &o(run), &|o, p| render_poincare(pc, o, p))?;
+        draw(Figure::Spectrum, &o(run), &|o, p| render_spectrum(sp, o, p))?;
+        draw(Figure::Panel, &o(run), &|o, p| {
+            render_panel(ts, &pc[0], sp, o, p)
+        })?;
+        draw(Figure::Bifurcation, &o(sweep), &|o, p| {
+            render_bifurcation(&fixtures::bifurcation(400, 60), o, p)
+        })?;
         let wf = fixtures::waterfall(47);
         let wf_opts = FigureOptions {
             fmax: Some(800.0),
             ..o(sweep)
         };
-        if want(Figure::Waterfall) {
-            render_waterfall(&wf, &wf_opts, p(Figure::Waterfall))?;
-        }
-        if want(Figure::WaterfallHeatmap) {
-            render_waterfall_heatmap(&wf, &wf_opts, p(Figure::WaterfallHeatmap))?;
-        }
-        if want(Figure::PeakToPeak) {
-            render_peak_to_peak(
-                &fixtures::peak_to_peak(93),
-                &o(sweep),
-                p(Figure::PeakToPeak),
-            )?;
-        }
-        if want(Figure::ElastoplasticBalls) {
-            render_elastoplastic_balls(
-                &fixtures::elastoplastic_balls(93),
-                &o(sweep),
-                p(Figure::ElastoplasticBalls),
-            )?;
-        }
-        if want(Figure::RegimeMap) {
-            render_regime_map(
-                &fixtures::regime_map(40, 30),
-                &o("6804 polymer bearing"),
-                p(Figure::RegimeMap),
-            )?;
-        }
+        draw(Figure::Waterfall, &wf_opts, &|o, p| {
+            render_waterfall(&wf, o, p)
+        })?;
+        draw(Figure::WaterfallHeatmap, &wf_opts, &|o, p| {
+            render_waterfall_heatmap(&wf, o, p)
+        })?;
+        draw(Figure::PeakToPeak, &o(sweep), &|o, p| {
+            render_peak_to_peak(&fixtures::peak_to_peak(93), o, p)
+        })?;
+        draw(Figure::ElastoplasticBalls, &o(sweep), &|o, p| {
+            render_elastoplastic_balls(&fixtures::elastoplastic_balls(93), o, p)
+        })?;
+        draw(Figure::RegimeMap, &o("6804 polymer bearing"), &|o, p| {
+            render_regime_map(&fixtures::regime_map(40, 30), o, p)
+        })?;
         Ok(())
     }
 
