@@ -188,6 +188,25 @@ pub fn claims(root: &Path) -> Result<Vec<Claim>> {
 /// A judged claim handed to the list: (claim, paper's value, found, agrees).
 type Push<'a> = dyn FnMut(&str, &str, String, bool) + 'a;
 
+/// Pushes the claim `claim` (the paper says `paper`) about a value the study may not find:
+/// shown by `show`, or as `none` when not found; it holds when found and `holds` of it.
+fn push_found(
+    push: &mut Push,
+    claim: &str,
+    paper: &str,
+    found: Option<f64>,
+    show: impl Fn(f64) -> String,
+    none: &str,
+    holds: impl Fn(f64) -> bool,
+) {
+    push(
+        claim,
+        paper,
+        found.map(show).unwrap_or_else(|| none.into()),
+        found.is_some_and(holds),
+    );
+}
+
 fn spectral_claims(root: &Path, push: &mut Push) {
     let lines = dominant_lines(&detail_dir(root, "mass", 1.46));
     for (label, paper) in [
@@ -197,25 +216,28 @@ fn spectral_claims(root: &Path, push: &mut Push) {
         ("1X", 41.6),
     ] {
         let f = lines.iter().find(|(_, l)| l == label).map(|(f, _)| *f);
-        push(
+        push_found(
+            push,
             &format!("spectral line {label} at 2500 rpm (M = 1.46 kg)"),
             &format!("{paper} Hz"),
-            f.map(|f| format!("{f:.2} Hz"))
-                .unwrap_or_else(|| "not among the dominant lines".into()),
-            f.is_some_and(|f| (f - paper).abs() <= 0.01 * paper),
+            f,
+            |f| format!("{f:.2} Hz"),
+            "not among the dominant lines",
+            |f| (f - paper).abs() <= 0.01 * paper,
         );
     }
 }
 
 fn mass_claims(mass: &[Point], push: &mut Push) {
     let onset = mass.iter().find(|r| r.balls > 0).map(|r| r.param);
-    push(
+    push_found(
+        push,
         "elastoplastic onset mass (2500 rpm)",
         "1.46 kg",
-        onset
-            .map(|m| format!("{m:.2} kg"))
-            .unwrap_or_else(|| "none up to 2.5 kg".into()),
-        onset.is_some_and(|m| (m - 1.46).abs() <= 0.011),
+        onset,
+        |m| format!("{m:.2} kg"),
+        "none up to 2.5 kg",
+        |m| (m - 1.46).abs() <= 0.011,
     );
     let elastic_below = mass
         .iter()
@@ -281,13 +303,14 @@ fn speed_claims(speed: &[Point], push: &mut Push) {
         (cy - 10050.0).abs() <= 250.0,
     );
     let first = speed.iter().find(|r| r.balls > 0).map(|r| r.param);
-    push(
+    push_found(
+        push,
         "first elastoplastic ball (1.42 kg)",
         "4950 rpm",
-        first
-            .map(|s| format!("{s:.0} rpm"))
-            .unwrap_or_else(|| "none up to 20 000 rpm".into()),
-        first.is_some_and(|s| (s - 4950.0).abs() <= 50.0),
+        first,
+        |s| format!("{s:.0} rpm"),
+        "none up to 20 000 rpm",
+        |s| (s - 4950.0).abs() <= 50.0,
     );
     // the smallest speed from which every grid speed has an elastoplastic ball
     let from = match speed.last() {
@@ -301,11 +324,13 @@ fn speed_claims(speed: &[Point], push: &mut Push) {
         }
         _ => None,
     };
-    push(
+    push_found(
+        push,
         "elastoplastic contact at every speed from",
         "9600 rpm",
-        from.map(|s| format!("{s:.0} rpm"))
-            .unwrap_or_else(|| "never".into()),
-        from.is_some_and(|s| (s - 9600.0).abs() <= 100.0),
+        from,
+        |s| format!("{s:.0} rpm"),
+        "never",
+        |s| (s - 9600.0).abs() <= 100.0,
     );
 }
