@@ -164,23 +164,19 @@ pub fn claims(root: &Path) -> Result<Vec<Claim>> {
     spectral_claims(root, &mut push);
     mass_claims(&mass, &mut push);
     speed_claims(&speed, &mut push);
-    for (m, class) in MASS_CLAIMS {
-        let got = Motion::of(&detail_dir(root, "mass", *m));
-        push(
-            &format!("motion at {m} kg, 2500 rpm"),
-            class,
-            got.text(),
-            got.label == *class,
-        );
-    }
-    for (n, class) in SPEED_CLAIMS {
-        let got = Motion::of(&detail_dir(root, "speed", *n));
-        push(
-            &format!("motion at {n} rpm, 1.42 kg"),
-            class,
-            got.text(),
-            got.label == *class,
-        );
+    for (sweep, claims, at) in [
+        ("mass", MASS_CLAIMS, "kg, 2500 rpm"),
+        ("speed", SPEED_CLAIMS, "rpm, 1.42 kg"),
+    ] {
+        for (value, class) in claims {
+            let got = Motion::of(&detail_dir(root, sweep, *value));
+            push(
+                &format!("motion at {value} {at}"),
+                class,
+                got.text(),
+                got.label == *class,
+            );
+        }
     }
     Ok(out)
 }
