@@ -66,8 +66,7 @@ impl Rng {
 #[test]
 fn sigkill_at_twenty_seeded_moments_then_resume_gives_byte_identical_tables() {
     let dir = tempfile::tempdir().unwrap();
-    let reference = dir.path().join("reference");
-    assert_ok(&run(&quick_sweep(&reference), None), "reference");
+    let reference = reference_sweep(dir.path());
     // the step count is right: a kill at the last step interrupts the run, one later does not
     assert_killed(
         &run(&quick_sweep(&dir.path().join("last")), Some(DURABLE_STEPS)),
@@ -114,6 +113,14 @@ fn sigkill_at_twenty_seeded_moments_then_resume_gives_byte_identical_tables() {
     assert!(finishing >= 6, "{finishing} kills during finalisation");
 }
 
+/// Runs the quick sweep uninterrupted into `<dir>/reference`: the tables an interrupted or
+/// damaged run must end with.
+fn reference_sweep(dir: &Path) -> PathBuf {
+    let reference = dir.join("reference");
+    assert_ok(&run(&quick_sweep(&reference), None), "reference");
+    reference
+}
+
 /// Appends `bytes` to the file at `path`.
 fn append_to(path: &Path, bytes: &[u8]) {
     use std::io::Write;
@@ -144,8 +151,7 @@ fn change_a_digit(path: &Path, line: usize) {
 #[test]
 fn damaged_rows_found_on_resume_are_re_run_never_merged() {
     let dir = tempfile::tempdir().unwrap();
-    let reference = dir.path().join("reference");
-    assert_ok(&run(&quick_sweep(&reference), None), "reference");
+    let reference = reference_sweep(dir.path());
     // killed once tasks 0–2 are recorded and task 3's points row is written
     let stop = 1 + 3 * 6 + 1;
     type Damage = fn(&Path);
@@ -382,8 +388,7 @@ fn a_full_disk_stops_the_sweep_cleanly_and_it_resumes_to_identical_tables() {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
-    let reference = dir.path().join("reference");
-    assert_ok(&run(&quick_sweep(&reference), None), "reference");
+    let reference = reference_sweep(dir.path());
     let tables: u64 = std::fs::read_dir(&reference)
         .unwrap()
         .map(|e| e.unwrap().metadata().unwrap().len())
@@ -419,8 +424,7 @@ fn a_read_only_output_directory_is_a_clear_error_that_touches_nothing() {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
-    let reference = dir.path().join("reference");
-    assert_ok(&run(&quick_sweep(&reference), None), "reference");
+    let reference = reference_sweep(dir.path());
     let out = fs.path().join("sweep");
     assert_killed(&run(&quick_sweep(&out), Some(14)), "midway");
     let before = snapshot(&out);
