@@ -19,14 +19,10 @@
 set -euo pipefail
 REPEATS=${1:-3}
 SPAN=${2:-0.2}
-HERE=$(cd "$(dirname "$0")" && pwd)
-ROOT=$(cd "$HERE/../.." && pwd)
-TARGET=${CARGO_TARGET_DIR:-$ROOT/target}
+# shellcheck source=bench/peers/setup.sh
+. "$(dirname "$0")/setup.sh"
 (cd "$ROOT" && cargo build --release -q -p rotorbear --example long_run)
 RB="$TARGET/release/examples/long_run"
-PY=${PYTHON:-python3}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores; $($PY -c 'import numpy,scipy,sys;print(f"python {sys.version.split()[0]}, numpy {numpy.__version__}, scipy {scipy.__version__}")')"
 "$RB" 2 rk4 $((3 * REPEATS)) > "$tmp/rb_rk4.jsonl"

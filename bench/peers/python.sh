@@ -15,13 +15,9 @@
 set -euo pipefail
 REPEATS=${1:-15}
 SPAN=${2:-0.2}
-HERE=$(cd "$(dirname "$0")" && pwd)
-ROOT=$(cd "$HERE/../.." && pwd)
-TARGET=${CARGO_TARGET_DIR:-$ROOT/target}
+# shellcheck source=bench/peers/setup.sh
+. "$(dirname "$0")/setup.sh"
 (cd "$ROOT" && cargo build --release -q -p rotorbear-cli)
-PY=${PYTHON:-python3}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 "$PY" "$HERE/paper_model.py" rk45 --duration "$SPAN" --repeats 3 > "$tmp/rk45.json"
 "$PY" - "$TARGET/release/rotorbear" "$REPEATS" "$tmp" "$SPAN" <<'PYEOF'
 import json, statistics, subprocess, sys, time
