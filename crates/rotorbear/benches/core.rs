@@ -138,16 +138,8 @@ fn sweep(c: &mut Criterion) {
     assert_eq!(cases.len(), 231);
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10).measurement_time(Duration::from_secs(30));
-    let spec = rotorbear::sweep::SweepSpec {
-        case: base.clone(),
-        grid: rotorbear::sweep::Grid::new(
-            vec![rotorbear::sweep::Axis::parse("rotor.mass=0.2:2.5:0.01", &base).unwrap()],
-            false,
-        )
-        .unwrap(),
-        follow: rotorbear::sweep::Follow::None,
-        point: rotorbear::sweep::PointOptions::default(),
-    };
+    let spec =
+        rotorbear::sweep::SweepSpec::one_axis(base.clone(), "rotor.mass=0.2:2.5:0.01").unwrap();
     assert_eq!(spec.grid.len(), 231);
     let scratch =
         std::env::temp_dir().join(format!("rotorbear-bench-sweep-{}", std::process::id()));
@@ -216,16 +208,8 @@ fn ensemble(c: &mut Criterion) {
     let mut base = paper();
     base.set("analysis.lyapunov", "false").unwrap();
     base.set("analysis.zero_one", "false").unwrap();
-    let spec = rotorbear::sweep::SweepSpec {
-        case: base.clone(),
-        grid: rotorbear::sweep::Grid::new(
-            vec![rotorbear::sweep::Axis::parse("rotor.mass=1.0:2.26:0.02", &base).unwrap()],
-            false,
-        )
-        .unwrap(),
-        follow: rotorbear::sweep::Follow::None,
-        point: rotorbear::sweep::PointOptions::default(),
-    };
+    let spec =
+        rotorbear::sweep::SweepSpec::one_axis(base.clone(), "rotor.mass=1.0:2.26:0.02").unwrap();
     assert_eq!(spec.grid.len(), 64);
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)

@@ -580,6 +580,15 @@ pub(crate) fn solve_error(
     }
 }
 
+/// The built-in `paper-6804` case cut to `duration` (s, as a case file writes it): the tests'
+/// short run.
+#[cfg(test)]
+pub(crate) fn short_paper_case(duration: &str) -> Case {
+    let mut case = Case::builtin("paper-6804").unwrap();
+    case.set("simulation.duration", duration).unwrap();
+    case
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -610,8 +619,7 @@ mod tests {
     fn a_summary_reads_back_as_it_was_written() {
         let dir = std::env::temp_dir().join(format!("rotorbear-summary-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let mut case = Case::builtin("paper-6804").unwrap();
-        case.set("simulation.duration", "0.02").unwrap();
+        let mut case = short_paper_case("0.02");
         for ramp in [false, true] {
             if ramp {
                 case.set("speed.profile", "\"ramp\"").unwrap();
@@ -654,8 +662,7 @@ mod tests {
     /// samples it allows for rounding, without growing it; an adaptive run reserves none.
     #[test]
     fn a_fixed_step_recorder_is_reserved_for_its_run() {
-        let mut case = Case::builtin("paper-6804").unwrap();
-        case.set("simulation.duration", "0.05").unwrap();
+        let mut case = short_paper_case("0.05");
         for (start, stride) in [(0.0, 1), (0.02, 1), (0.0175, 3), (f64::NEG_INFINITY, 4)] {
             let mut rec = Recorder::for_run(&case, start, stride);
             let reserved = rec.samples.capacity();

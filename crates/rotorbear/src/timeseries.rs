@@ -542,13 +542,11 @@ pub fn read(format: Format, path: &Path) -> Result<Columns> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::Case;
     use crate::simulate::{self, Observers, Recorder};
 
     #[test]
     fn parquet_holds_exactly_the_csv_samples_across_row_groups() {
-        let mut case = Case::builtin("paper-6804").unwrap();
-        case.set("simulation.duration", "0.05").unwrap();
+        let mut case = crate::simulate::short_paper_case("0.05");
         case.set("rotor.mass", "1.6").unwrap();
         let dir = std::env::temp_dir().join(format!("rotorbear-ts-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();

@@ -25,6 +25,7 @@ pub use bearing::{Bearing, CageKinematics};
 pub use contact::{Contact, ContactGeometry, ContactLawKind, DeflectionSharing};
 pub use faults::{Defect, DefectProfile, FaultBody, Waviness};
 pub use materials::{Material, Materials};
+pub use overrides::dotted_keys;
 pub use rotor::Rotor;
 pub use simulation::Simulation;
 pub use solver::{Solver, SolverMethod};

@@ -4,32 +4,49 @@ use super::speed::OPTIONAL_SPEED_KEYS;
 use super::Case;
 use crate::{Error, Result};
 
+/// The dotted keys (`rotor.mass`) of the leaves of a tree of tables that `keep` accepts,
+/// depth first in each table's order. `entries` gives a node's (name, child) pairs, or `None`
+/// for a leaf.
+pub fn dotted_keys<'a, V>(
+    root: &'a V,
+    entries: &dyn Fn(&'a V) -> Option<Vec<(&'a String, &'a V)>>,
+    keep: &dyn Fn(&V) -> bool,
+) -> Vec<String> {
+    fn walk<'a, V>(
+        prefix: &str,
+        v: &'a V,
+        entries: &dyn Fn(&'a V) -> Option<Vec<(&'a String, &'a V)>>,
+        keep: &dyn Fn(&V) -> bool,
+        out: &mut Vec<String>,
+    ) {
+        match entries(v) {
+            Some(children) => {
+                for (k, v) in children {
+                    let p = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    walk(&p, v, entries, keep, out);
+                }
+            }
+            None if keep(v) => out.push(prefix.to_string()),
+            None => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk("", root, entries, keep, &mut out);
+    out
+}
+
 impl Case {
     /// Every dotted key of the schema whose value is a number, e.g. `rotor.mass`.
     pub fn numeric_keys(&self) -> Vec<String> {
-        fn walk(prefix: &str, v: &toml::Value, out: &mut Vec<String>) {
-            match v {
-                toml::Value::Table(t) => {
-                    for (k, v) in t {
-                        let p = if prefix.is_empty() {
-                            k.clone()
-                        } else {
-                            format!("{prefix}.{k}")
-                        };
-                        walk(&p, v, out);
-                    }
-                }
-                toml::Value::Float(_) | toml::Value::Integer(_) => out.push(prefix.to_string()),
-                _ => {}
-            }
-        }
-        let mut out = Vec::new();
-        walk(
-            "",
+        dotted_keys(
             &toml::Value::try_from(self).expect("serialisable"),
-            &mut out,
-        );
-        out
+            &|v| v.as_table().map(|t| t.iter().collect()),
+            &|v| v.is_float() || v.is_integer(),
+        )
     }
 
     /// Applies one `KEY=VALUE` override; VALUE is read as a TOML value (a number, `true`, a

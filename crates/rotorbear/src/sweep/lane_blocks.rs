@@ -112,24 +112,13 @@ pub(crate) fn run_point_block(spec: &SweepSpec, first: u64, end: u64) -> Vec<Vec
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sweep::{Axis, Follow, Grid, PointOptions};
 
     #[test]
     fn lane_blocks_give_the_rows_of_the_scalar_points_whatever_the_block_split() {
-        let mut case = Case::builtin("paper-6804").unwrap();
-        case.set("simulation.duration", "0.3").unwrap();
+        let mut case = crate::simulate::short_paper_case("0.3");
         case.set("rotor.damping", "30").unwrap();
         // 0.0 kg fails validation: an error row inside a block
-        let spec = SweepSpec {
-            grid: Grid::new(
-                vec![Axis::parse("rotor.mass=1.2,0.0,1.5,1.8,2.1,2.4", &case).unwrap()],
-                false,
-            )
-            .unwrap(),
-            case,
-            follow: Follow::None,
-            point: PointOptions::default(),
-        };
+        let spec = SweepSpec::one_axis(case, "rotor.mass=1.2,0.0,1.5,1.8,2.1,2.4").unwrap();
         // the timing table (index 4) holds wall times
         let text = |rows: Vec<Vec<PointResult>>| -> Vec<String> {
             let rows: Vec<PointResult> = rows.into_iter().flatten().collect();

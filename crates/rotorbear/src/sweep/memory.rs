@@ -54,22 +54,14 @@ pub fn run_in_memory(spec: &SweepSpec, progress: &(dyn Fn(u64, u64) + Sync)) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::Case;
-    use crate::sweep::{Axis, Follow, Grid, PointOptions};
+    use crate::sweep::Follow;
     use crate::tables::Column;
 
     fn spec(follow: Follow) -> SweepSpec {
-        let mut case = Case::builtin("paper-6804").unwrap();
-        case.set("simulation.duration", "0.05").unwrap();
+        let case = crate::simulate::short_paper_case("0.05");
         SweepSpec {
-            grid: Grid::new(
-                vec![Axis::parse("rotor.mass=1.0,1.5,2.0", &case).unwrap()],
-                false,
-            )
-            .unwrap(),
-            case,
             follow,
-            point: PointOptions::default(),
+            ..SweepSpec::one_axis(case, "rotor.mass=1.0,1.5,2.0").unwrap()
         }
     }
 

@@ -124,6 +124,18 @@ pub struct Manifest {
 }
 
 impl SweepSpec {
+    /// The sweep of `case` over the one parameter `param` (`KEY=SPEC`, as `--param` takes
+    /// it), one point per task (no continuation), with the default per-point options.
+    pub fn one_axis(case: Case, param: &str) -> Result<SweepSpec> {
+        let grid = Grid::new(vec![Axis::parse(param, &case)?], false)?;
+        Ok(SweepSpec {
+            case,
+            grid,
+            follow: Follow::None,
+            point: PointOptions::default(),
+        })
+    }
+
     /// Number of tasks: grid points, or grid lines when following.
     pub fn tasks(&self) -> u64 {
         match self.follow {

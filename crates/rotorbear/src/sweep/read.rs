@@ -54,25 +54,14 @@ pub fn read_points(dir: &Path) -> Result<Table> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::Case;
-    use crate::sweep::{run, Axis, Follow, Grid, PointOptions, RunOptions, SweepSpec};
+    use crate::sweep::{run, RunOptions, SweepSpec};
 
     /// A sweep's tables read back from CSV and from Parquet are the same typed tables, and
     /// the ones the in-memory sweep gives; integral floats are written plainly (`1`, `2`).
     #[test]
     fn the_tables_read_back_from_csv_and_parquet_alike() {
-        let mut case = Case::builtin("paper-6804").unwrap();
-        case.set("simulation.duration", "0.05").unwrap();
-        let spec = SweepSpec {
-            grid: Grid::new(
-                vec![Axis::parse("rotor.mass=1.0,1.5,2.0", &case).unwrap()],
-                false,
-            )
-            .unwrap(),
-            case,
-            follow: Follow::None,
-            point: PointOptions::default(),
-        };
+        let case = crate::simulate::short_paper_case("0.05");
+        let spec = SweepSpec::one_axis(case, "rotor.mass=1.0,1.5,2.0").unwrap();
         let dir = std::env::temp_dir().join(format!("rotorbear-read-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         run(&spec, &dir, &RunOptions::default(), &|_, _| {}).unwrap();
