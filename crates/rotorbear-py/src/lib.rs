@@ -217,23 +217,6 @@ fn toml_text(key: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
     ))
 }
 
-/// The dotted keys of every leaf of a JSON object.
-fn leaf_keys(prefix: &str, v: &serde_json::Value, out: &mut Vec<String>) {
-    match v {
-        serde_json::Value::Object(map) => {
-            for (k, v) in map {
-                let p = if prefix.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{prefix}.{k}")
-                };
-                leaf_keys(&p, v, out);
-            }
-        }
-        _ => out.push(prefix.to_string()),
-    }
-}
-
 fn json_to_py(py: Python<'_>, text: &str) -> PyResult<Py<PyAny>> {
     Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
 }
@@ -311,9 +294,11 @@ impl Case {
 
     /// Every dotted key of the case, in schema order.
     fn keys(&self) -> Vec<String> {
-        let mut out = Vec::new();
-        leaf_keys("", &self.json(), &mut out);
-        out
+        rotorbear::case::dotted_keys(
+            &self.json(),
+            &|v| v.as_object().map(|m| m.iter().collect()),
+            &|_| true,
+        )
     }
 
     /// The dotted keys whose values are numbers (the keys a sweep can vary).
