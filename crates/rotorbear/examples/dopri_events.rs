@@ -29,17 +29,17 @@ fn run(case: &Case, method: &Method) -> (Vec<[f64; 2]>, SolverStats, f64) {
     let y0 = case.simulation.initial_state;
     let t_end = case.simulation.duration;
     let mut out = Vec::new();
+    let mut sampler = Sampler::new(
+        0.0,
+        dt,
+        |_: &RotorBearing, _, _, y: &[f64; 4], _: &[f64; 4]| {
+            out.push([y[0], y[2]]);
+            Ok(())
+        },
+    );
     let start = Instant::now();
     let stats = match method {
         Method::Rk4(sub) => {
-            let mut sampler = Sampler::new(
-                0.0,
-                dt,
-                |_: &RotorBearing, _, _, y: &[f64; 4], _: &[f64; 4]| {
-                    out.push([y[0], y[2]]);
-                    Ok(())
-                },
-            );
             Rk4::new(dt / *sub as f64)
                 .integrate(&mut model, 0.0, y0, t_end, &mut sampler)
                 .expect("RK4 run")
@@ -49,14 +49,6 @@ fn run(case: &Case, method: &Method) -> (Vec<[f64; 2]>, SolverStats, f64) {
             tolerance,
             switches,
         } => {
-            let mut sampler = Sampler::new(
-                0.0,
-                dt,
-                |_: &RotorBearing, _, _, y: &[f64; 4], _: &[f64; 4]| {
-                    out.push([y[0], y[2]]);
-                    Ok(())
-                },
-            );
             let mut d = Dopri5::new(
                 *tolerance,
                 case.solver.absolute_tolerance,
