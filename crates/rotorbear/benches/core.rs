@@ -239,15 +239,14 @@ fn faults(c: &mut Criterion) {
     let mut clean = faulty.clone();
     clean.bearing.defects.clear();
     clean.bearing.waviness.clear();
-    let mut g = c.benchmark_group("faults");
-    g.sample_size(10).measurement_time(Duration::from_secs(8));
-    g.bench_function("defect-free-rk4-60000", |b| {
-        b.iter(|| summary_only(black_box(&clean)))
-    });
-    g.bench_function("three-defects-two-waviness-rk4-60000", |b| {
-        b.iter(|| summary_only(black_box(&faulty)))
-    });
-    g.finish();
+    summary_only_group(
+        c,
+        "faults",
+        [
+            ("defect-free-rk4-60000", &clean),
+            ("three-defects-two-waviness-rk4-60000", &faulty),
+        ],
+    );
 }
 
 /// Issue 13: the paper case at 2.5 kg (its balls yield the races on every pass, so the races
@@ -257,14 +256,21 @@ fn race_memory(c: &mut Criterion) {
     off.set("rotor.mass", "2.5").unwrap();
     let mut on = off.clone();
     on.set("contact.race_memory", "true").unwrap();
-    let mut g = c.benchmark_group("race-memory");
+    summary_only_group(
+        c,
+        "race-memory",
+        [("off-m2.5-rk4-60000", &off), ("on-m2.5-rk4-60000", &on)],
+    );
+}
+
+/// The benchmark group `group` of summary-only runs of the named cases, 10 samples over 8 s
+/// each.
+fn summary_only_group(c: &mut Criterion, group: &str, runs: [(&str, &Case); 2]) {
+    let mut g = c.benchmark_group(group);
     g.sample_size(10).measurement_time(Duration::from_secs(8));
-    g.bench_function("off-m2.5-rk4-60000", |b| {
-        b.iter(|| summary_only(black_box(&off)))
-    });
-    g.bench_function("on-m2.5-rk4-60000", |b| {
-        b.iter(|| summary_only(black_box(&on)))
-    });
+    for (name, case) in runs {
+        g.bench_function(name, |b| b.iter(|| summary_only(black_box(case))));
+    }
     g.finish();
 }
 
