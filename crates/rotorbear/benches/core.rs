@@ -138,16 +138,8 @@ fn sweep(c: &mut Criterion) {
     assert_eq!(cases.len(), 231);
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10).measurement_time(Duration::from_secs(30));
-    let spec = rotorbear::sweep::SweepSpec {
-        case: base.clone(),
-        grid: rotorbear::sweep::Grid::new(
-            vec![rotorbear::sweep::Axis::parse("rotor.mass=0.2:2.5:0.01", &base).unwrap()],
-            false,
-        )
-        .unwrap(),
-        follow: rotorbear::sweep::Follow::None,
-        point: rotorbear::sweep::PointOptions::default(),
-    };
+    let spec =
+        rotorbear::sweep::SweepSpec::one_axis(base.clone(), "rotor.mass=0.2:2.5:0.01").unwrap();
     assert_eq!(spec.grid.len(), 231);
     let scratch =
         std::env::temp_dir().join(format!("rotorbear-bench-sweep-{}", std::process::id()));
@@ -216,16 +208,8 @@ fn ensemble(c: &mut Criterion) {
     let mut base = paper();
     base.set("analysis.lyapunov", "false").unwrap();
     base.set("analysis.zero_one", "false").unwrap();
-    let spec = rotorbear::sweep::SweepSpec {
-        case: base.clone(),
-        grid: rotorbear::sweep::Grid::new(
-            vec![rotorbear::sweep::Axis::parse("rotor.mass=1.0:2.26:0.02", &base).unwrap()],
-            false,
-        )
-        .unwrap(),
-        follow: rotorbear::sweep::Follow::None,
-        point: rotorbear::sweep::PointOptions::default(),
-    };
+    let spec =
+        rotorbear::sweep::SweepSpec::one_axis(base.clone(), "rotor.mass=1.0:2.26:0.02").unwrap();
     assert_eq!(spec.grid.len(), 64);
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -255,15 +239,14 @@ fn faults(c: &mut Criterion) {
     let mut clean = faulty.clone();
     clean.bearing.defects.clear();
     clean.bearing.waviness.clear();
-    let mut g = c.benchmark_group("faults");
-    g.sample_size(10).measurement_time(Duration::from_secs(8));
-    g.bench_function("defect-free-rk4-60000", |b| {
-        b.iter(|| summary_only(black_box(&clean)))
-    });
-    g.bench_function("three-defects-two-waviness-rk4-60000", |b| {
-        b.iter(|| summary_only(black_box(&faulty)))
-    });
-    g.finish();
+    summary_only_group(
+        c,
+        "faults",
+        [
+            ("defect-free-rk4-60000", &clean),
+            ("three-defects-two-waviness-rk4-60000", &faulty),
+        ],
+    );
 }
 
 /// Issue 13: the paper case at 2.5 kg (its balls yield the races on every pass, so the races
@@ -273,14 +256,21 @@ fn race_memory(c: &mut Criterion) {
     off.set("rotor.mass", "2.5").unwrap();
     let mut on = off.clone();
     on.set("contact.race_memory", "true").unwrap();
-    let mut g = c.benchmark_group("race-memory");
+    summary_only_group(
+        c,
+        "race-memory",
+        [("off-m2.5-rk4-60000", &off), ("on-m2.5-rk4-60000", &on)],
+    );
+}
+
+/// The benchmark group `group` of summary-only runs of the named cases, 10 samples over 8 s
+/// each.
+fn summary_only_group(c: &mut Criterion, group: &str, runs: [(&str, &Case); 2]) {
+    let mut g = c.benchmark_group(group);
     g.sample_size(10).measurement_time(Duration::from_secs(8));
-    g.bench_function("off-m2.5-rk4-60000", |b| {
-        b.iter(|| summary_only(black_box(&off)))
-    });
-    g.bench_function("on-m2.5-rk4-60000", |b| {
-        b.iter(|| summary_only(black_box(&on)))
-    });
+    for (name, case) in runs {
+        g.bench_function(name, |b| b.iter(|| summary_only(black_box(case))));
+    }
     g.finish();
 }
 
