@@ -443,68 +443,60 @@ pub fn nearest_combination(
     max_order: i32,
     tolerance_hz: f64,
 ) -> Option<(Vec<i32>, f64)> {
+    if basis.is_empty() {
+        return None;
+    }
+    let mut search = CombinationSearch {
+        f,
+        basis,
+        max_order,
+        tolerance: tolerance_hz,
+        best: None,
+    };
+    search.walk(&mut Vec::new(), 0.0, 0);
+    search.best.map(|(_, k, r)| (k, r))
+}
+
+/// The state of [`nearest_combination`]'s enumeration.
+struct CombinationSearch<'a> {
+    f: f64,
+    basis: &'a [f64],
+    max_order: i32,
+    tolerance: f64,
     /// Best (order, k, residual) so far.
-    type Best = Option<(i32, Vec<i32>, f64)>;
-    fn walk(
-        f: f64,
-        basis: &[f64],
-        k: &mut Vec<i32>,
-        partial: f64,
-        used: i32,
-        max_order: i32,
-        tolerance: f64,
-        best: &mut Best,
-    ) {
+    best: Option<(i32, Vec<i32>, f64)>,
+}
+
+impl CombinationSearch<'_> {
+    /// Extends the leading integers `k` (their sum `partial` of k_i·b_i, their order `used`)
+    /// by every integer the remaining order allows.
+    fn walk(&mut self, k: &mut Vec<i32>, partial: f64, used: i32) {
         let i = k.len();
-        let room = max_order - used;
-        if i + 1 == basis.len() {
-            let last = basis[i];
-            let kd = ((f - partial) / last)
+        let room = self.max_order - used;
+        if i + 1 == self.basis.len() {
+            let last = self.basis[i];
+            let kd = ((self.f - partial) / last)
                 .round()
                 .clamp(-room as f64, room as f64) as i32;
-            let residual = f - partial - kd as f64 * last;
+            let residual = self.f - partial - kd as f64 * last;
             let order = used + kd.abs();
-            let better = match best {
+            let better = match &self.best {
                 None => true,
                 Some((o, _, r)) => order < *o || (order == *o && residual.abs() < r.abs()),
             };
-            if residual.abs() <= tolerance && better {
+            if residual.abs() <= self.tolerance && better {
                 let mut full = k.clone();
                 full.push(kd);
-                *best = Some((order, full, residual));
+                self.best = Some((order, full, residual));
             }
             return;
         }
         for ki in -room..=room {
             k.push(ki);
-            walk(
-                f,
-                basis,
-                k,
-                partial + ki as f64 * basis[i],
-                used + ki.abs(),
-                max_order,
-                tolerance,
-                best,
-            );
+            self.walk(k, partial + ki as f64 * self.basis[i], used + ki.abs());
             k.pop();
         }
     }
-    if basis.is_empty() {
-        return None;
-    }
-    let mut best: Best = None;
-    walk(
-        f,
-        basis,
-        &mut Vec::new(),
-        0.0,
-        0,
-        max_order,
-        tolerance_hz,
-        &mut best,
-    );
-    best.map(|(_, k, r)| (k, r))
 }
 
 /// Writes each of `lines_hz` (strongest first) as an integer combination of the basis that
@@ -567,32 +559,42 @@ pub struct Diffusion {
     pub relative_change: f64,
 }
 
-/// Frequency diffusion of a complex signal's fundamental frequencies `fundamental`.
-pub fn complex_diffusion(
-    signal: &[Complex64],
+/// A signal NAFF analyses: real (each line with its mirror) or complex.
+pub trait Signal: Sized {
+    /// The frequencies of the `lines` strongest lines of `signal` sampled every `dt`.
+    fn line_frequencies(signal: &[Self], dt: f64, lines: usize) -> Result<Vec<f64>>;
+}
+
+impl Signal for f64 {
+    fn line_frequencies(signal: &[f64], dt: f64, lines: usize) -> Result<Vec<f64>> {
+        Ok(real_lines(signal, dt, lines)?
+            .iter()
+            .map(|l| l.frequency_hz)
+            .collect())
+    }
+}
+
+impl Signal for Complex64 {
+    fn line_frequencies(signal: &[Complex64], dt: f64, lines: usize) -> Result<Vec<f64>> {
+        Ok(complex_lines(signal, dt, lines)?
+            .iter()
+            .map(|l| l.frequency)
+            .collect())
+    }
+}
+
+/// Frequency diffusion of the fundamental frequencies `fundamental` of a signal sampled every
+/// `dt`: each half of the window analysed for its `lines` strongest lines.
+pub fn frequency_diffusion<T: Signal>(
+    signal: &[T],
     dt: f64,
     lines: usize,
     fundamental: &[f64],
 ) -> Result<Diffusion> {
     let half = signal.len() / 2;
-    let first = complex_lines(&signal[..half], dt, lines)?;
-    let second = complex_lines(&signal[half..2 * half], dt, lines)?;
-    let f = |l: &Vec<ComplexLine>| l.iter().map(|x| x.frequency).collect::<Vec<_>>();
-    Ok(diffusion(fundamental, &f(&first), &f(&second)))
-}
-
-/// Frequency diffusion of a real signal's fundamental frequencies `fundamental_hz`.
-pub fn real_diffusion(
-    signal: &[f64],
-    dt: f64,
-    lines: usize,
-    fundamental_hz: &[f64],
-) -> Result<Diffusion> {
-    let half = signal.len() / 2;
-    let first = real_lines(&signal[..half], dt, lines)?;
-    let second = real_lines(&signal[half..2 * half], dt, lines)?;
-    let f = |l: &Vec<RealLine>| l.iter().map(|x| x.frequency_hz).collect::<Vec<_>>();
-    Ok(diffusion(fundamental_hz, &f(&first), &f(&second)))
+    let first = T::line_frequencies(&signal[..half], dt, lines)?;
+    let second = T::line_frequencies(&signal[half..2 * half], dt, lines)?;
+    Ok(diffusion(fundamental, &first, &second))
 }
 
 fn diffusion(fundamental: &[f64], first: &[f64], second: &[f64]) -> Diffusion {

@@ -181,7 +181,7 @@ fn frequency_diffusion_separates_hennon_heiles_regular_from_chaotic() {
         let mut largest = 0f64;
         for z in [&zx, &zy] {
             let fundamental = complex_lines(z, dt, 10).unwrap()[0].frequency;
-            let d = complex_diffusion(z, dt, 10, &[fundamental]).unwrap();
+            let d = frequency_diffusion(z, dt, 10, &[fundamental]).unwrap();
             largest = largest.max(d.relative_change);
         }
         diffusion.push(largest);

@@ -64,6 +64,22 @@ pub struct RenormalisationSchedule {
 }
 
 impl RenormalisationSchedule {
+    /// `renormalisations` intervals of `steps_per_renormalisation` steps of `step` averaged,
+    /// after `transient_renormalisations` left out.
+    pub const fn new(
+        step: f64,
+        steps_per_renormalisation: u64,
+        transient_renormalisations: usize,
+        renormalisations: usize,
+    ) -> Self {
+        RenormalisationSchedule {
+            step,
+            steps_per_renormalisation,
+            transient_renormalisations,
+            renormalisations,
+        }
+    }
+
     /// One renormalisation per iteration of a map, `iterations` of them averaged.
     pub fn per_iteration(iterations: usize) -> Self {
         RenormalisationSchedule {

@@ -509,12 +509,7 @@ fn henon_heiles_regular_and_chaotic_orbits_at_one_eighth() {
         assert!((HenonHeiles::energy(&x0) - 0.125).abs() < 1e-4);
         let (dt, t_end) = (0.01, 2000.0);
         let samples = flow_samples(&mut HenonHeiles, x0, 0.05, 0.0, t_end, [0, 2, 1, 3]);
-        let schedule = RenormalisationSchedule {
-            step: dt,
-            steps_per_renormalisation: 10,
-            transient_renormalisations: 2000,
-            renormalisations: 18_000,
-        };
+        let schedule = RenormalisationSchedule::new(dt, 10, 2000, 18_000);
         let (ind, r) = analyze_with_indices(
             &mut HenonHeiles,
             (0.0, x0),
@@ -549,12 +544,7 @@ fn ueda_attractor_is_chaotic_with_exponent_0_10_and_weak_forcing_is_period_1() {
         let samples = flow_samples(&mut sys, x0, dt, t_start, t_end, [0, 1, 2, 3]);
         let s0 = samples[0];
         let scale = state_ranges(&samples);
-        let schedule = RenormalisationSchedule {
-            step: dt,
-            steps_per_renormalisation: 20,
-            transient_renormalisations: 1000,
-            renormalisations: 9000,
-        };
+        let schedule = RenormalisationSchedule::new(dt, 20, 1000, 9000);
         let (ind, r) = analyze_with_indices(
             &mut sys,
             (s0.t, s0.state),
@@ -603,12 +593,7 @@ fn sheared_torus_is_quasi_periodic_on_a_window_as_short_as_the_papers() {
     let samples = flow_samples(&mut sys, x0, dt, 0.0, t_end, [0, 1, 2, 3]);
     let scale = state_ranges(&samples);
     let intervals = (t_end / (10.0 * dt)) as usize;
-    let schedule = RenormalisationSchedule {
-        step: dt,
-        steps_per_renormalisation: 10,
-        transient_renormalisations: intervals / 10,
-        renormalisations: intervals - intervals / 10,
-    };
+    let schedule = RenormalisationSchedule::new(dt, 10, intervals / 10, intervals - intervals / 10);
     let (ind, r) = analyze_with_indices(
         &mut sys,
         (0.0, x0),

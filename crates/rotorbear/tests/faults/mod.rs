@@ -217,7 +217,44 @@ fn the_shipped_fault_case_validates_and_bad_faults_name_field_value_and_rule() {
         Case::from_toml(&case.to_toml(), "round trip").unwrap(),
         case
     );
-    let broken = |edit: &dyn Fn(&mut Case), field: &str| {
+    // each edit breaks the rule of its field
+    type Edit = fn(&mut Case);
+    let broken: [(Edit, &str); 9] = [
+        (
+            |c| c.bearing.defects[1].width = 0.0,
+            "bearing.defects[1].width",
+        ),
+        (
+            |c| c.bearing.defects[0].width = 4e-3,
+            "bearing.defects[0].width",
+        ),
+        (
+            |c| c.bearing.defects[2].depth = -1e-6,
+            "bearing.defects[2].depth",
+        ),
+        (
+            |c| c.bearing.defects[0].angle = f64::NAN,
+            "bearing.defects[0].angle",
+        ),
+        (
+            |c| c.bearing.waviness[0].order = 0,
+            "bearing.waviness[0].order",
+        ),
+        (
+            |c| c.bearing.waviness[1].amplitude = 1e-3,
+            "bearing.waviness[1].amplitude",
+        ),
+        (|c| c.contact.unloading = true, "contact.unloading"),
+        (
+            |c| c.analysis.envelope_band = [500.0, 100.0],
+            "analysis.envelope_band",
+        ),
+        (
+            |c| c.analysis.envelope_band = [0.0, 1e5],
+            "analysis.envelope_band",
+        ),
+    ];
+    for (edit, field) in broken {
         let mut c = case.clone();
         edit(&mut c);
         let e = c.validate().unwrap_err();
@@ -225,40 +262,7 @@ fn the_shipped_fault_case_validates_and_bad_faults_name_field_value_and_rule() {
             rotorbear::Error::InvalidCase { field: f, .. } => assert_eq!(f, field, "{e}"),
             other => panic!("{other}"),
         }
-    };
-    broken(
-        &|c| c.bearing.defects[1].width = 0.0,
-        "bearing.defects[1].width",
-    );
-    broken(
-        &|c| c.bearing.defects[0].width = 4e-3,
-        "bearing.defects[0].width",
-    );
-    broken(
-        &|c| c.bearing.defects[2].depth = -1e-6,
-        "bearing.defects[2].depth",
-    );
-    broken(
-        &|c| c.bearing.defects[0].angle = f64::NAN,
-        "bearing.defects[0].angle",
-    );
-    broken(
-        &|c| c.bearing.waviness[0].order = 0,
-        "bearing.waviness[0].order",
-    );
-    broken(
-        &|c| c.bearing.waviness[1].amplitude = 1e-3,
-        "bearing.waviness[1].amplitude",
-    );
-    broken(&|c| c.contact.unloading = true, "contact.unloading");
-    broken(
-        &|c| c.analysis.envelope_band = [500.0, 100.0],
-        "analysis.envelope_band",
-    );
-    broken(
-        &|c| c.analysis.envelope_band = [0.0, 1e5],
-        "analysis.envelope_band",
-    );
+    }
     let bad = text.replace("profile = \"half-sine\"", "profile = \"square\"");
     let e = Case::from_toml(&bad, "f.toml").unwrap_err().to_string();
     assert!(e.contains("square"), "{e}");

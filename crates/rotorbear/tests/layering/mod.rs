@@ -145,14 +145,17 @@ fn referenced_paths(me: &[String], code: &str) -> Vec<ModPath> {
         };
         i += skip;
         let (paths, used) = parse_tree(&bytes[i..]);
-        for p in paths {
-            let mut full = base.clone();
-            full.extend(p);
-            out.push(full);
-        }
+        out.extend(prefixed(&base, paths));
         i += used.max(1);
     }
     out
+}
+
+/// Each of `paths` behind `base`.
+fn prefixed(base: &[String], paths: Vec<ModPath>) -> impl Iterator<Item = ModPath> + '_ {
+    paths
+        .into_iter()
+        .map(move |p| base.iter().cloned().chain(p).collect())
 }
 
 /// Parses `a::b::{c, d::e}` (or `a::b`) at the start of `s`: the paths it names and how many
@@ -173,11 +176,7 @@ fn parse_tree(s: &[char]) -> (Vec<ModPath>, usize) {
                     break;
                 }
                 let (inner, used) = parse_tree(&s[i..]);
-                for p in inner {
-                    let mut full = prefix.clone();
-                    full.extend(p);
-                    paths.push(full);
-                }
+                paths.extend(prefixed(&prefix, inner));
                 i += used.max(1);
                 // skip ` as name` and anything else up to the next item
                 while i < s.len() && s[i] != ',' && s[i] != '}' {
