@@ -559,41 +559,17 @@ pub struct Diffusion {
     pub relative_change: f64,
 }
 
-/// A signal NAFF analyses: real (each line with its mirror) or complex.
-pub trait Signal: Sized {
-    /// The frequencies of the `lines` strongest lines of `signal` sampled every `dt`.
-    fn line_frequencies(signal: &[Self], dt: f64, lines: usize) -> Result<Vec<f64>>;
-}
-
-impl Signal for f64 {
-    fn line_frequencies(signal: &[f64], dt: f64, lines: usize) -> Result<Vec<f64>> {
-        Ok(real_lines(signal, dt, lines)?
-            .iter()
-            .map(|l| l.frequency_hz)
-            .collect())
-    }
-}
-
-impl Signal for Complex64 {
-    fn line_frequencies(signal: &[Complex64], dt: f64, lines: usize) -> Result<Vec<f64>> {
-        Ok(complex_lines(signal, dt, lines)?
-            .iter()
-            .map(|l| l.frequency)
-            .collect())
-    }
-}
-
-/// Frequency diffusion of the fundamental frequencies `fundamental` of a signal sampled every
-/// `dt`: each half of the window analysed for its `lines` strongest lines.
-pub fn frequency_diffusion<T: Signal>(
+/// Frequency diffusion of the fundamental frequencies `fundamental` of a signal: each half of
+/// the window analysed by `line_frequencies` (e.g. the frequencies of [`real_lines`] or
+/// [`complex_lines`] of the half).
+pub fn frequency_diffusion<T>(
     signal: &[T],
-    dt: f64,
-    lines: usize,
     fundamental: &[f64],
+    line_frequencies: impl Fn(&[T]) -> Result<Vec<f64>>,
 ) -> Result<Diffusion> {
     let half = signal.len() / 2;
-    let first = T::line_frequencies(&signal[..half], dt, lines)?;
-    let second = T::line_frequencies(&signal[half..2 * half], dt, lines)?;
+    let first = line_frequencies(&signal[..half])?;
+    let second = line_frequencies(&signal[half..2 * half])?;
     Ok(diffusion(fundamental, &first, &second))
 }
 

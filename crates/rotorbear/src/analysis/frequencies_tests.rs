@@ -181,7 +181,13 @@ fn frequency_diffusion_separates_hennon_heiles_regular_from_chaotic() {
         let mut largest = 0f64;
         for z in [&zx, &zy] {
             let fundamental = complex_lines(z, dt, 10).unwrap()[0].frequency;
-            let d = frequency_diffusion(z, dt, 10, &[fundamental]).unwrap();
+            let d = frequency_diffusion(z, &[fundamental], |half| {
+                Ok(complex_lines(half, dt, 10)?
+                    .iter()
+                    .map(|l| l.frequency)
+                    .collect())
+            })
+            .unwrap();
             largest = largest.max(d.relative_change);
         }
         diffusion.push(largest);
