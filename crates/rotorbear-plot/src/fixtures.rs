@@ -239,6 +239,16 @@ pub fn bifurcation(n: usize, peaks: usize) -> Bifurcation {
     }
 }
 
+/// `value()` inside the chaotic stretch of the mass sweep, 0 elsewhere (`value` is called only
+/// there, so a noise source advances as before).
+fn in_chaos(m: f64, value: impl FnOnce() -> f64) -> f64 {
+    if class_for_mass(m) == MotionClass::Chaotic {
+        value()
+    } else {
+        0.0
+    }
+}
+
 /// Spectra of a mass sweep with `n` values; broadband content in the chaotic stretch.
 pub fn waterfall(n: usize) -> Waterfall {
     Waterfall {
@@ -246,11 +256,7 @@ pub fn waterfall(n: usize) -> Waterfall {
         slices: (0..n)
             .map(|i| {
                 let m = mass_at(i, n);
-                let bb = if class_for_mass(m) == MotionClass::Chaotic {
-                    1.0
-                } else {
-                    0.0
-                };
+                let bb = in_chaos(m, || 1.0);
                 let sx = resonance(Axis::X, m) / 1.0e-6 * 0.5;
                 let sy = resonance(Axis::Y, m) / 1.4e-6 * 0.5;
                 WaterfallSlice {
@@ -270,11 +276,7 @@ pub fn peak_to_peak(n: usize) -> PeakToPeak {
         points: (0..n)
             .map(|i| {
                 let m = mass_at(i, n);
-                let rough = if class_for_mass(m) == MotionClass::Chaotic {
-                    0.6 * noise.next()
-                } else {
-                    0.0
-                };
+                let rough = in_chaos(m, || 0.6 * noise.next());
                 PeakToPeakPoint {
                     parameter: m,
                     x: 2.0 * resonance(Axis::X, m) * (1.0 + rough),
