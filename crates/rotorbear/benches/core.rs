@@ -183,11 +183,7 @@ fn ensemble(c: &mut Criterion) {
             .iter()
             .map(|_| Recorder::new(f64::INFINITY, 1))
             .collect();
-        let mut runs: Vec<ensemble::Run> = cases
-            .iter()
-            .zip(nothing.iter_mut())
-            .map(|(c, o)| ensemble::Run::new(c, o))
-            .collect();
+        let mut runs = ensemble::Run::each(&cases, &mut nothing);
         ensemble::run_on(isa, &mut runs)
             .into_iter()
             .map(|r| r.unwrap().final_state[0])

@@ -50,11 +50,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|(c, o)| simulate::run(c, o))
             .collect::<Result<_, _>>()?,
         Some(isa) => {
-            let mut runs: Vec<ensemble::Run> = cases
-                .iter()
-                .zip(nothing.iter_mut())
-                .map(|(c, o)| ensemble::Run::new(c, o))
-                .collect();
+            let mut runs = ensemble::Run::each(&cases, &mut nothing);
             ensemble::run_on(isa, &mut runs)
                 .into_iter()
                 .collect::<Result<_, _>>()?

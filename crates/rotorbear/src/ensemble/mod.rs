@@ -147,6 +147,19 @@ impl<'a> Run<'a> {
             observer,
         }
     }
+
+    /// One run per case, each from its own initial state and seen by the observer at its
+    /// index.
+    pub fn each<O: Observer>(
+        cases: impl IntoIterator<Item = &'a Case>,
+        observers: &'a mut [O],
+    ) -> Vec<Run<'a>> {
+        cases
+            .into_iter()
+            .zip(observers.iter_mut())
+            .map(|(c, o)| Run::new(c, o))
+            .collect()
+    }
 }
 
 /// Runs every run of `runs`, consecutive runs of one [`family`] together in lanes (groups of

@@ -62,11 +62,7 @@ pub(crate) fn run_point_block(spec: &SweepSpec, first: u64, end: u64) -> Vec<Vec
         .iter()
         .map(|c| Recorder::for_run(c, analysis::window_start(c), 1))
         .collect();
-    let mut runs: Vec<ensemble::Run> = ok
-        .iter()
-        .zip(recorders.iter_mut())
-        .map(|(c, r)| ensemble::Run::new(c, r))
-        .collect();
+    let mut runs = ensemble::Run::each(ok.iter().copied(), &mut recorders);
     let (reports, kept) = ensemble::run_keeping(&mut runs);
     drop(runs);
     // the variational equations of the points whose analyses integrate them, in lanes too
