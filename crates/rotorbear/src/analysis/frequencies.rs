@@ -6,18 +6,19 @@
 //! (1992) 253; Laskar, *Physica D* 67 (1993) 257): over a window of length T the signal is
 //! weighted by the Hann window χ(τ) = 1 + cos(2πτ/T), τ the time from the window's centre.
 //! The strongest line of the residual is located on the FFT of the weighted residual and then
-//! refined far below the bin by maximising |⟨r, e^{iωτ}⟩| (the zero of its derivative, found by
-//! regula falsi inside ±1 bin). The new exponential is orthonormalised against those found so
-//! far (Gram–Schmidt, twice) and its projection removed from the residual; repeated. With
+//! refined far below the bin by maximising |⟨r, e^{iωτ}⟩| (Newton on the zero of its derivative,
+//! bisection as the fallback, inside ±1 bin). The line's projection is removed from the
+//! residual (and from the coarse spectrum, through the window's kernel in closed form);
+//! repeated. Where Laskar orthogonalises each new exponential (Gram–Schmidt), the amplitudes
+//! here come from one least-squares fit of all frequencies found, at the end. With
 //! the Hann window the frequency error of a line in a quasi-periodic signal falls as T⁻⁴
 //! (Laskar 1993, §3). A real signal is analysed as one: each line enters as the pair e^{±iωτ}
 //! (the same as a cosine and a sine), so a line reads the amplitude A of A cos(2πft + φ).
-//! Amplitudes and phases are at the end a least-squares fit of all found frequencies at once.
 //!
 //! **Decomposition**: each line, strongest first, is written as the integer combination
-//! k·b of a basis b — the known forcing frequencies first — with the smallest residual,
-//! |k_i| ≤ `max_order`; a line that no combination reaches within `tolerance_hz` joins the
-//! basis as a free frequency. The basis size is the **torus dimension**: 1 for a motion
+//! k·b of a basis b — the known forcing frequencies first — of smallest order |k|₁ ≤
+//! `max_order` within `tolerance_hz`; a line no such combination reaches joins the basis as a
+//! free frequency (up to [`MAX_BASIS`] frequencies). The basis size is the **torus dimension**: 1 for a motion
 //! periodic on one clock, 2 for a motion locked to two forcings, 3 or more with free motion.
 //!
 //! **Frequency diffusion** (Laskar 1993, §4): the fundamental frequencies of the window's first
