@@ -13,6 +13,7 @@ mod analysis;
 mod bearing;
 mod contact;
 mod faults;
+pub mod keys;
 mod materials;
 mod overrides;
 mod rotor;
