@@ -34,6 +34,8 @@ pub enum Command {
     Modes(ModesArgs),
     /// Write the loading–unloading curve of one or more contact laws (CSV and a figure).
     Contact(ContactArgs),
+    /// List every case key with the case's value, its unit, meaning and rule.
+    Keys(crate::keys_cmd::KeysArgs),
 }
 
 #[derive(Debug, Args)]

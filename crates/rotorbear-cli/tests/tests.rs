@@ -1,5 +1,6 @@
 //! Integration tests of the `rotorbear` binary (one test binary, as in ripgrep).
 
+mod keys;
 mod reliability;
 mod util;
 
