@@ -5,6 +5,11 @@
 use crate::args::AnalyzeArgs;
 use crate::output::OutputDir;
 use crate::CliError;
+use rotorbear::analysis::alignment::{TrendKind, SALI_CHAOS_THRESHOLD};
+use rotorbear::analysis::classify::{Classification, Motion};
+use rotorbear::analysis::convergence::{
+    ExponentVerdict, CONVERGENCE_MARGIN, MIN_EFOLDS, SIGNIFICANCE_SIGMAS,
+};
 use rotorbear::analysis::{self, AnalysisReport};
 use rotorbear::case::Case;
 use rotorbear::model::RotorBearing;
@@ -88,7 +93,94 @@ pub fn describe(report: &AnalysisReport) -> String {
             }
         ));
     }
+    s.push_str(&format!("\n  {}", confidence_meaning(c)));
+    if let Some(note) = positive_exponent_note(report) {
+        s.push_str(&format!("\n  {note}"));
+    }
     s
+}
+
+/// What the verdict's confidence means (the classifier's vote, `analysis::classify`).
+fn confidence_meaning(c: &Classification) -> String {
+    let what = match c.motion {
+        Motion::Undetermined => {
+            return "confidence 0: no verdict — the methods that could tell disagree, or none could on this window".into()
+        }
+        Motion::Equilibrium => "the fluctuation test is decisive",
+        Motion::Periodic => "the section repeats: the period test is decisive",
+        Motion::QuasiPeriodic | Motion::Chaotic => "",
+    };
+    let share = format!(
+        "confidence {:.2}: the share of the methods' vote weight (SALI, exponent, 0–1 test, section geometry, spectrum) cast for this verdict",
+        c.confidence
+    );
+    let rest = "it measures how well the methods agree on this window, not how robust the verdict is to the case's values or the window's length";
+    if what.is_empty() {
+        let agree = if c.confidence >= 1.0 {
+            "; 1.00 = no method voted against it"
+        } else {
+            ""
+        };
+        format!("{share}{agree}; {rest}")
+    } else {
+        format!("confidence {:.2}: {what}; {rest}", c.confidence)
+    }
+}
+
+/// Why a positive finite-time exponent stands next to a verdict other than chaos, or None.
+fn positive_exponent_note(report: &AnalysisReport) -> Option<String> {
+    let c = &report.classification;
+    let l = report.lyapunov.as_ref()?;
+    if !(l.exponent > 0.0) || c.motion == Motion::Chaotic {
+        return None;
+    }
+    let mut why = vec![format!(
+        "a finite-time exponent of a regular orbit is positive too: shear makes a deviation grow linearly, so λ(t) ≈ (a + ln t)/t decays but stays > 0 over any finite window (averaged over {:.2} s here)",
+        l.averaging_span
+    )];
+    match &c.evidence.lyapunov_significance {
+        Some(sig) => why.push(match sig.verdict {
+            ExponentVerdict::RegularLaw => format!(
+                "this one's history follows that ln t / t law at least as well as a constant rate (residuals {:.3e} against {:.3e})",
+                sig.rss_log_law, sig.rss_constant_rate
+            ),
+            ExponentVerdict::Inconclusive => format!(
+                "this one has not converged: a constant rate must fit {CONVERGENCE_MARGIN}× better than the ln t law and exceed {SIGNIFICANCE_SIGMAS} standard errors ({:.3} 1/s) with ≥ {MIN_EFOLDS} e-folds, and it does not{}",
+                sig.uncertainty,
+                sig.span_needed
+                    .map(|w| format!(" (a window of about {w:.0} s might)"))
+                    .unwrap_or_default()
+            ),
+            ExponentVerdict::Positive => "this one has converged to a positive rate, but a strong regular vote stands against it (see the verdict)".into(),
+            ExponentVerdict::Negative => return None,
+        }),
+        None => why.push("its history is too short to test the ln t / t law".into()),
+    }
+    if let Some(t) = &c.evidence.sali {
+        let shape = match t.kind {
+            TrendKind::Plateau => Some("stays on a plateau"),
+            TrendKind::PowerLaw => Some("decays as a power law"),
+            TrendKind::DecayingNotConverged => {
+                Some("decays but has not reached the chaos threshold")
+            }
+            TrendKind::ExponentialDecay => None,
+        };
+        if let Some(shape) = shape {
+            why.push(format!(
+                "SALI {shape} (at {:.2e}), where chaos would drive it below {SALI_CHAOS_THRESHOLD:.0e} exponentially",
+                t.final_value
+            ));
+        }
+    }
+    let head = if c.motion == Motion::Undetermined {
+        "why the positive exponent is not taken for chaos".to_string()
+    } else {
+        format!(
+            "why the exponent is positive although the motion is {}",
+            c.label
+        )
+    };
+    Some(format!("{head}: {}", why.join("; ")))
 }
 
 fn missing(dir: &std::path::Path, what: &str) -> CliError {
