@@ -35,6 +35,17 @@ pub fn clear() {
     REQUESTED.store(false, Ordering::Relaxed);
 }
 
+/// `Err(Error::Interrupted)` once a stop has been requested: the check of the long loops of
+/// the analysis (one atomic load; put it where a loop's pass takes well under 0.1 s).
+#[inline]
+pub(crate) fn check() -> crate::Result<()> {
+    if is_requested() {
+        Err(crate::Error::Interrupted)
+    } else {
+        Ok(())
+    }
+}
+
 /// Whether a stop has been requested.
 #[inline]
 pub(crate) fn is_requested() -> bool {

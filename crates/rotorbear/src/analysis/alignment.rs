@@ -421,6 +421,7 @@ fn flow_indices_k<const N: usize, const K: usize, S: Variational<N>>(
     let mut tracker = Tracker::new(metric);
     let mut y = y0;
     for k in 0..schedule.total() {
+        crate::interrupt::check()?;
         y = rk.integrate_on_grid(system, origin, first + k as u64 * m, y, &mut w, m)?;
         let averaging = k >= schedule.transient_renormalisations;
         let j = (k + 1).saturating_sub(schedule.transient_renormalisations);

@@ -150,13 +150,15 @@ impl RenormalisationSchedule {
 
     /// The renormaliser of every largest-exponent estimate: `interval(k)` integrates interval
     /// `k` of the schedule, renormalises the deviation and returns its growth factor over the
-    /// interval; ln(growth) is averaged over the intervals past the transient.
-    fn average_growth<E>(
+    /// interval; ln(growth) is averaged over the intervals past the transient. A stop request
+    /// ([`crate::interrupt`]) ends it between two intervals.
+    fn average_growth<E: From<Error>>(
         &self,
         mut interval: impl FnMut(usize) -> std::result::Result<f64, E>,
     ) -> std::result::Result<GrowthAverage, E> {
         let mut average = GrowthAverage::with_capacity(self.renormalisations);
         for k in 0..self.total() {
+            crate::interrupt::check()?;
             let growth = interval(k)?;
             if k >= self.transient_renormalisations {
                 let j = k + 1 - self.transient_renormalisations;

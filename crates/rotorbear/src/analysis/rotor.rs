@@ -78,7 +78,9 @@ pub(crate) fn analyze_given(
     } else {
         (None, None)
     };
+    crate::interrupt::check()?;
     let mut report = analyze_series(samples, &settings, lyap, indices)?;
+    crate::interrupt::check()?;
     // the envelope spectrum of the same record as the spectrum's
     let record = &samples[samples.len() - report.spectrum.samples..];
     let x: Vec<f64> = record.iter().map(|s| s.state[0]).collect();
@@ -86,6 +88,7 @@ pub(crate) fn analyze_given(
     let (characteristic, env) = envelope::for_case(case, &report, &x, &y, with_envelope);
     report.characteristic = Some(characteristic);
     report.envelope = env;
+    crate::interrupt::check()?;
     Ok(report)
 }
 

@@ -59,14 +59,18 @@ pub fn analyze_series(
         );
     }
 
+    // a stop request ([`crate::interrupt`]) ends the analysis between its stages
+    crate::interrupt::check()?;
     let (mut sections, hyper) = sections(samples, settings);
     let clock_evidence = clock_evidence(&sections, &hyper, settings, scale);
+    crate::interrupt::check()?;
     let window_s = samples[n - 1].t - samples[0].t;
     let zero_one = if settings.zero_one {
         zero_one_on_sections(&sections, &hyper, window_s)?
     } else {
         ZeroOneOutcome::default()
     };
+    crate::interrupt::check()?;
     // geometry of the clock section with the most points (not needed once a section repeats)
     let periodic = clock_evidence.iter().any(|c| c.period.is_some());
     let geometry = sections
@@ -77,6 +81,7 @@ pub fn analyze_series(
             let pts: Vec<[f64; 4]> = sec.points.iter().map(|p| p.state).collect();
             geometry::section_geometry(&sec.clock, &pts, scale)
         });
+    crate::interrupt::check()?;
     let significance = lyapunov
         .as_ref()
         .and_then(|l| convergence::significance(&l.history, l.exponent));

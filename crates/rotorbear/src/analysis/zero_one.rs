@@ -345,7 +345,8 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
 }
 
 /// Runs the 0–1 test on the observable `phi` (e.g. x at the stroboscopic points). The signal
-/// is divided by its standard deviation first, so K does not depend on its units.
+/// is divided by its standard deviation first, so K does not depend on its units. A stop
+/// request ([`crate::interrupt`]) ends it between two frequencies c.
 pub fn zero_one_test(phi: &[f64], settings: ZeroOneSettings) -> Result<ZeroOne> {
     let phi = &phi[phi.len().saturating_sub(settings.max_points)..];
     let n = phi.len();
@@ -371,7 +372,10 @@ pub fn zero_one_test(phi: &[f64], settings: ZeroOneSettings) -> Result<ZeroOne> 
     let pi = std::f64::consts::PI;
     let mut ks = uniforms(settings.seed, settings.c_count)
         .into_iter()
-        .map(|u| k_of_c(&mut displacement, &xi, pi / 5.0 + u * 3.0 * pi / 5.0))
+        .map(|u| {
+            crate::interrupt::check()?;
+            k_of_c(&mut displacement, &xi, pi / 5.0 + u * 3.0 * pi / 5.0)
+        })
         .collect::<Result<Vec<f64>>>()?;
     ks.sort_by(f64::total_cmp);
     Ok(ZeroOne {

@@ -197,6 +197,14 @@ pub enum SolveError<F> {
     Sink(crate::Error),
 }
 
+/// A library error (an interrupt request, [`crate::interrupt`]) stops the integration as a
+/// sink's error does.
+impl<F> From<crate::Error> for SolveError<F> {
+    fn from(e: crate::Error) -> Self {
+        SolveError::Sink(e)
+    }
+}
+
 /// Receives the accepted steps of an integration.
 ///
 /// Both methods default to doing nothing, so a sink states only what it uses: `impl StepSink<N,
