@@ -119,6 +119,11 @@ pub struct ReproduceArgs {
     /// Parquet.
     #[arg(long)]
     pub keep: bool,
+    /// Inline every figure at full resolution into report.html (one file to send; shown
+    /// over the page when its thumbnail is clicked). By default report.html inlines the
+    /// thumbnails and links the full-resolution figures in figures/ (copy the two together).
+    #[arg(long)]
+    pub self_contained: bool,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
@@ -178,6 +183,10 @@ pub struct PlotArgs {
     /// Horizontal range LOW:HIGH in the figure's unit (s, Hz, or the swept parameter's unit).
     #[arg(long, value_name = "LOW:HIGH", allow_hyphen_values = true)]
     pub xlim: Option<String>,
+    /// Axes of the orbit (orbit figure, orbit panels): free (each axis over its own range) or
+    /// equal (one µm as long on both axes, the orbit's true shape).
+    #[arg(long, value_name = "free|equal", default_value = "free")]
+    pub orbit_aspect: String,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,

@@ -1,5 +1,6 @@
 //! Integration tests of the `rotorbear` binary (one test binary, as in ripgrep).
 
+mod browser;
 mod reliability;
 mod util;
 
@@ -847,7 +848,8 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
     assert!(bpf.contains("198.63 Hz | agrees |"), "{bpf}");
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     let images: Vec<&str> = html.split("<img ").skip(1).collect();
-    assert_eq!(images.len(), figures.len(), "every figure is inlined");
+    // every figure in its section, and the two bifurcation diagrams again in the summary
+    assert_eq!(images.len(), figures.len() + 2, "every figure is inlined");
     for img in images {
         assert!(
             img.contains("src=\"data:image/png;base64,iVBORw0KGgo"),
@@ -861,11 +863,11 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
     );
     // thumbnails, each linking to its full-resolution figure on disk
     let links: Vec<&str> = html
-        .split("<a href=\"")
+        .split("<figure><a href=\"")
         .skip(1)
         .map(|l| l.split('"').next().unwrap())
         .collect();
-    assert_eq!(links.len(), figures.len());
+    assert_eq!(links.len(), figures.len() + 2);
     for l in &links {
         let full = png_width(&out.join(l));
         assert!(full >= 1600, "{l}: {full} px");
@@ -874,6 +876,8 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
     let thumb = base64_decode(&thumb[..thumb.find('"').unwrap()]);
     let w = u32::from_be_bytes([thumb[16], thumb[17], thumb[18], thumb[19]]);
     assert!((600..=1100).contains(&w), "thumbnail {w} px wide");
+    // the page as a browser shows it, from a copy with its figures/ folder
+    browser::check_report_in_browser(&out);
     let csv = std::fs::read(out.join("assumptions.csv")).unwrap();
     // Again on one thread, without --keep, into an empty directory: the same figures and
     // study rows, and the bulky intermediates never written.
@@ -944,7 +948,16 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
     let points = std::fs::read(sweep.join("points.csv")).unwrap();
     std::fs::remove_file(sweep.join("points.csv")).unwrap();
     std::fs::write(sweep.join(".progress"), "").unwrap();
-    reproduce(&out, "2").ok();
+    reproduce(&out, "2").arg("--self-contained").ok();
+    // --self-contained: one file, each figure's full resolution inlined once
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert_eq!(browser::file_links(&html), Vec::<&str>::new());
+    let full: Vec<&str> = html.split("<div class=\"full\" id=\"").skip(1).collect();
+    assert_eq!(full.len(), figures.len());
+    let first = full[0].split("base64,").nth(1).unwrap();
+    let first = base64_decode(&first[..first.find('"').unwrap()]);
+    let w = u32::from_be_bytes([first[16], first[17], first[18], first[19]]);
+    assert!(w >= 1600, "inlined at {w} px");
     assert!(
         std::fs::read(out.join("figures").join(panel)).unwrap()
             == std::fs::read(kept.join("figures").join(panel)).unwrap()
@@ -1286,4 +1299,14 @@ fn short_paper_run(out: &Path) -> std::path::PathBuf {
         .out(out)
         .ok();
     out.to_path_buf()
+}
+
+#[test]
+fn plot_refuses_an_unknown_orbit_aspect_before_reading_anything() {
+    let o = rotorbear("plot no-such-dir --orbit-aspect square").exits(2);
+    let msg = stderr(&o);
+    assert!(
+        msg.contains("--orbit-aspect square: expected free or equal"),
+        "{msg}"
+    );
 }

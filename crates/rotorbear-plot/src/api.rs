@@ -42,7 +42,8 @@ render_fns! {
     /// Time history: x and y against time in two panels, steady window shaded (Figs. 3, 4).
     render_timeseries(ts: &TimeSeries) => TimeFig(ts);
 
-    /// Orbit: y against x over the steady window, equal scales.
+    /// Orbit: y against x over the steady window, each axis over its own range (equal scales
+    /// with [`FigureOptions::orbit_aspect`] = [`crate::OrbitAspect::Equal`]).
     render_orbit(ts: &TimeSeries) => OrbitFig(ts);
 
     /// Phase portraits x–ẋ and y–ẏ over the steady window, side by side.

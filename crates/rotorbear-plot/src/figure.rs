@@ -208,37 +208,80 @@ fn draw_and_write<S: ChartSpec>(
     ensure_font()?;
     let (dw, dh) = sheet.figure.default_size();
     let (w, h) = (opts.width.unwrap_or(dw), opts.height.unwrap_or(dh));
-    let (cols, rows) = sheet.grid;
-    let ctx = Ctx {
-        opts,
-        theme: Theme::new(w, h, cols, rows),
-    };
-    let mut pixels = None;
     let bytes = match opts.format {
-        Format::Png => {
-            let mut buf = vec![255u8; w as usize * h as usize * 3];
-            {
-                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-                draw_all(spec, &sheet.title, &root, &ctx)?;
-            }
-            let png = encode_png(&buf, w, h, path)?;
-            pixels = Some(buf);
-            png
-        }
+        Format::Png => encode_png(&rgb_pixels(spec, sheet, opts, w, h)?, w, h, path)?,
         Format::Svg => {
             let mut s = String::new();
             {
                 let root = SVGBackend::with_string(&mut s, (w, h)).into_drawing_area();
-                draw_all(spec, &sheet.title, &root, &ctx)?;
+                draw_all(spec, &sheet.title, &root, &theme_ctx(sheet, opts, w, h))?;
             }
             s.into_bytes()
         }
     };
     write_atomic(path, &bytes)?;
-    if let Some(rgb) = pixels {
-        crate::thumbnail::keep_rendered(&rgb, w, h, path);
+    if opts.format == Format::Png {
+        keep_thumbnail(spec, sheet, opts, (w, h), path);
     }
     Ok(())
+}
+
+/// The context of `sheet` drawn `w` × `h` px: the options and the text sizes for that size.
+fn theme_ctx<'o>(sheet: &Sheet, opts: &'o FigureOptions, w: u32, h: u32) -> Ctx<'o> {
+    let (cols, rows) = sheet.grid;
+    Ctx {
+        opts,
+        theme: Theme::new(w, h, cols, rows),
+    }
+}
+
+/// The RGB pixels of `spec` drawn `w` × `h` px.
+fn rgb_pixels<S: ChartSpec>(
+    spec: &S,
+    sheet: &Sheet,
+    opts: &FigureOptions,
+    w: u32,
+    h: u32,
+) -> Result<Vec<u8>, PlotError> {
+    let mut buf = vec![255u8; w as usize * h as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        draw_all(spec, &sheet.title, &root, &theme_ctx(sheet, opts, w, h))?;
+    }
+    Ok(buf)
+}
+
+/// When thumbnails are kept ([`crate::keep_thumbnails`]), keeps the thumbnail of the figure
+/// just written to `path` at `size`: the figure drawn anew at the thumbnail's width, the
+/// same aspect ratio, with the text sizes of that size (legible at the size it is shown, where
+/// a shrunk copy of the full figure would shrink its text too). One that cannot be drawn is
+/// not kept (the report then makes one from the file).
+fn keep_thumbnail<S: ChartSpec>(
+    spec: &S,
+    sheet: &Sheet,
+    opts: &FigureOptions,
+    (w, h): (u32, u32),
+    path: &Path,
+) {
+    let Some(max) = crate::thumbnail::kept_width() else {
+        return;
+    };
+    let (tw, th) = thumbnail_size(w, h, max);
+    let thumb = rgb_pixels(spec, sheet, opts, tw, th)
+        .and_then(|rgb| crate::thumbnail::encode(&rgb, tw, th, path));
+    if let Ok(t) = thumb {
+        crate::thumbnail::keep(path, max, t);
+    }
+}
+
+/// The size of the thumbnail at most `max` px wide of a `w` × `h` figure: the figure's own
+/// size when it is narrow enough, else `max` wide at the same aspect ratio (rounded).
+pub(crate) fn thumbnail_size(w: u32, h: u32, max: u32) -> (u32, u32) {
+    if w <= max {
+        return (w, h);
+    }
+    let th = (h as u64 * max as u64 + w as u64 / 2) / w as u64;
+    (max, (th as u32).max(1))
 }
 
 fn encode_png(rgb: &[u8], w: u32, h: u32, path: &Path) -> Result<Vec<u8>, PlotError> {

@@ -75,7 +75,7 @@ pub use api::*;
 pub use contact::ContactCurve;
 pub use data::*;
 pub use error::PlotError;
-pub use options::{case_title, Figure, FigureOptions, Format};
+pub use options::{case_title, Figure, FigureOptions, Format, OrbitAspect};
 pub use order::OrderWaterfall;
 pub use race::RaceProfiles;
 pub use runup::{RunUp, RunUpPoint};

@@ -59,6 +59,35 @@ pub struct FigureOptions {
     /// Case description put after the figure name in the title, e.g.
     /// `6804 bearing, M = 1.5 kg, N = 2500 rpm` (see [`case_title`]).
     pub title: Option<String>,
+    /// Scales of the orbit's axes (orbit figure and the orbit panels of the panel figures).
+    pub orbit_aspect: OrbitAspect,
+}
+
+/// How an orbit (y against x) fills its plot box.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum OrbitAspect {
+    /// Each axis spans its own data range: an orbit of 33 µm in x and 1.2 µm in y fills the
+    /// box instead of being drawn as a line.
+    #[default]
+    Free,
+    /// One µm is as long on both axes, the orbit's true shape (the box's spare direction is
+    /// widened around the data).
+    Equal,
+}
+
+impl FromStr for OrbitAspect {
+    type Err = PlotError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "free" => Ok(OrbitAspect::Free),
+            "equal" => Ok(OrbitAspect::Equal),
+            other => Err(PlotError::InvalidOption {
+                option: "orbit_aspect".into(),
+                value: other.into(),
+                reason: "expected free or equal".into(),
+            }),
+        }
+    }
 }
 
 impl FigureOptions {

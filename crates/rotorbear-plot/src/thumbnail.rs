@@ -1,6 +1,9 @@
 //! Small copies of rendered PNG figures, for reports that embed them.
 //!
-//! [`png_thumbnail`] shrinks a PNG by the smallest integer factor that brings it within a
+//! While [`keep_thumbnails`] is on, every PNG figure drawn is drawn a second time at the
+//! thumbnail's width, with the text sizes of that size, and kept in memory for
+//! [`take_thumbnail`]: the way to embed a figure legibly. For a PNG on disk (drawn by an
+//! earlier process), [`png_thumbnail`] shrinks a PNG by the smallest integer factor that brings it within a
 //! width, averaging each factor × factor block of pixels (a box filter: thin lines fade
 //! instead of vanishing, text stays legible down to about a third of the size), and encodes
 //! it with the default deflate setting and adaptive row filters. A 2400 × 1250 panel of
@@ -22,10 +25,11 @@ static KEPT: Mutex<Option<Kept>> = Mutex::new(None);
 type Kept = (u32, HashMap<PathBuf, Vec<u8>>);
 
 /// From now on every PNG figure this process draws also leaves its thumbnail at most
-/// `max_width` wide in memory, made from the rendered pixels (the same bytes [`png_thumbnail`]
-/// makes of the written file, without decoding it), until [`take_thumbnail`] takes it; `None`
-/// stops that and drops the ones not taken. A report that embeds many figures it has just
-/// drawn saves their decoding.
+/// `max_width` wide in memory until [`take_thumbnail`] takes it; `None` stops that and drops
+/// the ones not taken. The thumbnail is the figure drawn a second time at that width (same
+/// aspect ratio), with the text sizes of a figure that size: its tick labels stay at least
+/// 12 px high where a copy shrunk from the full figure ([`png_thumbnail`]) would shrink them
+/// with it (a 2400 px panel figure's 21 px ticks to 7 px at 800 px).
 pub fn keep_thumbnails(max_width: Option<u32>) {
     let mut kept = KEPT.lock().unwrap_or_else(|e| e.into_inner());
     *kept = max_width.filter(|&w| w > 0).map(|w| (w, HashMap::new()));
@@ -51,20 +55,21 @@ pub fn move_thumbnail(from: &Path, to: &Path) {
     }
 }
 
-/// Keeps the thumbnail of the `w` × `h` RGB pixels just written to `path`, when thumbnails are
-/// kept. A thumbnail that cannot be made is not kept (the report then decodes the file and
-/// meets the error there).
-pub(crate) fn keep_rendered(rgb: &[u8], w: u32, h: u32, path: &Path) {
-    let width = match KEPT.lock().unwrap_or_else(|e| e.into_inner()).as_ref() {
-        Some((width, _)) => *width,
-        None => return,
-    };
-    if let Ok(t) = shrink(rgb, w as usize, h as usize, 3, width, path) {
-        let mut kept = KEPT.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some((kw, map)) = kept.as_mut() {
-            if *kw == width {
-                map.insert(path.to_path_buf(), t);
-            }
+/// The width of the thumbnails being kept, if they are ([`keep_thumbnails`]).
+pub(crate) fn kept_width() -> Option<u32> {
+    KEPT.lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .as_ref()
+        .map(|(w, _)| *w)
+}
+
+/// Keeps `thumbnail`, made at most `width` wide, for the figure written to `path`, if
+/// thumbnails of that width are still kept.
+pub(crate) fn keep(path: &Path, width: u32, thumbnail: Vec<u8>) {
+    let mut kept = KEPT.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((kw, map)) = kept.as_mut() {
+        if *kw == width {
+            map.insert(path.to_path_buf(), thumbnail);
         }
     }
 }
@@ -117,10 +122,6 @@ fn shrink(
     max_width: u32,
     path: &Path,
 ) -> Result<Vec<u8>, PlotError> {
-    let bad = |message: String| PlotError::Encode {
-        path: path.to_path_buf(),
-        message,
-    };
     let rgb = |x: usize, y: usize| -> [u32; 3] {
         let p = &buf[(y * w + x) * channels..][..channels];
         match channels {
@@ -149,9 +150,17 @@ fn shrink(
             out.extend(sum.map(|s| ((s + n / 2) / n) as u8));
         }
     }
-    let mut png_out = Vec::with_capacity(out.len() / 4);
-    let enc_err = |e: png::EncodingError| bad(e.to_string());
-    let mut enc = png::Encoder::new(&mut png_out, tw as u32, th as u32);
+    encode(&out, tw as u32, th as u32, path)
+}
+
+/// The `w` × `h` RGB pixels `rgb` as a thumbnail's PNG; `path` names the figure in errors.
+pub(crate) fn encode(rgb: &[u8], w: u32, h: u32, path: &Path) -> Result<Vec<u8>, PlotError> {
+    let enc_err = |e: png::EncodingError| PlotError::Encode {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let mut png_out = Vec::with_capacity(rgb.len() / 4);
+    let mut enc = png::Encoder::new(&mut png_out, w, h);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     // deflate level 2 with adaptive row filters: 0.37 s for the 82 thumbnails of a
@@ -159,7 +168,7 @@ fn shrink(
     enc.set_deflate_compression(png::DeflateCompression::Level(2));
     enc.set_filter(png::Filter::Adaptive);
     let mut wr = enc.write_header().map_err(enc_err)?;
-    wr.write_image_data(&out).map_err(enc_err)?;
+    wr.write_image_data(rgb).map_err(enc_err)?;
     wr.finish().map_err(enc_err)?;
     Ok(png_out)
 }

@@ -808,8 +808,11 @@ fn thumbnails_average_pixel_blocks_by_the_smallest_fitting_factor() {
     assert!(e.contains("test.png"), "{e}");
 }
 
+/// A kept thumbnail is the figure drawn anew at the thumbnail's width (the same pixels as
+/// the figure drawn at that size), not a shrunk copy of the full one: its text keeps the
+/// sizes of a figure that small.
 #[test]
-fn kept_thumbnails_are_what_the_written_file_gives() {
+fn kept_thumbnails_are_the_figure_drawn_at_their_size() {
     let f = fixture();
     let dir = out_dir("kept_thumbnails");
     let (a, b, moved) = (dir.join("a.png"), dir.join("b.png"), dir.join("moved.png"));
@@ -818,17 +821,31 @@ fn kept_thumbnails_are_what_the_written_file_gives() {
     draw(&f, Figure::Orbit, &opts, &a).unwrap();
     draw(&f, Figure::Spectrum, &opts, &b).unwrap();
     rotorbear_plot::move_thumbnail(&b, &moved);
-    let from_file = |p: &Path| png_thumbnail(&std::fs::read(p).unwrap(), 300, p).unwrap();
+    // the figure drawn at 300 px wide and its default height scaled alike, rounded
+    let at_300 = |fig: Figure, name: &str| {
+        let (w, h) = fig.default_size();
+        let small = FigureOptions {
+            width: Some(300),
+            height: Some((h * 300 + w / 2) / w),
+            ..FigureOptions::default()
+        };
+        let p = dir.join(name);
+        draw(&f, fig, &small, &p).unwrap();
+        decode_rgb(&std::fs::read(p).unwrap())
+    };
     // another width is not the one kept; the kept one is taken once
     assert_eq!(rotorbear_plot::take_thumbnail(&a, 299), None);
     let kept = rotorbear_plot::take_thumbnail(&a, 300).expect("kept while drawing");
-    assert_eq!(kept, from_file(&a));
+    let (k, o) = (decode_rgb(&kept), at_300(Figure::Orbit, "orbit-300.png"));
+    assert_eq!((k.w, k.h), (300, 263));
+    assert!(
+        k.data == o.data,
+        "the orbit's thumbnail is not the orbit drawn at 300 px"
+    );
     assert_eq!(rotorbear_plot::take_thumbnail(&a, 300), None);
     assert_eq!(rotorbear_plot::take_thumbnail(&b, 300), None, "moved");
-    assert_eq!(
-        rotorbear_plot::take_thumbnail(&moved, 300).expect("kept under its new path"),
-        from_file(&b)
-    );
+    let kept = rotorbear_plot::take_thumbnail(&moved, 300).expect("kept under its new path");
+    assert!(decode_rgb(&kept).data == at_300(Figure::Spectrum, "spectrum-300.png").data);
     rotorbear_plot::keep_thumbnails(None);
     draw(&f, Figure::Orbit, &opts, &a).unwrap();
     assert_eq!(
@@ -836,4 +853,44 @@ fn kept_thumbnails_are_what_the_written_file_gives() {
         None,
         "no longer kept"
     );
+}
+
+/// An orbit of 33 µm in x and 1.2 µm in y (as at 1.46 kg, 2500 rpm): with free axes (the
+/// default) the y ticks read tenths of a µm, the orbit fills the box; with equal axes one µm
+/// is as long on both, so the y axis spans about as many µm as x and its ticks are whole µm.
+#[test]
+fn the_orbit_fills_its_box_unless_equal_axes_are_asked_for() {
+    let mut ts = TimeSeries {
+        steady_start: Some(0.0),
+        ..Default::default()
+    };
+    for i in 0..2000 {
+        let (t, w) = (i as f64 * 1e-4, 2.0 * std::f64::consts::PI * 40.0);
+        ts.t.push(t);
+        ts.x.push(16.5e-6 * (1.0 + (w * t).cos()));
+        ts.vx.push(-16.5e-6 * w * (w * t).sin());
+        ts.y.push(0.6e-6 * (w * t).sin());
+        ts.vy.push(0.6e-6 * w * (w * t).cos());
+    }
+    let dir = out_dir("orbit_aspect");
+    let small_ticks = |aspect: OrbitAspect| {
+        let path = dir.join(format!("{aspect:?}.svg"));
+        let opts = FigureOptions {
+            format: Format::Svg,
+            orbit_aspect: aspect,
+            ..Default::default()
+        };
+        render_orbit(&ts, &opts, &path).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        svg_texts(&svg)
+            .iter()
+            .filter_map(|t| t.replace('\u{2212}', "-").parse::<f64>().ok())
+            .filter(|v| *v != 0.0 && v.abs() < 1.0)
+            .count()
+    };
+    assert!(small_ticks(OrbitAspect::default()) >= 2, "free axes");
+    assert_eq!(small_ticks(OrbitAspect::Equal), 0, "equal axes");
+    assert_eq!("equal".parse::<OrbitAspect>().unwrap(), OrbitAspect::Equal);
+    let e = "square".parse::<OrbitAspect>().unwrap_err().to_string();
+    assert!(e.contains("square") && e.contains("free or equal"), "{e}");
 }

@@ -71,6 +71,12 @@ impl PlotRequest {
                 height: a.height,
                 fmax: a.fmax,
                 xlim,
+                orbit_aspect: a.orbit_aspect.parse().map_err(|_| {
+                    CliError::Usage(format!(
+                        "--orbit-aspect {}: expected free or equal",
+                        a.orbit_aspect
+                    ))
+                })?,
                 ..FigureOptions::default()
             },
         })

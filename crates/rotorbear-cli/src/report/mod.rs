@@ -4,6 +4,9 @@
 
 mod assumptions;
 mod html;
+mod layout;
+mod sections;
+mod summary;
 
 use crate::CliError;
 use rotorbear::case::{Case, DeflectionSharing};
@@ -79,27 +82,37 @@ impl Report<'_> {
         (n, agree(&self.paper[..n]), agree(&self.damped[..n]))
     }
 
-    /// The report as Markdown.
+    /// The report as Markdown: the title, the summary box and the contents first, then the
+    /// sections, the claims table linked to the figures' sections.
     pub(crate) fn markdown(&self) -> String {
         let lines = self.lines();
-        let mut md = String::new();
-        self.case_section(&mut md);
-        claims_section(&mut md, &lines, self.best.as_ref().map(|(n, _)| n.as_str()));
-        damping_section(&mut md, &lines);
+        let mut body = String::new();
+        self.case_section(&mut body);
+        let mut claims = String::new();
+        claims_section(
+            &mut claims,
+            &lines,
+            self.best.as_ref().map(|(n, _)| n.as_str()),
+        );
+        body.push_str(&sections::link_claims(&claims, &self.paper));
+        sections::confidence_legend(&mut body);
+        damping_section(&mut body, &lines);
         if let (Some(study), Some((_, c))) = (&self.study, &self.best) {
-            let _ = writeln!(md);
-            md.push_str(&assumptions::section(study, c));
+            let _ = writeln!(body);
+            body.push_str(&assumptions::section(study, c));
         }
-        let _ = writeln!(md, "\n## Figures\n");
-        for f in &self.figures {
-            let _ = writeln!(md, "![{f}](figures/{f})\n");
-        }
+        sections::figure_sections(&mut body, &self.figures, [&self.paper, &self.damped]);
+        let mut md = String::new();
+        self.title(&mut md);
+        summary::summary(&mut md, &summary::of_report(self));
+        md.push_str(&summary::contents(&body));
+        md.push_str(&body);
         md
     }
 
-    /// The title, the run's grids and the assumptions the paper leaves open.
-    fn case_section(&self, md: &mut String) {
-        let (plan, base) = (self.plan, self.base);
+    /// The title and how the report was made.
+    fn title(&self, md: &mut String) {
+        let plan = self.plan;
         let _ = writeln!(
             md,
             "# rotorbear reproduction of the hybrid polymer ball bearing study\n"
@@ -115,6 +128,11 @@ impl Report<'_> {
             env!("CARGO_PKG_VERSION"),
             self.elapsed_seconds
         );
+    }
+
+    /// The case and the assumptions the paper leaves open.
+    fn case_section(&self, md: &mut String) {
+        let base = self.base;
         let _ = writeln!(
             md,
             "## The case and the assumptions the paper leaves open\n"
@@ -209,8 +227,9 @@ fn damping_section(md: &mut String, lines: &[ClaimLine]) {
     }
 }
 
-/// Writes `report.md` and `report.html` into `out` (each as a partial file renamed into place).
-pub(crate) fn write(out: &Path, md: &str) -> Result<(), CliError> {
+/// Writes `report.md` and `report.html` into `out` (each as a partial file renamed into place);
+/// `self_contained` inlines the full-resolution figures into report.html too.
+pub(crate) fn write(out: &Path, md: &str, self_contained: bool) -> Result<(), CliError> {
     let write = |name: &str, text: &str| -> Result<(), CliError> {
         let p = out.join(name);
         let tmp = out.join(format!(".{name}.partial"));
@@ -218,5 +237,5 @@ pub(crate) fn write(out: &Path, md: &str) -> Result<(), CliError> {
         std::fs::rename(&tmp, &p).map_err(|e| CliError::io(&p, e))
     };
     write("report.md", md)?;
-    write("report.html", &html::html(out, md)?)
+    write("report.html", &html::html(out, md, self_contained)?)
 }

@@ -118,7 +118,7 @@ fn reproduce_in(a: ReproduceArgs, started: std::time::Instant) -> Result<(), Cli
         best,
         figures,
     };
-    crate::report::write(&out, &report.markdown())?;
+    crate::report::write(&out, &report.markdown(), a.self_contained)?;
     if !a.keep {
         clean_variants(&out, &names, a.assumptions)?;
     }

@@ -52,7 +52,13 @@ impl ChartSpec for OrbitFig<'_> {
         check_series(self.0)
     }
     fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
-        orbit_panel(area, &ctx.theme, "Rotor centre, steady state", self.0)
+        orbit_panel(
+            area,
+            &ctx.theme,
+            "Rotor centre, steady state",
+            self.0,
+            ctx.opts.orbit_aspect,
+        )
     }
 }
 

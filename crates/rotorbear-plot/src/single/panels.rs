@@ -11,7 +11,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::input::steady_index;
 use crate::render::{close_box, de, decimate_minmax, draw_dots, thin, Chart, Panel};
 use crate::style::{min_max, padded, Theme, FONT, INK, MARK, SHADE, UM};
-use crate::{Axis, Line, PlotError, PoincareSet, Spectrum, TimeSeries};
+use crate::{Axis, Line, OrbitAspect, PlotError, PoincareSet, Spectrum, TimeSeries};
 
 /// One direction's displacement against time over `r`, the steady window shaded.
 pub(super) fn time_panel<DB: DrawingBackend>(
@@ -71,21 +71,32 @@ fn equal_aspect(xs: (f64, f64), ys: (f64, f64), aw: f64, ah: f64) -> (Range<f64>
     }
 }
 
-/// The rotor centre's orbit over the steady window, equal scales.
+/// The rotor centre's orbit over the steady window: each axis over its own range
+/// ([`OrbitAspect::Free`]) or equal scales ([`OrbitAspect::Equal`]).
 pub(super) fn orbit_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     th: &Theme,
     caption: &str,
     ts: &TimeSeries,
+    aspect: OrbitAspect,
 ) -> Result<(), PlotError> {
     let i0 = steady_index(ts);
     let xs = min_max(ts.x[i0..].iter().map(|v| v * UM));
     let ys = min_max(ts.y[i0..].iter().map(|v| v * UM));
-    let (aw, ah) = area.dim_in_pixel();
-    // Estimated plot box: area less label areas, caption and margins (see `chart`).
-    let pw = aw as f64 - (7.0 * th.tick * 0.62 + th.label * 1.9) - th.tick * 1.2;
-    let ph = ah as f64 - (th.tick * 1.5 + th.label * 1.6) - th.caption * 1.6 - th.tick * 0.6;
-    let (xr, yr) = equal_aspect(xs, ys, pw, ph);
+    let (xr, yr) = match aspect {
+        OrbitAspect::Free => {
+            let ((x0, x1), (y0, y1)) = (padded(xs.0, xs.1, 0.06), padded(ys.0, ys.1, 0.06));
+            (x0..x1, y0..y1)
+        }
+        OrbitAspect::Equal => {
+            let (aw, ah) = area.dim_in_pixel();
+            // Estimated plot box: area less label areas, caption and margins (see `chart`).
+            let pw = aw as f64 - (7.0 * th.tick * 0.62 + th.label * 1.9) - th.tick * 1.2;
+            let ph =
+                ah as f64 - (th.tick * 1.5 + th.label * 1.6) - th.caption * 1.6 - th.tick * 0.6;
+            equal_aspect(xs, ys, pw, ph)
+        }
+    };
     let mut ch = Panel::new(xr.clone(), yr.clone(), "x (µm)", "y (µm)")
         .caption(caption)
         .on(area, th)?;

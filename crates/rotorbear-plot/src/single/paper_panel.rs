@@ -77,16 +77,28 @@ impl ChartSpec for PanelFig<'_> {
         let (_, h) = left.dim_in_pixel();
         let pad = h.saturating_sub(w / 4 + w / 40) / 2;
         let orbit_area = left.margin(pad, pad, 0, 0);
-        orbit_panel(&orbit_area, &ctx.theme, "(a) Orbit", run.timeseries)?;
+        let aspect = ctx.opts.orbit_aspect;
+        orbit_panel(&orbit_area, &ctx.theme, "(a) Orbit", run.timeseries, aspect)?;
         let cells = right.split_evenly((2, 3));
         let clock = &run.poincare.clock;
+        // the long captions where they fit (about 0.6 em a character), else the short ones
+        let cell_w = cells[0].dim_in_pixel().0 as f64;
+        let long = 0.6 * ctx.theme.caption * 30.0 <= cell_w;
         for (row, axis) in BOTH_AXES.into_iter().enumerate() {
             let (k, a) = (row + 1, axis.name());
-            let captions = [
-                format!("(b{k}) Phase portrait, {a}"),
-                format!("(c{k}) Poincaré map, {a} ({clock})"),
-                format!("(d{k}) Spectrum, {a}"),
-            ];
+            let captions = if long {
+                [
+                    format!("(b{k}) Phase portrait, {a}"),
+                    format!("(c{k}) Poincaré map, {a} ({clock})"),
+                    format!("(d{k}) Spectrum, {a}"),
+                ]
+            } else {
+                [
+                    format!("(b{k}) phase, {a}"),
+                    format!("(c{k}) Poincaré, {a}"),
+                    format!("(d{k}) spectrum, {a}"),
+                ]
+            };
             run.draw_direction(&cells[3 * row..3 * row + 3], ctx, axis, captions)?;
         }
         Ok(())
@@ -118,7 +130,13 @@ impl ChartSpec for PanelCasesFig<'_> {
             let (k, l) = (r + 1, case.label);
             let c = &cells[4 * r..4 * r + 4];
             let orbit = format!("(a{k}) {l}, orbit");
-            orbit_panel(&c[0], &ctx.theme, &orbit, case.timeseries)?;
+            orbit_panel(
+                &c[0],
+                &ctx.theme,
+                &orbit,
+                case.timeseries,
+                ctx.opts.orbit_aspect,
+            )?;
             let captions = [
                 format!("(b{k}) phase portrait"),
                 format!("(c{k}) Poincaré map ({})", case.poincare.clock),
