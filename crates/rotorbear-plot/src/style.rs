@@ -124,8 +124,7 @@ impl Theme {
             tick: (25.0 * p).max(12.0),
             legend: (25.0 * p).max(12.0),
             line: ((2.2 * p).round() as u32).max(1),
-            // 2 px at least: a 1 px dot of a small figure (a report's thumbnail) is lost
-            dot: ((2.0 * p).round() as i32).max(2),
+            dot: ((2.0 * p).round() as i32).max(1),
             margin: (20.0 * s) as u32,
         }
     }

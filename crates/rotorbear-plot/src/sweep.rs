@@ -126,7 +126,8 @@ impl ChartSpec for BifurcationFig<'_> {
                 };
                 (p.parameter, p.value * UM, c)
             });
-            draw_dots(&ch, pts, &palette, th.dot)?;
+            // 2 px at least: the 1 px dots of a small figure (a report's thumbnail) fade out
+            draw_dots(&ch, pts, &palette, th.dot.max(2))?;
             close_box(&ch, th)?;
         }
         Ok(())

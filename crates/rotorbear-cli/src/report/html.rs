@@ -27,7 +27,7 @@ table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 6px;font-
 .summary{border:2px solid #5a8;background:#f4faf6;padding:2px 16px;margin:1em 0;border-radius:6px}\
 .summary table{background:#fff}\
 nav.toc{background:#f6f6f6;padding:2px 16px;margin:1em 0}nav.toc ul{margin:0.3em 0}\
-.row{display:grid;grid-template-columns:repeat(auto-fit,minmax(min(100%,580px),1fr));gap:12px;margin:6px 0 14px}\
+.row{display:grid;grid-template-columns:repeat(auto-fit,minmax(min(100%,560px),1fr));gap:12px;margin:6px 0 14px}\
 figure{margin:0}figure img{width:100%;max-width:680px;height:auto;border:1px solid #ddd}\
 figcaption{font-size:85%;color:#555}\
 .full{display:none;position:fixed;inset:0;background:rgba(0,0,0,.8);overflow:auto;z-index:9;padding:10px}\
