@@ -13,7 +13,8 @@ use crate::runup::RunUpFig;
 use crate::single::{
     OrbitFig, PanelCasesFig, PanelFig, PhaseFig, PoincareFig, SpectrumFig, TimeFig,
 };
-use crate::sweep::{BallsFig, BifurcationFig, PeakToPeakFig, RegimeFig};
+use crate::regime_map::RegimeFig;
+use crate::sweep::{BallsFig, BifurcationFig, PeakToPeakFig};
 use crate::waterfall::{Heatmap, Waterfall3d};
 use crate::{
     Axis, Bifurcation, ContactCurve, ElastoplasticBalls, Figure, FigureOptions, NaturalFrequencies,
@@ -78,7 +79,9 @@ render_fns! {
     /// Largest number of balls in elastoplastic contact against the sweep parameter (Fig. 16).
     render_elastoplastic_balls(e: &ElastoplasticBalls) => BallsFig(e);
 
-    /// Motion class over two swept parameters, one coloured cell per grid point.
+    /// Regime map over two swept parameters: (a) the motion class, one coloured cell per grid
+    /// point, elastoplastic cells hatched, the elastoplastic onset as a line and the resonance
+    /// curves labelled; (b) the x peak-to-peak on a log colour scale.
     render_regime_map(r: &RegimeMap) => RegimeFig(r);
 
     /// Campbell diagram: natural frequencies (with their range over the ball positions shaded)

@@ -397,9 +397,29 @@ pub struct RegimeCell {
     pub b: f64,
     /// Motion class there.
     pub class: MotionClass,
+    /// Whether a ball was in elastoplastic contact there (hatched).
+    pub elastoplastic: bool,
+    /// Peak-to-peak x there (m); NaN where unknown (drawn blank in panel (b)).
+    pub x_pp: f64,
 }
 
-/// Motion class over two swept parameters.
+/// A resonance curve over the map: where a natural frequency meets an excitation line
+/// (`f_x = 1X`, …), as points in the map's parameters (a, b).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResonanceCurve {
+    /// Its label, e.g. `f_x = 1X`.
+    pub label: String,
+    /// The mode's direction (its colour).
+    pub axis: Axis,
+    /// Drawn dashed (the ball-pass curves) rather than solid (1X).
+    pub dashed: bool,
+    /// Points (a, b) in order along the curve; NaN breaks it.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Motion class over two swept parameters: panel (a) the class (elastoplastic cells hatched,
+/// the elastoplastic onset as a line, resonance curves overlaid), panel (b) the x
+/// peak-to-peak on a log colour scale.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RegimeMap {
     /// Horizontal parameter.
@@ -408,4 +428,8 @@ pub struct RegimeMap {
     pub parameter_b: SweepParameter,
     /// One cell per grid point (a full or partial grid).
     pub cells: Vec<RegimeCell>,
+    /// Resonance curves drawn over panel (a) (and as thin lines over (b)).
+    pub curves: Vec<ResonanceCurve>,
+    /// A note under the title of panel (a), e.g. how many cells were integrated.
+    pub note: Option<String>,
 }

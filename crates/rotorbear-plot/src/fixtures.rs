@@ -7,7 +7,7 @@ use std::f64::consts::TAU;
 use crate::{
     Axis, Bifurcation, BifurcationPoint, ClassAt, Crossing, ElastoplasticBalls, ElastoplasticPoint,
     Excitation, Line, ModeLine, ModePoint, MotionClass, NaturalFrequencies, PeakToPeak,
-    PeakToPeakPoint, PoincareSet, RegimeCell, RegimeMap, Spectrum, StatePoint, SweepParameter,
+    PeakToPeakPoint, PoincareSet, RegimeCell, RegimeMap, ResonanceCurve, Spectrum, StatePoint, SweepParameter,
     TimeSeries, Waterfall, WaterfallSlice,
 };
 
@@ -320,17 +320,36 @@ pub fn regime_map(na: usize, nb: usize) -> RegimeMap {
             let m = mass_at(i, na);
             // The fixture's class bands move with speed.
             let shifted = m * (2500.0 / n_rpm).powf(0.15);
+            // elastoplastic above an onset mass falling with speed; a resonance ridge in x_pp
+            let onset = 1.46 - 0.3 * n_rpm / 20_000.0;
+            let ridge = n_rpm - 9_000.0 * (m / 1.42).powf(-0.5);
             cells.push(RegimeCell {
                 a: m,
                 b: n_rpm,
                 class: class_for_mass(shifted.max(0.26)),
+                elastoplastic: m >= onset,
+                x_pp: 20e-6 * (1.0 + 30.0 / (1.0 + (ridge / 600.0).powi(2))),
             });
         }
     }
+    let masses: Vec<f64> = (0..=40).map(|k| 0.2 + 2.3 * k as f64 / 40.0).collect();
+    let curve = |label: &str, axis, dashed, rpm_at: &dyn Fn(f64) -> f64| ResonanceCurve {
+        label: label.into(),
+        axis,
+        dashed,
+        points: masses.iter().map(|&m| (m, rpm_at(m))).collect(),
+    };
     RegimeMap {
         parameter_a: mass(),
         parameter_b: SweepParameter::rotational_speed(),
         cells,
+        curves: vec![
+            curve("f_x = 1X", Axis::X, false, &|m| 9_000.0 * (m / 1.42).powf(-0.5)),
+            curve("f_y = 1X", Axis::Y, false, &|m| 7_300.0 * (m / 1.42).powf(-0.5)),
+            curve("f_x = BPF", Axis::X, true, &|m| 2_400.0 * (m / 1.42).powf(-0.5)),
+            curve("f_y = BPF", Axis::Y, true, &|m| 1_950.0 * (m / 1.42).powf(-0.5)),
+        ],
+        note: Some("fixture".into()),
     }
 }
 

@@ -63,6 +63,7 @@ mod modes;
 mod options;
 mod order;
 mod race;
+mod regime_map;
 mod render;
 mod runup;
 mod single;

@@ -233,7 +233,8 @@ impl Figure {
     /// Default (width, height) in px.
     pub fn default_size(self) -> (u32, u32) {
         match self {
-            Figure::Orbit | Figure::RegimeMap => (1600, 1400),
+            Figure::Orbit => (1600, 1400),
+            Figure::RegimeMap => (2600, 1150),
             Figure::Panel => (2400, 1250),
             Figure::PanelCases => (2400, 1800),
             Figure::Waterfall => (2000, 1300),

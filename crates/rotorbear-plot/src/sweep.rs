@@ -1,4 +1,5 @@
-//! Sweep figures: bifurcation diagram, peak-to-peak curves, elastoplastic balls, regime map.
+//! Sweep figures: bifurcation diagram, peak-to-peak curves, elastoplastic balls (the regime
+//! map is in `regime_map`).
 
 use std::collections::BTreeSet;
 use std::ops::Range;
@@ -11,7 +12,7 @@ use crate::render::{close_box, de, draw_dots, LegendEntry, Panel};
 use crate::style::{class_color, min_max, padded, BOTH_AXES, INK, UM};
 use crate::{
     Axis, Bifurcation, ClassAt, ElastoplasticBalls, Figure, FigureOptions, MotionClass, PeakToPeak,
-    PlotError, RegimeMap, SweepParameter,
+    PlotError, SweepParameter,
 };
 
 fn param_range(values: impl Iterator<Item = f64>, opts: &FigureOptions) -> Range<f64> {
@@ -265,84 +266,6 @@ impl ChartSpec for BallsFig<'_> {
     }
 }
 
-// ---------------------------------------------------------------- regime map
-
-/// Cell edges around sorted unique grid values (midpoints, extended at the ends).
-fn edges(values: &[f64]) -> Vec<f64> {
-    let n = values.len();
-    if n == 1 {
-        let d = if values[0] != 0.0 {
-            values[0].abs() * 0.05
-        } else {
-            0.5
-        };
-        return vec![values[0] - d, values[0] + d];
-    }
-    let mut e = Vec::with_capacity(n + 1);
-    e.push(values[0] - 0.5 * (values[1] - values[0]));
-    for i in 1..n {
-        e.push(0.5 * (values[i - 1] + values[i]));
-    }
-    e.push(values[n - 1] + 0.5 * (values[n - 1] - values[n - 2]));
-    e
-}
-
-fn unique_sorted(v: impl Iterator<Item = f64>) -> Vec<f64> {
-    let mut v: Vec<f64> = v.filter(|x| x.is_finite()).collect();
-    v.sort_by(f64::total_cmp);
-    v.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300));
-    v
-}
-
-pub(crate) struct RegimeFig<'a>(pub(crate) &'a RegimeMap);
-
-impl ChartSpec for RegimeFig<'_> {
-    fn sheet(&self) -> Sheet {
-        Sheet::new(Figure::RegimeMap, "Regime map")
-    }
-    fn legend(&self) -> Vec<LegendEntry> {
-        class_legend(&self.0.cells.iter().map(|c| c.class).collect())
-    }
-    fn check(&self) -> Result<(), Rejected> {
-        Rejected::if_empty(self.0.cells.is_empty(), "cells")
-    }
-    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, ctx: &Ctx) -> Result<(), PlotError> {
-        let (r, th) = (self.0, &ctx.theme);
-        let av = unique_sorted(r.cells.iter().map(|c| c.a));
-        let bv = unique_sorted(r.cells.iter().map(|c| c.b));
-        let (ae, be) = (edges(&av), edges(&bv));
-        let xr = match ctx.opts.xlim {
-            Some((a, b)) => a..b,
-            None => ae[0]..ae[ae.len() - 1],
-        };
-        let (xdesc, ydesc) = (r.parameter_a.label(), r.parameter_b.label());
-        let mut ch = Panel::new(xr, be[0]..be[be.len() - 1], &xdesc, &ydesc).on(area, th)?;
-        let locate =
-            |v: &[f64], x: f64| v.partition_point(|&q| q < x - 1e-12 * x.abs().max(1e-300));
-        ch.draw_series(r.cells.iter().map(|c| {
-            let (i, j) = (locate(&av, c.a), locate(&bv, c.b));
-            Rectangle::new(
-                [(ae[i], be[j]), (ae[i + 1], be[j + 1])],
-                class_color(c.class).filled(),
-            )
-        }))
-        .map_err(de)?;
-        // Thin white borders separate cells of equal colour only when cells are big.
-        let (pw, ph) = ch.plotting_area().dim_in_pixel();
-        if av.len() * 12 < pw as usize && bv.len() * 12 < ph as usize {
-            ch.draw_series(r.cells.iter().map(|c| {
-                let (i, j) = (locate(&av, c.a), locate(&bv, c.b));
-                Rectangle::new(
-                    [(ae[i], be[j]), (ae[i + 1], be[j + 1])],
-                    WHITE.stroke_width(1),
-                )
-            }))
-            .map_err(de)?;
-        }
-        close_box(&ch, th)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -362,10 +285,5 @@ mod tests {
         assert_eq!(class_near(&c, 1.4), MotionClass::Period(1));
         assert_eq!(class_near(&c, 1.6), MotionClass::Chaotic);
         assert_eq!(class_near(&c, 9.0), MotionClass::Chaotic);
-    }
-
-    #[test]
-    fn edges_bracket_values() {
-        assert_eq!(edges(&[0.0, 1.0, 3.0]), vec![-0.5, 0.5, 2.0, 4.0]);
     }
 }

@@ -735,7 +735,11 @@ fn degenerate_inputs_draw_without_panicking() {
             a: 1.0,
             b: 2500.0,
             class: MotionClass::Period(2),
+            elastoplastic: true,
+            x_pp: 1e-5,
         }],
+        curves: Vec::new(),
+        note: None,
     };
     render_regime_map(&r, &opts, p("r.png")).unwrap();
     let w = fixtures::waterfall(3);

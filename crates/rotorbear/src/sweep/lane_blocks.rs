@@ -51,8 +51,14 @@ pub(crate) fn block_size(spec: &SweepSpec, remaining: u64, threads: usize) -> u6
 
 /// The rows of tasks `first..end` of a sweep without continuation (one point per task).
 pub(crate) fn run_point_block(spec: &SweepSpec, first: u64, end: u64) -> Vec<Vec<PointResult>> {
-    let started = std::time::Instant::now();
     let indices: Vec<u64> = (first..end).collect();
+    run_point_list(spec, &indices)
+}
+
+/// The rows of the grid points `indices` of a sweep without continuation, simulated together
+/// in lanes (the rows of [`SweepSpec::run_task`] at those points, whatever the list).
+pub(crate) fn run_point_list(spec: &SweepSpec, indices: &[u64]) -> Vec<Vec<PointResult>> {
+    let started = std::time::Instant::now();
     let cases: Vec<crate::Result<Case>> = indices
         .iter()
         .map(|&i| spec.grid.case_at(&spec.case, i))

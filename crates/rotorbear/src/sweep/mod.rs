@@ -18,6 +18,11 @@
 pub mod durable;
 pub mod grid;
 mod lane_blocks;
+pub mod map;
+pub mod map_curves;
+pub mod map_run;
+#[cfg(test)]
+mod map_tests;
 pub mod memory;
 pub mod point;
 mod read;

@@ -14,7 +14,7 @@ pub struct PointOptions {
     /// Highest spectrum frequency kept (Hz).
     pub spectrum_fmax: f64,
     /// Spectrum bins kept per point at most; neighbouring bins are merged by their maximum so
-    /// lines survive the decimation.
+    /// lines survive the decimation. 0 keeps none (a regime map's points, [`super::map`]).
     pub spectrum_bins: usize,
     /// Peaks of each axis kept per point at most (the last ones of the window).
     pub max_peaks: usize,
@@ -285,11 +285,14 @@ pub(crate) fn reduce_point(
         }
     }
     let bins = &a.spectrum_bins;
-    let keep = bins
-        .frequencies
-        .iter()
-        .take_while(|f| **f <= options.spectrum_fmax)
-        .count();
+    let keep = if options.spectrum_bins == 0 {
+        0
+    } else {
+        bins.frequencies
+            .iter()
+            .take_while(|f| **f <= options.spectrum_fmax)
+            .count()
+    };
     let group = keep.div_ceil(options.spectrum_bins.max(1)).max(1);
     let mut spectrum = Vec::new();
     let mut i = 0;
