@@ -34,6 +34,45 @@ pub enum Command {
     Modes(ModesArgs),
     /// Write the loading–unloading curve of one or more contact laws (CSV and a figure).
     Contact(ContactArgs),
+    /// Regime map over two parameters (e.g. mass × speed): motion class, elastoplastic
+    /// contact, x peak-to-peak, with adaptive refinement where the regime changes.
+    Map(MapArgs),
+}
+
+#[derive(Debug, Args, Clone)]
+pub struct MapArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Mapped key and values: KEY=START:STOP:STEP (STOP included) or KEY=V1,V2,…; exactly two.
+    #[arg(long, value_name = "KEY=RANGE", required = true)]
+    pub param: Vec<String>,
+    /// Output directory (points.parquet, map.json, figures/regime-map.png and .svg).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Integrate a coarse lattice first and refine only the cells whose corners disagree on
+    /// the motion class or on elastoplastic contact, down to the full resolution.
+    #[arg(long)]
+    pub refine: bool,
+    /// With --refine: stride of the coarse lattice in grid steps (a power of two; default:
+    /// the largest leaving 8 coarse cells along the shorter axis).
+    #[arg(long, requires = "refine")]
+    pub coarse: Option<u64>,
+    /// Write points.csv instead of points.parquet.
+    #[arg(long)]
+    pub csv: bool,
+    /// Run only shard K of N: a strip of coarse cells along the first --param (merge the
+    /// shards with `rotorbear merge`).
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Continue an interrupted map in --out.
+    #[arg(long)]
+    pub resume: bool,
+    /// Allow maps of more than 10 million cells.
+    #[arg(long)]
+    pub force: bool,
+    /// No progress bar or summary line.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]

@@ -8,6 +8,7 @@ mod args;
 mod bounds;
 mod calibrate_cmd;
 mod contact_cmd;
+mod map_cmd;
 mod modes_cmd;
 mod output;
 mod plot_cmd;
@@ -54,6 +55,7 @@ fn run() -> Result<(), CliError> {
         args::Command::Reproduce(a) => reproduce::reproduce(a),
         args::Command::Modes(a) => modes_cmd::modes(a),
         args::Command::Contact(a) => contact_cmd::contact(a),
+        args::Command::Map(a) => map_cmd::map(a),
     }
 }
 

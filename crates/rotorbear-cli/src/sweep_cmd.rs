@@ -145,6 +145,9 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
 }
 
 pub fn merge(a: MergeArgs) -> Result<(), CliError> {
+    if let Some(r) = crate::map_cmd::merge_if_map(&a.shards, &a.out, a.quiet) {
+        return r;
+    }
     sweep::merge(&a.shards, &a.out)?;
     if !a.quiet {
         println!("merged {} shards into {}", a.shards.len(), a.out.display());

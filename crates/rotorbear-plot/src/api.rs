@@ -9,11 +9,11 @@ use crate::figure::ChartSpec;
 use crate::modes::ModesFig;
 use crate::order::OrderFig;
 use crate::race::RaceFig;
+use crate::regime_map::RegimeFig;
 use crate::runup::RunUpFig;
 use crate::single::{
     OrbitFig, PanelCasesFig, PanelFig, PhaseFig, PoincareFig, SpectrumFig, TimeFig,
 };
-use crate::regime_map::RegimeFig;
 use crate::sweep::{BallsFig, BifurcationFig, PeakToPeakFig};
 use crate::waterfall::{Heatmap, Waterfall3d};
 use crate::{

@@ -7,8 +7,8 @@ use std::f64::consts::TAU;
 use crate::{
     Axis, Bifurcation, BifurcationPoint, ClassAt, Crossing, ElastoplasticBalls, ElastoplasticPoint,
     Excitation, Line, ModeLine, ModePoint, MotionClass, NaturalFrequencies, PeakToPeak,
-    PeakToPeakPoint, PoincareSet, RegimeCell, RegimeMap, ResonanceCurve, Spectrum, StatePoint, SweepParameter,
-    TimeSeries, Waterfall, WaterfallSlice,
+    PeakToPeakPoint, PoincareSet, RegimeCell, RegimeMap, ResonanceCurve, Spectrum, StatePoint,
+    SweepParameter, TimeSeries, Waterfall, WaterfallSlice,
 };
 
 /// Shaft frequency at 2500 rpm, Hz.
@@ -344,10 +344,18 @@ pub fn regime_map(na: usize, nb: usize) -> RegimeMap {
         parameter_b: SweepParameter::rotational_speed(),
         cells,
         curves: vec![
-            curve("f_x = 1X", Axis::X, false, &|m| 9_000.0 * (m / 1.42).powf(-0.5)),
-            curve("f_y = 1X", Axis::Y, false, &|m| 7_300.0 * (m / 1.42).powf(-0.5)),
-            curve("f_x = BPF", Axis::X, true, &|m| 2_400.0 * (m / 1.42).powf(-0.5)),
-            curve("f_y = BPF", Axis::Y, true, &|m| 1_950.0 * (m / 1.42).powf(-0.5)),
+            curve("f_x = 1X", Axis::X, false, &|m| {
+                9_000.0 * (m / 1.42).powf(-0.5)
+            }),
+            curve("f_y = 1X", Axis::Y, false, &|m| {
+                7_300.0 * (m / 1.42).powf(-0.5)
+            }),
+            curve("f_x = BPF", Axis::X, true, &|m| {
+                2_400.0 * (m / 1.42).powf(-0.5)
+            }),
+            curve("f_y = BPF", Axis::Y, true, &|m| {
+                1_950.0 * (m / 1.42).powf(-0.5)
+            }),
         ],
         note: Some("fixture".into()),
     }

@@ -87,7 +87,10 @@ impl<'a> Layout<'a> {
     }
 
     /// Runs of equal `key` along b in each a column: (i, j0, j1 exclusive, key).
-    fn runs<K: PartialEq + Copy>(&self, key: impl Fn(&RegimeCell) -> Option<K>) -> Vec<(usize, usize, usize, K)> {
+    fn runs<K: PartialEq + Copy>(
+        &self,
+        key: impl Fn(&RegimeCell) -> Option<K>,
+    ) -> Vec<(usize, usize, usize, K)> {
         let mut out = Vec::new();
         for (i, col) in self.grid.iter().enumerate() {
             let mut j = 0;
@@ -115,7 +118,11 @@ impl<'a> Layout<'a> {
         if x < e[0] || x > e[e.len() - 1] {
             return None;
         }
-        Some(e.partition_point(|&q| q <= x).saturating_sub(1).min(e.len() - 2))
+        Some(
+            e.partition_point(|&q| q <= x)
+                .saturating_sub(1)
+                .min(e.len() - 2),
+        )
     }
 }
 
@@ -133,14 +140,25 @@ impl ChartSpec for RegimeFig<'_> {
             .map(|c| LegendEntry::dot(class_name(*c), class_color(*c)))
             .collect();
         if self.0.cells.iter().any(|c| c.elastoplastic) {
-            v.push(LegendEntry::line("elastoplastic onset (hatched: elastoplastic)", INK));
+            v.push(LegendEntry::line(
+                "elastoplastic onset (hatched: elastoplastic)",
+                INK,
+            ));
         }
         v
     }
     fn check(&self) -> Result<(), Rejected> {
         Rejected::if_empty(self.0.cells.is_empty(), "cells")?;
-        if self.0.cells.iter().any(|c| !(c.a.is_finite() && c.b.is_finite())) {
-            return Err(Rejected::invalid("cells", "a cell's parameters are not finite"));
+        if self
+            .0
+            .cells
+            .iter()
+            .any(|c| !(c.a.is_finite() && c.b.is_finite()))
+        {
+            return Err(Rejected::invalid(
+                "cells",
+                "a cell's parameters are not finite",
+            ));
         }
         Ok(())
     }
@@ -251,7 +269,11 @@ fn hatch<DB: DrawingBackend>(ch: &mut Chart<DB>, th: &Theme, l: &Layout) -> Resu
 
 /// The boundary of the elastoplastic region: every cell edge between an elastoplastic cell
 /// and one that is not, merged into straight runs.
-fn onset_line<DB: DrawingBackend>(ch: &mut Chart<DB>, th: &Theme, l: &Layout) -> Result<(), PlotError> {
+fn onset_line<DB: DrawingBackend>(
+    ch: &mut Chart<DB>,
+    th: &Theme,
+    l: &Layout,
+) -> Result<(), PlotError> {
     let (na, nb) = (l.av.len(), l.bv.len());
     let mut segs: Vec<[(f64, f64); 2]> = Vec::new();
     // edges between columns i−1 and i (vertical in the plot), merged along b
@@ -293,8 +315,11 @@ fn onset_line<DB: DrawingBackend>(ch: &mut Chart<DB>, th: &Theme, l: &Layout) ->
         }
     }
     let style = INK.stroke_width(th.line + 1);
-    ch.draw_series(segs.into_iter().map(|s| PathElement::new(s.to_vec(), style)))
-        .map_err(de)?;
+    ch.draw_series(
+        segs.into_iter()
+            .map(|s| PathElement::new(s.to_vec(), style)),
+    )
+    .map_err(de)?;
     Ok(())
 }
 
@@ -361,27 +386,44 @@ fn curves<DB: DrawingBackend>(
         // keep labels apart: move down while one is within a line of another
         let mut y = py;
         let step = (th.tick * 1.2) as i32;
-        while label_boxes.iter().any(|&(x, ly)| (x - px).abs() < (th.tick * 7.0) as i32 && (ly - y).abs() < step) {
+        while label_boxes
+            .iter()
+            .any(|&(x, ly)| (x - px).abs() < (th.tick * 7.0) as i32 && (ly - y).abs() < step)
+        {
             y += step;
         }
         label_boxes.push((px, y));
         let (pxr, _) = ch.plotting_area().get_pixel_range();
         let right_room = pxr.end - px;
         let left = right_room > (th.tick * 6.5) as i32;
-        let (hpos, dx) = if left { (HPos::Left, 6) } else { (HPos::Right, -6) };
-        let font = (FONT, th.tick).into_font().color(&color).pos(Pos::new(hpos, VPos::Bottom));
+        let (hpos, dx) = if left {
+            (HPos::Left, 6)
+        } else {
+            (HPos::Right, -6)
+        };
+        let font = (FONT, th.tick)
+            .into_font()
+            .color(&color)
+            .pos(Pos::new(hpos, VPos::Bottom));
         let root = ch.plotting_area().strip_coord_spec();
         let base = root.get_base_pixel();
         for (ox, oy) in [(-2, 0), (2, 0), (0, -2), (0, 2)] {
             root.draw(&Text::new(
                 c.label.clone(),
                 (px - base.0 + dx + ox, y - base.1 + oy),
-                (FONT, th.tick).into_font().color(&casing).pos(Pos::new(hpos, VPos::Bottom)),
+                (FONT, th.tick)
+                    .into_font()
+                    .color(&casing)
+                    .pos(Pos::new(hpos, VPos::Bottom)),
             ))
             .map_err(de)?;
         }
-        root.draw(&Text::new(c.label.clone(), (px - base.0 + dx, y - base.1), font))
-            .map_err(de)?;
+        root.draw(&Text::new(
+            c.label.clone(),
+            (px - base.0 + dx, y - base.1),
+            font,
+        ))
+        .map_err(de)?;
     }
     Ok(())
 }
@@ -394,7 +436,9 @@ fn pp_range(cells: &[RegimeCell]) -> (f64, f64) {
         .map(|c| c.x_pp * 1e6)
         .filter(|v| v.is_finite() && *v > 0.0)
         .map(f64::log10);
-    let (lo, hi) = logs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let (lo, hi) = logs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
@@ -454,8 +498,16 @@ fn colour_bar<DB: DrawingBackend>(
     let cmap = ViridisRGB;
     let (_, yr) = ch.plotting_area().get_pixel_range();
     let base = main.get_base_pixel();
-    let (top, bottom) = (yr.start - base.1, main.dim_in_pixel().1 as i32 - (yr.end - base.1));
-    let bar = bar.margin(top.max(0) as u32, bottom.max(0) as u32, (th.tick * 0.6) as u32, 0);
+    let (top, bottom) = (
+        yr.start - base.1,
+        main.dim_in_pixel().1 as i32 - (yr.end - base.1),
+    );
+    let bar = bar.margin(
+        top.max(0) as u32,
+        bottom.max(0) as u32,
+        (th.tick * 0.6) as u32,
+        0,
+    );
     let mut cb = ChartBuilder::on(&bar)
         .y_label_area_size(0)
         .right_y_label_area_size((th.tick * 3.6) as u32)

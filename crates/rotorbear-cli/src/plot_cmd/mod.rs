@@ -143,6 +143,12 @@ pub fn plot_dir(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError>
         run::plot_run(dir, req)
     } else if dir.join("sweep.json").exists() {
         sweep::plot_sweep(dir, req)
+    } else if dir.join("map.json").exists() {
+        let mut req = req.clone();
+        if req.formats.is_empty() {
+            req.formats = vec![Format::Png];
+        }
+        crate::map_cmd::draw_map(dir, &req)
     } else {
         Err(CliError::Usage(format!(
             "{}: neither summary.json (a `rotorbear simulate --out` directory) nor sweep.json (a `rotorbear sweep --out` directory)",

@@ -169,15 +169,18 @@ pub(super) fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, 
                     )));
                 }
                 let (h, rows) = points()?;
-                let c = columns(&h, &["branch", axes[0].key.as_str(), axes[1].key.as_str(), "motion"], f, &points_path)?;
+                let c = columns(&h, &["branch", axes[0].key.as_str(), axes[1].key.as_str(), "motion", "max_elastoplastic_balls", "x_pp"], f, &points_path)?;
+                let map = rotorbear::sweep::map::MapSpec { sweep: manifest.spec.clone(), coarse_stride: 1 };
                 let m = RegimeMap {
                     parameter_a: parameter(&axes[0].key),
                     parameter_b: parameter(&axes[1].key),
                     cells: rows
                         .iter()
                         .filter(|r| keep(&r[c[0]].text()))
-                        .map(|r| RegimeCell { a: r[c[1]].number(), b: r[c[2]].number(), class: class_of(&r[c[3]].text()) })
+                        .map(|r| RegimeCell { a: r[c[1]].number(), b: r[c[2]].number(), class: class_of(&r[c[3]].text()), elastoplastic: r[c[4]].number() > 0.0, x_pp: r[c[5]].number() })
                         .collect(),
+                    curves: crate::map_cmd::plot_curves(&map).unwrap_or_default(),
+                    note: None,
                 };
                 write(f, dir, req, &title, &|o, p| plot::render_regime_map(&m, o, p))?
             }

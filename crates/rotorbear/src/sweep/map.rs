@@ -196,10 +196,7 @@ impl MapSpec {
         for i in [0, grid.len() - 1] {
             grid.case_at(&case, i)?;
         }
-        let (na, nb) = (
-            grid.axes[0].values.len(),
-            grid.axes[1].values.len(),
-        );
+        let (na, nb) = (grid.axes[0].values.len(), grid.axes[1].values.len());
         let coarse_stride = if refine {
             let s = coarse.unwrap_or_else(|| default_coarse_stride(na, nb));
             if s == 0 || !s.is_power_of_two() {
@@ -493,13 +490,21 @@ pub fn fill(spec: &MapSpec, points: &BTreeMap<u64, Sample>) -> Result<Filled> {
     let n = na * nb;
     let mut verdicts = vec![None; n];
     let mut x_pp = vec![f64::NAN; n];
-    let (mut tree, first) = Refinement::start(spec, spec.strip(None)?);
-    let mut level_points = vec![first.len() as u64];
+    let (mut tree, _) = Refinement::start(spec, spec.strip(None)?);
     let known = |p: u64| points.get(&p).map(|s| s.verdict);
     let mut painted: Vec<Cell> = Vec::new();
     let mut paint = |c: &Cell, _level: u32| painted.push(*c);
-    while let Some(next) = tree.advance(&known, &mut paint)? {
-        level_points.push(next.len() as u64);
+    while tree.advance(&known, &mut paint)?.is_some() {}
+    let mut level_points = vec![
+        0u64;
+        points
+            .values()
+            .map(|s| s.level as usize + 1)
+            .max()
+            .unwrap_or(0)
+    ];
+    for s in points.values() {
+        level_points[s.level as usize] += 1;
     }
     // cells come level by level, coarse first: a finer cell paints over a coarser one
     let log = |p: (usize, usize)| {
@@ -516,7 +521,8 @@ pub fn fill(spec: &MapSpec, points: &BTreeMap<u64, Sample>) -> Result<Filled> {
                 let t = (j - c.j0) as f64 / (c.j1 - c.j0) as f64;
                 let k = i * nb + j;
                 verdicts[k] = Some(v);
-                let l = (1.0 - s) * (1.0 - t) * a + s * (1.0 - t) * b + (1.0 - s) * t * d + s * t * e;
+                let l =
+                    (1.0 - s) * (1.0 - t) * a + s * (1.0 - t) * b + (1.0 - s) * t * d + s * t * e;
                 x_pp[k] = 10f64.powf(l);
             }
         }
@@ -525,7 +531,11 @@ pub fn fill(spec: &MapSpec, points: &BTreeMap<u64, Sample>) -> Result<Filled> {
     for (&p, s) in points {
         let k = p as usize;
         if k >= n {
-            return Err(Error::invalid("points", p, "a point index outside the map's grid"));
+            return Err(Error::invalid(
+                "points",
+                p,
+                "a point index outside the map's grid",
+            ));
         }
         verdicts[k] = Some(s.verdict);
         x_pp[k] = s.x_pp;
@@ -592,7 +602,10 @@ impl MapSummary {
             *class_cells.entry(v.class.name().to_string()).or_insert(0) += 1;
         }
         let rows = |g: &dyn Fn(&Verdict) -> char| -> Vec<String> {
-            f.verdicts.chunks(f.nb).map(|r| r.iter().map(g).collect()).collect()
+            f.verdicts
+                .chunks(f.nb)
+                .map(|r| r.iter().map(g).collect())
+                .collect()
         };
         let integrated = f.integrated.iter().filter(|x| **x).count() as u64;
         MapSummary {

@@ -12,7 +12,7 @@
 use super::durable::{self, DirLock, ProgressEntry};
 use super::map::{fill, samples, MapSpec, MapSummary, Refinement, Sample};
 use super::{lane_blocks, PointResult, Shard};
-use crate::tables::{io, invalid_data, read_parquet, Cell, Table, TableSchema};
+use crate::tables::{invalid_data, io, read_parquet, Cell, Table, TableSchema};
 use crate::{Error, Result};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -139,8 +139,15 @@ pub fn run_map(
             ));
         }
         if !progress_path.exists() && (old.summary.is_some() || old.shard_points.is_some()) {
-            let points = old.shard_points.unwrap_or_else(|| old.summary.as_ref().map_or(0, |s| s.integrated));
-            return Ok(MapOutcome { ran: 0, points, summary: old.summary, notices });
+            let points = old
+                .shard_points
+                .unwrap_or_else(|| old.summary.as_ref().map_or(0, |s| s.integrated));
+            return Ok(MapOutcome {
+                ran: 0,
+                points,
+                summary: old.summary,
+                notices,
+            });
         }
         let at = durable::resume_point(&progress_path, &[(partial.clone(), header.clone())], 0)?;
         notices.extend(at.damaged);
@@ -206,7 +213,10 @@ pub fn run_map(
             let t = journal.append(&schema, &results, tree.level(), &mut known)?;
             rows.extend(t);
             ran += chunk.len() as u64;
-            progress(planned - todo.len() as u64 + ran.min(todo.len() as u64), planned);
+            progress(
+                planned - todo.len() as u64 + ran.min(todo.len() as u64),
+                planned,
+            );
         }
         let get = |p: u64| known.get(&p).map(|s| s.verdict);
         match tree.advance(&get, &mut |_, _| {})? {
@@ -260,7 +270,12 @@ fn integrate(spec: &MapSpec, chunk: &[u64]) -> Vec<PointResult> {
 }
 
 /// The points table's rows of `results`, integrated at `level`.
-fn rows_of(schema: &TableSchema, spec_schemas: &[TableSchema], results: &[PointResult], level: u32) -> Table {
+fn rows_of(
+    schema: &TableSchema,
+    spec_schemas: &[TableSchema],
+    results: &[PointResult],
+    level: u32,
+) -> Table {
     let t = PointResult::tables(results, spec_schemas).swap_remove(0);
     let mut out = Table::new(schema.clone());
     for r in 0..t.rows() {
@@ -284,7 +299,13 @@ struct Journal {
 }
 
 impl Journal {
-    fn open(partial: &Path, progress: &Path, header: &str, length: u64, keep: u64) -> Result<Journal> {
+    fn open(
+        partial: &Path,
+        progress: &Path,
+        header: &str,
+        length: u64,
+        keep: u64,
+    ) -> Result<Journal> {
         let f = std::fs::OpenOptions::new()
             .create(true)
             .append(true)
@@ -293,10 +314,7 @@ impl Journal {
         let mut table = std::io::BufWriter::new(f);
         let mut length = length;
         if length == 0 {
-            table
-                .get_ref()
-                .set_len(0)
-                .map_err(|e| io(partial, e))?;
+            table.get_ref().set_len(0).map_err(|e| io(partial, e))?;
             table
                 .write_all(header.as_bytes())
                 .and_then(|()| table.flush())
@@ -308,8 +326,12 @@ impl Journal {
             .append(true)
             .open(progress)
             .map_err(|e| io(progress, e))?;
-        log.set_len(if length == header.len() as u64 { 0 } else { keep })
-            .map_err(|e| io(progress, e))?;
+        log.set_len(if length == header.len() as u64 {
+            0
+        } else {
+            keep
+        })
+        .map_err(|e| io(progress, e))?;
         let entries = if length == header.len() as u64 {
             0
         } else {
@@ -383,7 +405,13 @@ fn sweep_schemas_for(schema: &TableSchema) -> Vec<TableSchema> {
     let mut points = schema.clone();
     points.columns.pop();
     let empty = |n: &str| TableSchema::new(n, &[]);
-    vec![points, empty("peaks"), empty("poincare"), empty("spectra"), empty("timing")]
+    vec![
+        points,
+        empty("peaks"),
+        empty("poincare"),
+        empty("spectra"),
+        empty("timing"),
+    ]
 }
 
 /// Writes the finished points table (`points.parquet`, or `points.csv` with `csv`) through a
@@ -423,7 +451,11 @@ pub fn merge_maps(shards: &[PathBuf], out: &Path) -> Result<MapSummary> {
         manifests.push((d.clone(), m));
     }
     let Some((d0, first)) = manifests.first().cloned() else {
-        return Err(Error::invalid("merge", "", "give at least one shard directory"));
+        return Err(Error::invalid(
+            "merge",
+            "",
+            "give at least one shard directory",
+        ));
     };
     let count = first.shard.map_or(1, |s| s.count);
     let mut seen = vec![false; count as usize];
@@ -437,7 +469,11 @@ pub fn merge_maps(shards: &[PathBuf], out: &Path) -> Result<MapSummary> {
         }
         let k = m.shard.expect("checked").index as usize - 1;
         if std::mem::replace(&mut seen[k], true) {
-            return Err(Error::invalid("merge", d.display(), format!("shard {}/{count} is given twice", k + 1)));
+            return Err(Error::invalid(
+                "merge",
+                d.display(),
+                format!("shard {}/{count} is given twice", k + 1),
+            ));
         }
     }
     if let Some(k) = seen.iter().position(|s| !s) {
@@ -453,7 +489,9 @@ pub fn merge_maps(shards: &[PathBuf], out: &Path) -> Result<MapSummary> {
     let level_col = schema.columns.len() - 1;
     for (d, _) in &manifests {
         let t = read_map_points(d)?;
-        let points = t.ints("point").ok_or_else(|| invalid_data(d, "no point column".to_string()))?;
+        let points = t
+            .ints("point")
+            .ok_or_else(|| invalid_data(d, "no point column".to_string()))?;
         for r in 0..t.rows() {
             let cells: Vec<Cell> = t.columns.iter().map(|c| c.cell(r)).collect();
             let level = cells[level_col].number() as u32;
