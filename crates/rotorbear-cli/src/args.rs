@@ -331,6 +331,16 @@ pub struct SlurmArgs {
     /// Submit the scripts with sbatch and print the job ids.
     #[arg(long)]
     pub submit: bool,
+    /// The array tasks run `rotorbear map` shards (strips of the first --param) instead of
+    /// sweep shards; the merge job merges them into the map.
+    #[arg(long)]
+    pub map: bool,
+    /// With --map: refine the map (`rotorbear map --refine`).
+    #[arg(long, requires = "map")]
+    pub refine: bool,
+    /// With --map --refine: the coarse stride (`rotorbear map --coarse`).
+    #[arg(long, requires = "refine")]
+    pub coarse: Option<u64>,
 }
 
 /// Which case to run, and overrides.

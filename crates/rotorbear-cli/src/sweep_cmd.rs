@@ -193,26 +193,57 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
         common.push("--param".into());
         common.push(shell_quote(p));
     }
+    if a.map {
+        let map_args = crate::args::MapArgs {
+            case: a.sweep.case.clone(),
+            param: a.sweep.param.clone(),
+            out: a.sweep.out.clone(),
+            refine: a.refine,
+            coarse: a.coarse,
+            csv: false,
+            shard: None,
+            resume: false,
+            force: a.sweep.force,
+            quiet: true,
+        };
+        let map = crate::map_cmd::spec_of(&map_args)?;
+        map.strip(Some(Shard {
+            index: 1,
+            count: a.tasks,
+        }))?;
+        common[1] = "map".into();
+        if a.refine {
+            common.push("--refine".into());
+            if let Some(c) = a.coarse {
+                common.extend(["--coarse".into(), c.to_string()]);
+            }
+        }
+        if a.sweep.force {
+            common.push("--force".into());
+        }
+    }
     let follow = match a.sweep.follow {
         crate::args::FollowArg::None => "none",
         crate::args::FollowArg::Up => "up",
         crate::args::FollowArg::Down => "down",
         crate::args::FollowArg::Both => "both",
     };
-    common.extend([
-        "--follow".into(),
-        follow.into(),
-        "--spectrum-fmax".into(),
-        format!("{:?}", a.sweep.spectrum_fmax),
-        "--spectrum-bins".into(),
-        a.sweep.spectrum_bins.to_string(),
-        "--max-peaks".into(),
-        a.sweep.max_peaks.to_string(),
-        "--max-poincare".into(),
-        a.sweep.max_poincare.to_string(),
-    ]);
-    if a.sweep.force {
-        common.push("--force".into());
+    if !a.map {
+        common.extend([
+            "--follow".into(),
+            follow.into(),
+            "--spectrum-fmax".into(),
+            format!("{:?}", a.sweep.spectrum_fmax),
+            "--spectrum-bins".into(),
+            a.sweep.spectrum_bins.to_string(),
+            "--max-peaks".into(),
+            a.sweep.max_peaks.to_string(),
+            "--max-poincare".into(),
+            a.sweep.max_poincare.to_string(),
+        ]);
+        if a.sweep.force {
+            common.push("--force".into());
+        }
     }
     let n = a.tasks;
     let partition = a
@@ -232,7 +263,7 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
          set -euo pipefail\n\
          shard={shards}/shard-$SLURM_ARRAY_TASK_ID\n\
          resume=()\n\
-         if [ -f \"$shard/sweep.json\" ]; then resume=(--resume); fi\n\
+         if [ -f \"$shard/sweep.json\" ] || [ -f \"$shard/map.json\" ]; then resume=(--resume); fi\n\
          export RAYON_NUM_THREADS=${{SLURM_CPUS_PER_TASK:-1}}\n\
          exec {cmd} --shard $SLURM_ARRAY_TASK_ID/{n} --out \"$shard\" \"${{resume[@]}}\"\n",
         cpus = a.cpus_per_task,

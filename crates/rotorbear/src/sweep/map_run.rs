@@ -139,6 +139,10 @@ pub fn run_map(
             ));
         }
         if !progress_path.exists() && (old.summary.is_some() || old.shard_points.is_some()) {
+            // killed between removing the log and the partial table
+            if partial.exists() {
+                std::fs::remove_file(&partial).map_err(|e| io(&partial, e))?;
+            }
             let points = old
                 .shard_points
                 .unwrap_or_else(|| old.summary.as_ref().map_or(0, |s| s.integrated));
@@ -240,7 +244,8 @@ pub fn run_map(
             ..manifest
         },
     )?;
-    for p in [&partial, &progress_path] {
+    // the log first: a map without one whose manifest has its summary is complete
+    for p in [&progress_path, &partial] {
         std::fs::remove_file(p).map_err(|e| io(p, e))?;
         durable::checkpoint();
     }
