@@ -235,3 +235,41 @@ pub fn draw_map(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError>
     }
     Ok(out)
 }
+
+/// The words of a `rotorbear slurm --map` array task: `common` (the binary, `sweep`, the case
+/// and the parameters) turned into a `rotorbear map` command, after checking the map and
+/// that it has a strip for every array task.
+pub fn slurm_words(
+    a: &crate::args::SlurmArgs,
+    common: &mut [String],
+) -> Result<Vec<String>, CliError> {
+    let map_args = MapArgs {
+        case: a.sweep.case.clone(),
+        param: a.sweep.param.clone(),
+        out: a.sweep.out.clone(),
+        refine: a.refine,
+        coarse: a.coarse,
+        csv: false,
+        shard: None,
+        resume: false,
+        force: a.sweep.force,
+        quiet: true,
+    };
+    let map = spec_of(&map_args)?;
+    map.strip(Some(Shard {
+        index: 1,
+        count: a.tasks,
+    }))?;
+    common[1] = "map".into();
+    let mut extra = Vec::new();
+    if a.refine {
+        extra.push("--refine".into());
+        if let Some(c) = a.coarse {
+            extra.extend(["--coarse".into(), c.to_string()]);
+        }
+    }
+    if a.sweep.force {
+        extra.push("--force".into());
+    }
+    Ok(extra)
+}

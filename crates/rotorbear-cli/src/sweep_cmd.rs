@@ -194,33 +194,8 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
         common.push(shell_quote(p));
     }
     if a.map {
-        let map_args = crate::args::MapArgs {
-            case: a.sweep.case.clone(),
-            param: a.sweep.param.clone(),
-            out: a.sweep.out.clone(),
-            refine: a.refine,
-            coarse: a.coarse,
-            csv: false,
-            shard: None,
-            resume: false,
-            force: a.sweep.force,
-            quiet: true,
-        };
-        let map = crate::map_cmd::spec_of(&map_args)?;
-        map.strip(Some(Shard {
-            index: 1,
-            count: a.tasks,
-        }))?;
-        common[1] = "map".into();
-        if a.refine {
-            common.push("--refine".into());
-            if let Some(c) = a.coarse {
-                common.extend(["--coarse".into(), c.to_string()]);
-            }
-        }
-        if a.sweep.force {
-            common.push("--force".into());
-        }
+        let extra = crate::map_cmd::slurm_words(&a, &mut common)?;
+        common.extend(extra);
     }
     let follow = match a.sweep.follow {
         crate::args::FollowArg::None => "none",

@@ -127,59 +127,10 @@ pub fn run_map(
     let partial = dir.join(".points.csv.partial");
     let progress_path = dir.join(".progress");
     let header = schema.header() + "\n";
-    let (done, length, keep) = if options.resume {
-        let old = read_map_manifest(dir).map_err(|e| {
-            Error::invalid("--resume", dir.display(), format!("no map to resume: {e}"))
-        })?;
-        if old.spec != manifest.spec || old.shard != manifest.shard || old.csv != manifest.csv {
-            return Err(Error::invalid(
-                "--resume",
-                dir.display(),
-                "the directory holds a different map (case, grid, refinement, shard or --csv differ); resume with the same arguments",
-            ));
-        }
-        if !progress_path.exists() && (old.summary.is_some() || old.shard_points.is_some()) {
-            // killed between removing the log and the partial table
-            if partial.exists() {
-                std::fs::remove_file(&partial).map_err(|e| io(&partial, e))?;
-            }
-            let points = old
-                .shard_points
-                .unwrap_or_else(|| old.summary.as_ref().map_or(0, |s| s.integrated));
-            return Ok(MapOutcome {
-                ran: 0,
-                points,
-                summary: old.summary,
-                notices,
-            });
-        }
-        let at = durable::resume_point(&progress_path, &[(partial.clone(), header.clone())], 0)?;
-        notices.extend(at.damaged);
-        let len = at.lengths.first().copied().unwrap_or(0);
-        let f = std::fs::OpenOptions::new()
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&partial)
-            .map_err(|e| io(&partial, e))?;
-        f.set_len(len).map_err(|e| io(&partial, e))?;
-        drop(f);
-        let table = if len > 0 {
-            Table::read_csv(schema.clone(), &partial)?
-        } else {
-            Table::new(schema.clone())
-        };
-        (table, len, at.progress_bytes)
-    } else {
-        if manifest_path(dir).exists() {
-            return Err(Error::invalid(
-                "--out",
-                dir.display(),
-                "already holds a map; pass --resume to continue it or choose another directory",
-            ));
-        }
-        write_manifest(dir, &manifest)?;
-        (Table::new(schema.clone()), 0, 0)
+    let (done, length, keep) = match open_or_resume(dir, &manifest, options, &schema, &mut notices)?
+    {
+        Ok(start) => start,
+        Err(complete) => return Ok(complete),
     };
     let mut journal = Journal::open(&partial, &progress_path, &header, length, keep)?;
     let mut known: BTreeMap<u64, Sample> = samples(&done)?;
@@ -528,4 +479,73 @@ pub fn merge_maps(shards: &[PathBuf], out: &Path) -> Result<MapSummary> {
         },
     )?;
     Ok(summary)
+}
+
+/// Where a run continues: (the verified rows, the partial table's length, the `.progress`
+/// bytes to keep), or `Err(outcome)` of an already complete map; a fresh run writes its
+/// manifest.
+#[allow(clippy::type_complexity)]
+fn open_or_resume(
+    dir: &Path,
+    manifest: &MapManifest,
+    options: &MapRunOptions,
+    schema: &TableSchema,
+    notices: &mut Vec<String>,
+) -> Result<std::result::Result<(Table, u64, u64), MapOutcome>> {
+    let (partial, progress_path) = (dir.join(".points.csv.partial"), dir.join(".progress"));
+    let header = schema.header() + "\n";
+    Ok(Ok(if options.resume {
+        let old = read_map_manifest(dir).map_err(|e| {
+            Error::invalid("--resume", dir.display(), format!("no map to resume: {e}"))
+        })?;
+        if old.spec != manifest.spec || old.shard != manifest.shard || old.csv != manifest.csv {
+            return Err(Error::invalid(
+                    "--resume",
+                    dir.display(),
+                    "the directory holds a different map (case, grid, refinement, shard or --csv differ); resume with the same arguments",
+                ));
+        }
+        if !progress_path.exists() && (old.summary.is_some() || old.shard_points.is_some()) {
+            // killed between removing the log and the partial table
+            if partial.exists() {
+                std::fs::remove_file(&partial).map_err(|e| io(&partial, e))?;
+            }
+            let points = old
+                .shard_points
+                .unwrap_or_else(|| old.summary.as_ref().map_or(0, |s| s.integrated));
+            return Ok(Err(MapOutcome {
+                ran: 0,
+                points,
+                summary: old.summary,
+                notices: std::mem::take(notices),
+            }));
+        }
+        let at = durable::resume_point(&progress_path, &[(partial.clone(), header.clone())], 0)?;
+        notices.extend(at.damaged);
+        let len = at.lengths.first().copied().unwrap_or(0);
+        let f = std::fs::OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&partial)
+            .map_err(|e| io(&partial, e))?;
+        f.set_len(len).map_err(|e| io(&partial, e))?;
+        drop(f);
+        let table = if len > 0 {
+            Table::read_csv(schema.clone(), &partial)?
+        } else {
+            Table::new(schema.clone())
+        };
+        (table, len, at.progress_bytes)
+    } else {
+        if manifest_path(dir).exists() {
+            return Err(Error::invalid(
+                "--out",
+                dir.display(),
+                "already holds a map; pass --resume to continue it or choose another directory",
+            ));
+        }
+        write_manifest(dir, manifest)?;
+        (Table::new(schema.clone()), 0, 0)
+    }))
 }
