@@ -9,6 +9,7 @@ mod bounds;
 mod calibrate_cmd;
 mod contact_cmd;
 mod keys_cmd;
+mod map_cmd;
 mod modes_cmd;
 mod output;
 mod plot_cmd;
@@ -56,6 +57,7 @@ fn run() -> Result<(), CliError> {
         args::Command::Modes(a) => modes_cmd::modes(a),
         args::Command::Contact(a) => contact_cmd::contact(a),
         args::Command::Keys(a) => keys_cmd::keys(a),
+        args::Command::Map(a) => map_cmd::map(a),
     }
 }
 

@@ -145,6 +145,9 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
 }
 
 pub fn merge(a: MergeArgs) -> Result<(), CliError> {
+    if let Some(r) = crate::map_cmd::merge_if_map(&a.shards, &a.out, a.quiet) {
+        return r;
+    }
     sweep::merge(&a.shards, &a.out)?;
     if !a.quiet {
         println!("merged {} shards into {}", a.shards.len(), a.out.display());
@@ -190,26 +193,32 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
         common.push("--param".into());
         common.push(shell_quote(p));
     }
+    if a.map {
+        let extra = crate::map_cmd::slurm_words(&a, &mut common)?;
+        common.extend(extra);
+    }
     let follow = match a.sweep.follow {
         crate::args::FollowArg::None => "none",
         crate::args::FollowArg::Up => "up",
         crate::args::FollowArg::Down => "down",
         crate::args::FollowArg::Both => "both",
     };
-    common.extend([
-        "--follow".into(),
-        follow.into(),
-        "--spectrum-fmax".into(),
-        format!("{:?}", a.sweep.spectrum_fmax),
-        "--spectrum-bins".into(),
-        a.sweep.spectrum_bins.to_string(),
-        "--max-peaks".into(),
-        a.sweep.max_peaks.to_string(),
-        "--max-poincare".into(),
-        a.sweep.max_poincare.to_string(),
-    ]);
-    if a.sweep.force {
-        common.push("--force".into());
+    if !a.map {
+        common.extend([
+            "--follow".into(),
+            follow.into(),
+            "--spectrum-fmax".into(),
+            format!("{:?}", a.sweep.spectrum_fmax),
+            "--spectrum-bins".into(),
+            a.sweep.spectrum_bins.to_string(),
+            "--max-peaks".into(),
+            a.sweep.max_peaks.to_string(),
+            "--max-poincare".into(),
+            a.sweep.max_poincare.to_string(),
+        ]);
+        if a.sweep.force {
+            common.push("--force".into());
+        }
     }
     let n = a.tasks;
     let partition = a
@@ -229,7 +238,7 @@ pub fn slurm(a: SlurmArgs) -> Result<(), CliError> {
          set -euo pipefail\n\
          shard={shards}/shard-$SLURM_ARRAY_TASK_ID\n\
          resume=()\n\
-         if [ -f \"$shard/sweep.json\" ]; then resume=(--resume); fi\n\
+         if [ -f \"$shard/sweep.json\" ] || [ -f \"$shard/map.json\" ]; then resume=(--resume); fi\n\
          export RAYON_NUM_THREADS=${{SLURM_CPUS_PER_TASK:-1}}\n\
          exec {cmd} --shard $SLURM_ARRAY_TASK_ID/{n} --out \"$shard\" \"${{resume[@]}}\"\n",
         cpus = a.cpus_per_task,

@@ -2,6 +2,7 @@
 
 mod browser;
 mod keys;
+mod map;
 mod reliability;
 mod util;
 
