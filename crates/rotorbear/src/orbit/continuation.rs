@@ -303,6 +303,25 @@ impl<const N: usize, Fam: PeriodicFamily<N>> Continuer<'_, N, Fam> {
             if parameter < lo || parameter > hi {
                 let beyond_end = (parameter - s.start).abs() > (parameter - s.end).abs();
                 break if beyond_end {
+                    // The last point exactly at `end`: corrected on the hyperplane λ = end
+                    // from the linear interpolation between the two points.
+                    let fraction = (s.end - parameter_of(last)) / (parameter - parameter_of(last));
+                    let v = self.point_u(&next);
+                    let mut predicted: Vec<f64> = u
+                        .iter()
+                        .zip(&v)
+                        .map(|(a, b)| a + fraction * (b - a))
+                        .collect();
+                    predicted[N] = s.end / s.parameter_scale;
+                    let mut e_lambda = vec![0.0; N + 1];
+                    e_lambda[N] = if next.tangent[N] >= 0.0 { 1.0 } else { -1.0 };
+                    if let Ok(mut at_end) = self.correct(&predicted, &e_lambda) {
+                        at_end.tangent = next.tangent.clone();
+                        at_end.tangent_parameter = next.tangent_parameter;
+                        at_end.tests[0] = next.tests[0];
+                        points.extend(self.locate_all(last, &at_end, fraction * step));
+                        points.push(at_end);
+                    }
                     Stop::Reached
                 } else {
                     Stop::FoldedBack
@@ -515,4 +534,8 @@ pub fn switch_to_doubled<const N: usize, Fam: PeriodicFamily<N>>(
             stop: Stop::Failed(e),
         },
     }
+}
+
+fn parameter_of<const N: usize>(p: &BranchPoint<N>) -> f64 {
+    p.orbit.parameter
 }

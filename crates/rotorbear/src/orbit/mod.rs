@@ -20,6 +20,7 @@ pub mod linalg;
 pub mod problems;
 pub mod rotor;
 pub mod shooting;
+pub mod summary;
 
 #[cfg(test)]
 mod tests;
@@ -30,7 +31,7 @@ pub use continuation::{
 pub use curve::{continue_curve, Curve, CurveKind, CurvePoint, CurveSettings};
 pub use linalg::Complex;
 pub use rotor::{forcing_period, NoPeriodicOrbit, RotorFamily};
-pub use shooting::{brute_force, shoot, waveform, PeriodicOrbit, ShootingSettings};
+pub use shooting::{brute_force, monodromy, shoot, waveform, PeriodicOrbit, ShootingSettings};
 
 use crate::solver::Variational;
 use thiserror::Error;

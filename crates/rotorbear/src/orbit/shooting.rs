@@ -324,3 +324,15 @@ pub(crate) fn sub<const N: usize>(a: &[f64; N], b: &[f64; N]) -> [f64; N] {
     }
     out
 }
+
+/// `φ_{nT}(x0)` at `parameter` and the monodromy matrix `M[i][j] = ∂φ_i/∂x0_j` there: one
+/// integration of the orbit's n·T with N deviation vectors (saltations included), the cost
+/// unit of a Newton iteration.
+pub fn monodromy<const N: usize, F: PeriodicFamily<N>>(
+    family: &F,
+    parameter: f64,
+    x0: [f64; N],
+    settings: &ShootingSettings<N>,
+) -> Result<([f64; N], [[f64; N]; N]), OrbitError<FaultOf<N, F>>> {
+    flow_with_monodromy(family, parameter, x0, settings)
+}
