@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use crate::contact::ContactFig;
+use crate::continuation::{BranchOverlayFig, ContinuationFig};
 use crate::figure::ChartSpec;
 use crate::modes::ModesFig;
 use crate::order::OrderFig;
@@ -16,9 +17,9 @@ use crate::single::{
 use crate::sweep::{BallsFig, BifurcationFig, PeakToPeakFig, RegimeFig};
 use crate::waterfall::{Heatmap, Waterfall3d};
 use crate::{
-    Axis, Bifurcation, ContactCurve, ElastoplasticBalls, Figure, FigureOptions, NaturalFrequencies,
-    OrderWaterfall, PanelCase, PeakToPeak, PlotError, PoincareSet, RaceProfiles, RegimeMap, RunUp,
-    Spectrum, TimeSeries, Waterfall,
+    Axis, Bifurcation, ContactCurve, ContinuationBranch, ElastoplasticBalls, Figure, FigureOptions,
+    NaturalFrequencies, OrderWaterfall, PanelCase, PeakToPeak, PlotError, PoincareSet,
+    RaceProfiles, RegimeMap, RunUp, Spectrum, TimeSeries, Waterfall,
 };
 
 /// Defines the public entry points that take one figure input: each item
@@ -103,6 +104,21 @@ render_fns! {
     /// Order-tracked waterfall: x spectra over windows of shaft revolutions, orders against speed,
     /// natural frequencies as the curves order = 60 f/N (circles where they cross 1X).
     render_order_waterfall(w: &OrderWaterfall) => OrderFig(w);
+
+    /// Continued periodic orbits: peak-to-peak x and y against the parameter, stable orbits
+    /// solid, unstable dashed, located bifurcations circled and labelled.
+    render_continuation(b: &ContinuationBranch) => ContinuationFig(b);
+}
+
+/// The bifurcation diagram's brute-force peaks (grey) with a continued branch's smallest and
+/// largest x and y over them (stable solid, unstable dashed, bifurcations labelled).
+pub fn render_bifurcation_branch(
+    sweep: &Bifurcation,
+    branch: &ContinuationBranch,
+    opts: &FigureOptions,
+    path: impl AsRef<Path>,
+) -> Result<(), PlotError> {
+    BranchOverlayFig { sweep, branch }.render(opts, path)
 }
 
 /// The paper's panel (Figs. 8, 9, 13–15): (a) orbit; (b) phase portraits, (c) Poincaré maps

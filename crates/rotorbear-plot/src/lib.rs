@@ -29,6 +29,7 @@
 //! | `natural-frequencies` | [`render_natural_frequencies`] | [`NaturalFrequencies`] over mass | (linearised modes) |
 //! | `contact` | [`render_contact_curves`] | [`ContactCurve`]s | (`rotorbear contact`) |
 //! | `race` | [`render_race_profiles`] | [`RaceProfiles`] | `race.csv` (`contact.race_memory`) |
+//! | `continuation` | [`render_continuation`], [`render_bifurcation_branch`] | [`ContinuationBranch`] | `branch.csv` (`rotorbear continue`) |
 //!
 //! Every `render_*` writes exactly the file it is given (through a `.partial` file renamed
 //! on success, so a failure leaves nothing behind) in [`FigureOptions::format`], and returns
@@ -54,6 +55,7 @@
 
 mod api;
 mod contact;
+mod continuation;
 pub mod data;
 mod error;
 mod figure;
@@ -73,6 +75,7 @@ mod waterfall;
 
 pub use api::*;
 pub use contact::ContactCurve;
+pub use continuation::{BranchSample, ContinuationBranch};
 pub use data::*;
 pub use error::PlotError;
 pub use options::{case_title, Figure, FigureOptions, Format};

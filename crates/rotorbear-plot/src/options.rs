@@ -155,11 +155,13 @@ pub enum Figure {
     RunUp,
     /// Order spectra of a speed ramp against speed ([`crate::render_order_waterfall`]).
     OrderWaterfall,
+    /// A continued branch of periodic orbits against its parameter ([`crate::render_continuation`]).
+    Continuation,
 }
 
 impl Figure {
     /// All figures, single-run ones first.
-    pub const ALL: [Figure; 20] = [
+    pub const ALL: [Figure; 21] = [
         Figure::Timeseries,
         Figure::Orbit,
         Figure::Phase,
@@ -180,6 +182,7 @@ impl Figure {
         Figure::Race,
         Figure::RunUp,
         Figure::OrderWaterfall,
+        Figure::Continuation,
     ];
     /// Figures drawn from one run.
     pub const SINGLE_RUN: [Figure; 6] = [
@@ -222,6 +225,7 @@ impl Figure {
             Figure::Race => "race",
             Figure::RunUp => "run-up",
             Figure::OrderWaterfall => "order-waterfall",
+            Figure::Continuation => "continuation",
         }
     }
 

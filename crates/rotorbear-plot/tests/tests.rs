@@ -28,6 +28,7 @@ struct Fixture {
     race: RaceProfiles,
     run_up: RunUp,
     order: OrderWaterfall,
+    branch: ContinuationBranch,
 }
 
 /// A Hertz-like loading and a shifted unloading curve, two laws.
@@ -73,6 +74,43 @@ fn fixture() -> Fixture {
         race: race_profiles(),
         run_up: run_up(),
         order: order_waterfall(),
+        branch: continuation_branch(),
+    }
+}
+
+/// An S-shaped branch: parameter p(a) = 1 + 0.1(a − 1)³ − 0.1(a − 1) against the amplitude a
+/// (µm), unstable between its two folds at a = 1 ± 1/√3.
+fn continuation_branch() -> ContinuationBranch {
+    let fold = 1.0 / 3f64.sqrt();
+    let mut points = Vec::new();
+    for k in 0..=80 {
+        let a = 0.2 + 1.6 * k as f64 / 80.0;
+        let u = a - 1.0;
+        points.push(BranchSample {
+            parameter: 1.0 + 0.1 * u * u * u - 0.1 * u,
+            x_range: (-0.5 * a * 1e-6, 0.5 * a * 1e-6),
+            y_range: (-0.25 * a * 1e-6, 0.25 * a * 1e-6),
+            stable: u.abs() > fold,
+            label: None,
+        });
+        // The folds, inserted where the sampling passes them.
+        let next = a + 1.6 / 80.0 - 1.0;
+        for f in [-fold, fold] {
+            if u < f && next >= f {
+                let af = 1.0 + f;
+                points.push(BranchSample {
+                    parameter: 1.0 + 0.1 * f * f * f - 0.1 * f,
+                    x_range: (-0.5 * af * 1e-6, 0.5 * af * 1e-6),
+                    y_range: (-0.25 * af * 1e-6, 0.25 * af * 1e-6),
+                    stable: f > 0.0,
+                    label: Some("fold".into()),
+                });
+            }
+        }
+    }
+    ContinuationBranch {
+        parameter: SweepParameter::rotational_speed(),
+        points,
     }
 }
 
@@ -219,6 +257,7 @@ fn draw(f: &Fixture, fig: Figure, opts: &FigureOptions, path: &Path) -> Result<(
         Figure::Race => render_race_profiles(&f.race, opts, path),
         Figure::RunUp => render_run_up(&f.run_up, opts, path),
         Figure::OrderWaterfall => render_order_waterfall(&f.order, opts, path),
+        Figure::Continuation => render_continuation(&f.branch, opts, path),
     }
 }
 
@@ -460,6 +499,15 @@ fn every_svg_carries_its_axis_labels_and_units() {
                 "Order (× shaft speed)",
                 "Shaft speed (rpm)",
                 "f_x = 135.0 Hz",
+            ],
+        ),
+        (
+            Figure::Continuation,
+            &[
+                "Continued periodic orbits",
+                "Peak-to-peak x (µm)",
+                "unstable orbit",
+                "fold",
             ],
         ),
     ];
@@ -836,4 +884,37 @@ fn kept_thumbnails_are_what_the_written_file_gives() {
         None,
         "no longer kept"
     );
+}
+
+/// The branch over a bifurcation diagram: renders, names the brute-force peaks and the branch,
+/// and refuses an empty branch naming the field.
+#[test]
+fn a_branch_overlays_the_bifurcation_diagram() {
+    let f = fixture();
+    let dir = out_dir("branch-overlay");
+    let path = dir.join("bifurcation-branch.svg");
+    let opts = FigureOptions {
+        format: Format::Svg,
+        ..Default::default()
+    };
+    let mut bifurcation = f.bifurcation.clone();
+    bifurcation.parameter = SweepParameter::rotational_speed();
+    render_bifurcation_branch(&bifurcation, &f.branch, &opts, &path).unwrap();
+    let texts = svg_texts(&std::fs::read_to_string(&path).unwrap());
+    for l in [
+        "brute-force peaks",
+        "stable orbit",
+        "unstable orbit",
+        "fold",
+    ] {
+        assert!(texts.iter().any(|t| t == l), "{l} missing from {texts:?}");
+    }
+    let empty = ContinuationBranch {
+        points: Vec::new(),
+        ..f.branch.clone()
+    };
+    let err =
+        render_bifurcation_branch(&bifurcation, &empty, &opts, dir.join("e.svg")).unwrap_err();
+    assert!(matches!(&err, PlotError::InvalidData { .. }), "{err:?}");
+    assert!(err.to_string().contains("points"), "{err}");
 }
