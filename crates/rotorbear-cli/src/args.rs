@@ -34,6 +34,12 @@ pub enum Command {
     Modes(ModesArgs),
     /// Write the loading–unloading curve of one or more contact laws (CSV and a figure).
     Contact(ContactArgs),
+    /// One periodic orbit (shooting) and its Floquet multipliers; needs a case with one forcing
+    /// period (balanced rotor, or gamma-zero cage kinematics).
+    Orbit(OrbitArgs),
+    /// Continue a periodic orbit over a case key (pseudo-arclength), locating folds, period
+    /// doublings, Neimark–Sacker points and grazings.
+    Continue(ContinueArgs),
 }
 
 #[derive(Debug, Args)]
@@ -178,6 +184,10 @@ pub struct PlotArgs {
     /// Horizontal range LOW:HIGH in the figure's unit (s, Hz, or the swept parameter's unit).
     #[arg(long, value_name = "LOW:HIGH", allow_hyphen_values = true)]
     pub xlim: Option<String>,
+    /// Draw only `figures/bifurcation-branch`: the sweep's brute-force peaks (every branch of a
+    /// --follow sweep) with this `rotorbear continue --out` directory's branch over them.
+    #[arg(long, value_name = "DIR")]
+    pub branch: Option<PathBuf>,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
@@ -357,4 +367,51 @@ impl From<FollowArg> for rotorbear::sweep::Follow {
             FollowArg::Both => rotorbear::sweep::Follow::Both,
         }
     }
+}
+
+/// `rotorbear orbit`: one periodic orbit.
+#[derive(Debug, Args)]
+pub struct OrbitArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Forcing periods per orbit (1: period-1, 2: the period-doubled orbit, …).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub periods: u32,
+    /// RK4 steps per ball passage 1/BPF.
+    #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u64).range(8..=100_000))]
+    pub steps: u64,
+    /// Brute-force forcing periods from the static equilibrium before Newton starts.
+    #[arg(long, default_value_t = 0)]
+    pub settle: u32,
+    /// Print JSON: period_s, state, x_mean, x_pp, y_pp, stable, multipliers [{abs, arg_deg}].
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `rotorbear continue`: a branch of periodic orbits over a case key.
+#[derive(Debug, Args)]
+pub struct ContinueArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// The continued key and range: KEY=START:END (e.g. speed.rpm=2000:3000).
+    #[arg(long, value_name = "KEY=START:END", allow_hyphen_values = true)]
+    pub param: String,
+    /// Forcing periods per orbit.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub periods: u32,
+    /// RK4 steps per ball passage 1/BPF.
+    #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u64).range(8..=100_000))]
+    pub steps: u64,
+    /// Brute-force forcing periods from the static equilibrium before Newton starts.
+    #[arg(long, default_value_t = 0)]
+    pub settle: u32,
+    /// Most points on the branch (located bifurcations included).
+    #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(2..=1_000_000))]
+    pub max_points: u64,
+    /// Write branch.csv and figures/continuation.(png|svg) here.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
 }

@@ -9,6 +9,7 @@ mod bounds;
 mod calibrate_cmd;
 mod contact_cmd;
 mod modes_cmd;
+mod orbit_cmd;
 mod output;
 mod plot_cmd;
 mod report;
@@ -54,6 +55,8 @@ fn run() -> Result<(), CliError> {
         args::Command::Reproduce(a) => reproduce::reproduce(a),
         args::Command::Modes(a) => modes_cmd::modes(a),
         args::Command::Contact(a) => contact_cmd::contact(a),
+        args::Command::Orbit(a) => orbit_cmd::orbit(a),
+        args::Command::Continue(a) => orbit_cmd::continue_branch(a),
     }
 }
 
@@ -78,6 +81,14 @@ pub enum CliError {
         /// The operating system's error.
         #[source]
         source: std::io::Error,
+    },
+    /// `rotorbear orbit` / `continue` failed; `kept` says what was written before it did.
+    #[error("{source}{kept}")]
+    Orbit {
+        /// Why.
+        source: rotorbear::orbit::summary::RotorOrbitError,
+        /// What was kept (empty when nothing was written).
+        kept: String,
     },
     /// `rotorbear slurm` could not find its own binary to write into the job scripts.
     #[error("cannot locate the rotorbear binary: {0}")]
@@ -108,6 +119,10 @@ impl CliError {
         match self {
             CliError::Library(e) if e.is_input_error() => 2,
             CliError::Usage(_) => 2,
+            CliError::Orbit {
+                source: rotorbear::orbit::summary::RotorOrbitError::Refused(_),
+                ..
+            } => 2,
             CliError::Plot(
                 rotorbear_plot::PlotError::MissingData { .. }
                 | rotorbear_plot::PlotError::InvalidData { .. }

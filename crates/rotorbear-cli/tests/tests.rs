@@ -1,5 +1,6 @@
 //! Integration tests of the `rotorbear` binary (one test binary, as in ripgrep).
 
+mod orbit;
 mod reliability;
 mod util;
 

@@ -1,6 +1,7 @@
 //! `rotorbear plot DIR`: figures from a `simulate` or `sweep` output directory ([`run`] or
 //! [`sweep`]).
 
+mod branch;
 mod run;
 mod sweep;
 
@@ -79,7 +80,10 @@ impl PlotRequest {
 
 pub fn plot(a: PlotArgs) -> Result<(), CliError> {
     let req = PlotRequest::from_args(&a)?;
-    let written = plot_dir(&a.dir, &req)?;
+    let written = match &a.branch {
+        Some(branch) => branch::plot_branch(&a.dir, branch, &req)?,
+        None => plot_dir(&a.dir, &req)?,
+    };
     if !a.quiet {
         for p in &written {
             println!("wrote {}", p.display());

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 /// ([`rotorbear::sweep::read_table`]): (the file named in messages, header, rows of cells).
 /// `Ok(None)` when neither exists; a file that cannot be read is an error naming it.
 type Rows = (PathBuf, Vec<String>, Vec<Vec<Cell>>);
-fn read_table(dir: &Path, stem: &str) -> Result<Option<Rows>, CliError> {
+pub(super) fn read_table(dir: &Path, stem: &str) -> Result<Option<Rows>, CliError> {
     let Some(table) = rotorbear::sweep::read_table(dir, stem)? else {
         return Ok(None);
     };
@@ -34,7 +34,7 @@ fn read_table(dir: &Path, stem: &str) -> Result<Option<Rows>, CliError> {
 }
 
 /// Display name and unit of a swept case key.
-fn parameter(key: &str) -> SweepParameter {
+pub(super) fn parameter(key: &str) -> SweepParameter {
     match key {
         "rotor.mass" => SweepParameter::rotor_mass(),
         "speed.rpm" => SweepParameter::rotational_speed(),
