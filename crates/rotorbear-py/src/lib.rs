@@ -19,6 +19,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Condvar, Mutex};
 use std::time::{Duration, Instant};
 
+mod orbit;
+
 pyo3::create_exception!(
     rotorbear,
     CaseError,
@@ -628,6 +630,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(calibrate, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
+    m.add("OrbitError", m.py().get_type::<orbit::OrbitError>())?;
+    m.add_function(wrap_pyfunction!(orbit::orbit, m)?)?;
+    m.add_function(wrap_pyfunction!(orbit::continue_, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

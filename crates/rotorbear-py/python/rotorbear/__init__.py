@@ -44,6 +44,9 @@ __all__ = [
     "sweep",
     "calibrate",
     "modes",
+    "orbit",
+    "continue_",
+    "OrbitError",
     "__version__",
 ]
 
@@ -350,3 +353,6 @@ def modes(case: Case, positions: int = 32) -> Dict[str, Any]:
     """
     result: Dict[str, Any] = json.loads(_core.modes(case, int(positions)))
     return result
+
+
+from ._orbit import OrbitError, continue_, orbit  # noqa: E402  (periodic orbits, issue 33)

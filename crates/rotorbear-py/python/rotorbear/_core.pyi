@@ -70,3 +70,17 @@ def calibrate(
     resolution: float,
 ) -> str: ...
 def modes(case: Case, positions: int) -> str: ...
+
+class OrbitError(RuntimeError): ...
+
+def orbit(case: Case, periods: int, steps: int, settle: int) -> str: ...
+def continue_(
+    case: Case,
+    key: str,
+    start: float,
+    end: float,
+    periods: int,
+    steps: int,
+    settle: int,
+    max_points: int,
+) -> Tuple[Tuple[str, List[Tuple[str, Union[npt.NDArray[np.float64], npt.NDArray[np.int64], List[str]]]]], Optional[str]]: ...
