@@ -3,6 +3,7 @@
 mod browser;
 mod keys;
 mod map;
+mod orbit;
 mod reliability;
 mod util;
 
