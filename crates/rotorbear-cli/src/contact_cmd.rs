@@ -21,6 +21,11 @@ fn race_law(case: &Case, kind: ContactLawKind, race: &str) -> Result<Law, CliErr
     let mut c = case.clone();
     c.contact.law = kind;
     c.contact.unloading = false;
+    // contact.jump_width blends the komvopoulos-ye jumps; the other laws compared with it
+    // have none to blend
+    if kind != ContactLawKind::KomvopoulosYe {
+        c.contact.jump_width = 0.0;
+    }
     let model = RotorBearing::from_case(&c)?;
     Ok(match (model.contact, race) {
         (BallContact::Symmetric(l), _) | (BallContact::Whole(l), _) => l,
@@ -84,6 +89,9 @@ pub fn contact(a: ContactArgs) -> Result<(), CliError> {
                 kind.key()
             )),
             ContactFault::NonFinite => usage(format!("--max-interference {d_max}: not finite")),
+            ContactFault::UnresolvedBlend { .. } => {
+                unreachable!("a load-unload cycle evaluates the law; it takes no time steps")
+            }
         })?;
         for p in &points {
             let _ = writeln!(

@@ -1,6 +1,6 @@
 //! `[contact]`: the ball–race contact law, its geometry and options, and their rules.
 
-use super::positive;
+use super::{non_negative, positive};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 
@@ -103,6 +103,19 @@ pub struct Contact {
     /// How the ball's interference δ of Eq. 11 reaches the contact law (sphere-on-flat only).
     #[serde(default)]
     pub deflection_sharing: DeflectionSharing,
+    /// Width w in Q (dimensionless, 0 ≤ w < 2.78) over which the `komvopoulos-ye` law's force
+    /// jumps at Q = 1.78, 21 and 400 are blended by the smoothstep s(u) = u²(3 − 2u),
+    /// u = (Q − Q_j)/w + ½ clipped to [0, 1], between the branch below and the branch above,
+    /// each continued across Q_j. 0 (the default) is the paper's law with its jumps. Other laws
+    /// refuse a width > 0. A run with a width must resolve it: a step that moves a ball's Q by
+    /// more than w/2 where it meets a blend region stops the run with an error naming this key.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub jump_width: f64,
+}
+
+/// Whether a key holds its default 0 (not written, so that existing cases serialise as before).
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// How the interference δ = x cos θ + y sin θ − clearance of one ball enters Eqs. 1–10.
@@ -147,6 +160,35 @@ fn default_race_cells() -> u32 {
 }
 
 impl Contact {
+    /// The rules of `contact.jump_width`: finite, ≥ 0, below [`crate::contact::MAX_JUMP_WIDTH`],
+    /// and > 0 only for the law whose jumps it blends.
+    fn validate_jump_width(&self) -> Result<()> {
+        let w = self.jump_width;
+        non_negative("contact.jump_width", w)?;
+        if w >= crate::contact::MAX_JUMP_WIDTH {
+            return Err(Error::invalid(
+                "contact.jump_width",
+                w,
+                format!(
+                    "must be below {:.4}: the blend region around Q = 1.78 must stay above Q = {:.4}, where Eq. 7 continued below its range turns negative (the regions around 1.78, 21 and 400 then cannot overlap)",
+                    crate::contact::MAX_JUMP_WIDTH,
+                    crate::contact::EQ7_ZERO
+                ),
+            ));
+        }
+        if w > 0.0 && self.law != ContactLawKind::KomvopoulosYe {
+            return Err(Error::invalid(
+                "contact.jump_width",
+                w,
+                format!(
+                    "blends the force jumps of contact.law = \"komvopoulos-ye\" at Q = 1.78, 21 and 400 only; contact.law = \"{}\" needs 0",
+                    self.law.key()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// The rules of `[contact]`: positive material factors, and only the combinations of
     /// geometry, deflection sharing, unloading and race memory that the model implements.
     pub(super) fn validate(&self) -> Result<()> {
@@ -164,6 +206,7 @@ impl Contact {
                 "applies to contact.geometry = \"sphere-on-flat\" only; the groove geometry always solves its inner and outer contacts in series",
             ));
         }
+        self.validate_jump_width()?;
         positive("contact.hardness_factor", self.hardness_factor)?;
         positive(
             "contact.limiting_pressure_factor",

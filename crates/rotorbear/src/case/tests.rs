@@ -132,3 +132,47 @@ fn validation_names_field_value_and_rule() {
         check(key, value, field);
     }
 }
+
+#[test]
+fn jump_width_is_refused_where_it_breaks_a_rule_and_the_default_is_not_written() {
+    let refused = |sets: &[(&str, &str)]| {
+        let mut c = Case::builtin("paper-6804").unwrap();
+        for (k, v) in sets {
+            c.set(k, v).unwrap();
+        }
+        match c.validate() {
+            Err(Error::InvalidCase { field, value, rule }) => (field, value, rule),
+            other => panic!("{sets:?}: {other:?}"),
+        }
+    };
+    for (w, needle) in [("-0.01", "≥ 0"), ("nan", "finite"), ("2.79", "2.7810")] {
+        let (field, value, rule) = refused(&[("contact.jump_width", w)]);
+        assert_eq!(field, "contact.jump_width");
+        assert!(
+            value.to_lowercase() == w || value.parse::<f64>().unwrap() == w.parse::<f64>().unwrap()
+        );
+        assert!(rule.contains(needle), "{w}: {rule}");
+    }
+    for law in ["hertz", "kogut-etsion", "jackson-green", "thornton"] {
+        let (field, value, rule) = refused(&[("contact.law", law), ("contact.jump_width", "0.01")]);
+        assert_eq!(
+            (field.as_str(), value.as_str()),
+            ("contact.jump_width", "0.01")
+        );
+        assert!(
+            rule.contains("komvopoulos-ye") && rule.contains(law),
+            "{rule}"
+        );
+    }
+    let mut c = Case::builtin("paper-6804").unwrap();
+    assert!(
+        !c.to_toml().contains("jump_width"),
+        "the default 0 is not written"
+    );
+    c.set("contact.jump_width", "2.78").unwrap();
+    c.validate().unwrap();
+    c.set("contact.jump_width", "0.005").unwrap();
+    c.validate().unwrap();
+    let back = Case::from_toml(&c.to_toml(), "round trip").unwrap();
+    assert_eq!(back.contact.jump_width, 0.005);
+}

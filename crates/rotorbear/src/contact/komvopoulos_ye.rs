@@ -31,7 +31,7 @@ pub const Q_MEDIUM_LIMIT: f64 = 400.0;
 ///
 /// The paper gives no force for Q > 400; the default keeps Eq. 9's mean pressure (p = 2.9). The
 /// branches are not continuous: the force drops ≈5 % at Q = 1.78 and jumps at Q = 21 and 400, as
-/// the published fits do. Interference beyond the ball radius is rejected (Eq. 2 would shrink a').
+/// the published fits do ([`KomvopoulosYe::with_jump_width`] blends them over a width in Q). Interference beyond the ball radius is rejected (Eq. 2 would shrink a').
 ///
 /// ```
 /// use rotorbear::contact::{ContactLaw, KomvopoulosYe, Regime};
@@ -49,6 +49,9 @@ pub struct KomvopoulosYe {
     pub yield_stress: f64,
     /// Mean contact pressure over S_y for Q > 400 (2.9 keeps Eq. 9's value).
     pub large_mean_pressure_ratio: f64,
+    /// Width w in Q (dimensionless, ≥ 0) over which each jump is blended by a smoothstep
+    /// (`contact.jump_width`, see `ky_blend.rs`); 0, the paper's law, keeps the jumps.
+    pub jump_width: f64,
 }
 
 impl KomvopoulosYe {
@@ -65,7 +68,17 @@ impl KomvopoulosYe {
             modulus,
             yield_stress,
             large_mean_pressure_ratio,
+            jump_width: 0.0,
         }
+    }
+
+    /// The law with its jumps at Q = 1.78, 21 and 400 blended over `width` in Q (≥ 0, below
+    /// [`super::MAX_JUMP_WIDTH`]; 0 keeps the paper's jumps): for |Q − Q_j| < w/2 the force is
+    /// F_below + s(u)(F_above − F_below), u = (Q − Q_j)/w + ½, s(u) = u²(3 − 2u), the two
+    /// branches continued across Q_j; elsewhere the paper's branches, bit for bit.
+    pub fn with_jump_width(mut self, width: f64) -> Self {
+        self.jump_width = width;
+        self
     }
 
     /// The interference δ (m) at which Q reaches `q`: inverts Eq. 1, δ = 2R q²/(q² + (E'/S_y)²).
@@ -86,7 +99,7 @@ pub(crate) fn ln(x: f64) -> f64 {
 
 /// Eq. 8's area ratio A'/A for the elastic–plastic branches.
 #[inline]
-fn eq8_area_divisor(ln_q: f64) -> f64 {
+pub(super) fn eq8_area_divisor(ln_q: f64) -> f64 {
     0.05 * ln_q * ln_q - 0.57 * ln_q + 2.41
 }
 
@@ -136,7 +149,7 @@ impl ContactLaw for KomvopoulosYe {
 impl KomvopoulosYe {
     /// (contact area A (m²), force (N), regime, Q) at 0 < δ ≤ R, Eqs. 1–10.
     #[inline]
-    fn area_force(&self, delta: f64) -> (f64, f64, Regime, f64) {
+    pub(super) fn area_force(&self, delta: f64) -> (f64, f64, Regime, f64) {
         let r = self.radius;
         let a_prime_sq = delta * (2.0 * r - delta); // Eq. 2, a'² = R² − (R − δ)²
         let truncated_area = PI * a_prime_sq; // Eq. 6
@@ -157,7 +170,8 @@ impl KomvopoulosYe {
     #[inline]
     pub(crate) fn elastic_force_stiffness(&self, delta: f64) -> Option<(f64, f64)> {
         let r = self.radius;
-        if !(delta > 0.0 && delta <= r) {
+        // a blended law has its own closed form for every branch (`blended_force_stiffness`)
+        if !(delta > 0.0 && delta <= r) || self.jump_width > 0.0 {
             return None;
         }
         let (_, force, regime, q) = self.area_force(delta);
@@ -172,6 +186,11 @@ impl KomvopoulosYe {
     /// contacts past the elastic range, `ensemble::lanes`).
     #[inline]
     pub(crate) fn area_force_at(&self, truncated_area: f64, q: f64) -> (f64, f64, Regime, f64) {
+        if self.jump_width > 0.0 {
+            if let Some(blended) = self.blended_area_force(truncated_area, q) {
+                return blended;
+            }
+        }
         let sy = self.yield_stress;
         if q <= Q_ELASTIC_LIMIT {
             let area = truncated_area / 2.0; // Eq. 5

@@ -9,6 +9,9 @@ mod hertz;
 mod jackson_green;
 mod kogut_etsion;
 mod komvopoulos_ye;
+mod ky_blend;
+#[cfg(test)]
+mod ky_blend_tests;
 #[cfg(test)]
 mod law_tests;
 mod ratio_law;
@@ -21,6 +24,7 @@ pub use hertz::Hertz;
 pub use jackson_green::{JacksonGreen, JG_HERTZ_LIMIT};
 pub use kogut_etsion::KogutEtsion;
 pub use komvopoulos_ye::KomvopoulosYe;
+pub use ky_blend::{EQ7_ZERO, JUMPS, MAX_JUMP_WIDTH};
 // for the SIMD lanes (`ensemble::lanes`), which repeat the elastic branch
 /// The law's logarithm, which the SIMD lanes' `ensemble::log` is tested against.
 #[cfg(test)]
@@ -106,6 +110,18 @@ pub enum ContactFault {
     },
     /// The interference was not a finite number.
     NonFinite,
+    /// A step moved a ball's Q across a blend region of `contact.jump_width` by more than the
+    /// rule allows (the step does not resolve the blend; see `RotorBearing::commit_step`).
+    UnresolvedBlend {
+        /// Q at the step's start.
+        from_q: f64,
+        /// Q at the step's end.
+        to_q: f64,
+        /// The jump whose region it crossed (Q).
+        jump_q: f64,
+        /// The width (Q).
+        width: f64,
+    },
 }
 
 /// A normal-contact law for one ball–race contact.

@@ -90,6 +90,35 @@ impl BallContact {
         }
     }
 
+    /// (force, regime, dF/dδ) at total interference `delta` of a sphere-on-flat
+    /// Komvopoulos–Ye contact whose jumps are blended (`contact.jump_width` > 0): the law's
+    /// closed form (`KomvopoulosYe::blended_force_stiffness`; the symmetric contact's law sees
+    /// δ/2, so its dF/dδ is half the law's); None otherwise.
+    #[inline]
+    pub(crate) fn blended_force_stiffness(&self, delta: f64) -> Option<(f64, super::Regime, f64)> {
+        match self {
+            BallContact::Symmetric(Law::KomvopoulosYe(k)) => k
+                .blended_force_stiffness(0.5 * delta)
+                .map(|(f, r, s)| (f, r, 0.5 * s)),
+            BallContact::Whole(Law::KomvopoulosYe(k)) => k.blended_force_stiffness(delta),
+            _ => None,
+        }
+    }
+
+    /// The `contact.jump_width` of this contact's Komvopoulos–Ye law(s) (Q; 0 for the paper's
+    /// law and for every other law). A contact with a width > 0 has no force jumps (no
+    /// saltations) and its steps must resolve the blend.
+    pub fn jump_width(&self) -> f64 {
+        let of = |l: &Law| match l {
+            Law::KomvopoulosYe(k) => k.jump_width,
+            _ => 0.0,
+        };
+        match self {
+            BallContact::Symmetric(l) | BallContact::Whole(l) => of(l),
+            BallContact::Series { inner, outer } => of(inner).max(of(outer)),
+        }
+    }
+
     /// (force, more plastic regime, larger Q) at total interference `delta` (m): what the
     /// rotor's right-hand side keeps, without building both races' evaluations for the
     /// symmetric contact (where both are the same value). Same numbers as [`Self::evaluate`].

@@ -461,8 +461,14 @@ pub(crate) enum LaneLaw {
     HertzSeries(HertzSeriesLanes),
 }
 
-/// Which lane form a model's contact takes (None: scalar only).
+/// Which lane form a model's contact takes (None: scalar only). A Komvopoulos–Ye contact with
+/// blended jumps (`contact.jump_width` > 0) runs on the scalar path: the lanes' elastic branch
+/// and their vector Eqs. 7–10 know the paper's sharp branches only, and the blended runs (the
+/// artefact study's few) do not pay for a blend in every lane's arithmetic.
 pub(crate) fn contact_kind(contact: &BallContact) -> Option<u8> {
+    if contact.jump_width() > 0.0 {
+        return None;
+    }
     Some(match contact {
         BallContact::Symmetric(Law::KomvopoulosYe(_)) => 0,
         BallContact::Whole(Law::KomvopoulosYe(_)) => 1,

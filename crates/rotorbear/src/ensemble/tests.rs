@@ -358,11 +358,18 @@ fn runs_without_a_lane_form_take_the_scalar_path_in_order() {
             c
         },
         case(0.03, &[("rotor.mass", "2.1")]),
+        // a blended law runs on the scalar path; the width 0 (the paper's law) in lanes
+        case(
+            0.03,
+            &[("contact.jump_width", "0.5"), ("rotor.mass", "2.0")],
+        ),
+        case(0.03, &[("contact.jump_width", "0"), ("rotor.mass", "2.0")]),
     ];
     let f = |c: &Case| family(c, &RotorBearing::from_case(c).unwrap());
-    for scalar_only in [1, 3, 4, 6, 7] {
+    for scalar_only in [1, 3, 4, 6, 7, 9] {
         assert!(f(&cases[scalar_only]).is_none(), "case {scalar_only}");
     }
+    assert!(f(&cases[10]).is_some() && f(&cases[10]) == f(&cases[8]));
     assert_lanes_match(&cases);
 }
 

@@ -13,6 +13,7 @@ use crate::solver::{OdeSystem, Variational};
 use crate::{Error, Result};
 
 mod ball_loop;
+mod blend;
 pub mod defects;
 mod events;
 
@@ -81,6 +82,8 @@ pub struct RotorBearing {
     faults: Option<defects::Faults>,
     /// With `speed.profile = "ramp"`: the time-varying speed; `None` at constant speed.
     ramp: Option<RampForcing>,
+    /// With `contact.jump_width` > 0: the check that every step resolves the blend.
+    blend: Option<blend::BlendWatch>,
 }
 
 /// The speed ramp of a run and what the right-hand side needs from it.
@@ -124,12 +127,10 @@ fn sphere_law(case: &Case, kind: ContactLawKind, radius: f64, modulus: f64) -> L
     let c = &case.contact;
     let (sy, nu) = (c.yield_stress, case.materials.race.poisson_ratio);
     match kind {
-        ContactLawKind::KomvopoulosYe => Law::KomvopoulosYe(KomvopoulosYe::new(
-            radius,
-            modulus,
-            sy,
-            c.large_mean_pressure_ratio,
-        )),
+        ContactLawKind::KomvopoulosYe => Law::KomvopoulosYe(
+            KomvopoulosYe::new(radius, modulus, sy, c.large_mean_pressure_ratio)
+                .with_jump_width(c.jump_width),
+        ),
         ContactLawKind::Hertz => Law::Hertz(Hertz::sphere_on_flat(radius, modulus, sy)),
         ContactLawKind::KogutEtsion => {
             Law::KogutEtsion(KogutEtsion::new(radius, modulus, sy, nu, c.hardness_factor))
@@ -233,6 +234,8 @@ impl RotorBearing {
             eccentricity: case.rotor.unbalance_eccentricity,
             cage_ratio: kinematics.cage_ratio(),
         });
+        let width = contact.jump_width();
+        let blend = (width > 0.0).then(|| blend::BlendWatch::new(width, n));
         let clock = match &ramp {
             None => PhaseClock::new(kinematics.shaft_speed, kinematics.cage_speed),
             Some(r) => PhaseClock::ramped(r.ramp, r.cage_ratio),
@@ -255,6 +258,7 @@ impl RotorBearing {
             race,
             faults: defects::Faults::new(b, &kinematics),
             ramp,
+            blend,
         })
     }
 
@@ -365,6 +369,20 @@ impl RotorBearing {
                 hint: "the interference exceeds the ball radius: the run diverged (try a smaller solver.dt) or the load is beyond the contact model",
             },
             ContactFault::NonFinite => Error::Diverged { time },
+            ContactFault::UnresolvedBlend {
+                from_q,
+                to_q,
+                jump_q,
+                width,
+            } => Error::invalid(
+                "contact.jump_width",
+                width,
+                format!(
+                    "the step ending at t = {time:.6e} s moved ball {}'s Q from {from_q} to {to_q}, more than half the width ({}) where it meets the blend region around Q = {jump_q}; a width needs steps that resolve it (at most w/2 in Q per step there, so two or more steps per crossing): lower solver.dt, use solver.method = \"dopri5\", or widen contact.jump_width",
+                    fault.ball,
+                    0.5 * width
+                ),
+            ),
         }
     }
 }
@@ -447,6 +465,9 @@ impl OdeSystem<4> for RotorBearing {
     /// last right-hand side was evaluated there) in its unloading history.
     #[inline]
     fn commit_step(&mut self) -> std::result::Result<(), RotorFault> {
+        if self.blend.is_some() {
+            self.watch_blend()?;
+        }
         if self.race.is_some() {
             return self.commit_race();
         }
@@ -462,6 +483,19 @@ impl OdeSystem<4> for RotorBearing {
 }
 
 impl RotorBearing {
+    /// [`blend::BlendWatch::step`] of every ball's Q of the last right-hand side (a step end).
+    #[inline(never)]
+    fn watch_blend(&mut self) -> std::result::Result<(), RotorFault> {
+        if let Some(watch) = &mut self.blend {
+            for (j, ball) in self.balls.iter().enumerate() {
+                watch
+                    .step(j, ball.q)
+                    .map_err(|fault| RotorFault { ball: j + 1, fault })?;
+            }
+        }
+        Ok(())
+    }
+
     /// Grows the race-memory profiles from the ball states of the last right-hand side
     /// ([`RaceMemory::commit_states`]). Out of line and taking `self` only, so that
     /// `commit_step` stays small enough to inline into the solver's loop on every path.
@@ -480,8 +514,11 @@ pub(crate) const STIFFNESS_STEP: f64 = 1e-6;
 
 /// Contact force F(δ) and stiffness dF/dδ of one ball of `contact` at total interference
 /// `delta > 0`, the derivative of the smooth branch the ball is on: on the elastic branch of
-/// a Komvopoulos–Ye or Hertz contact the closed form (`elastic_force_stiffness`), elsewhere a
-/// difference inside the regime of δ (one-sided where the neighbour lies in another regime).
+/// a Komvopoulos–Ye or Hertz contact the closed form (`elastic_force_stiffness`); for a
+/// sphere-on-flat Komvopoulos–Ye contact with blended jumps the blended law's closed form
+/// everywhere (`blended_force_stiffness`, with the smoothstep's s′(u)(F_above − F_below)/w
+/// term); elsewhere a difference inside the regime of δ (one-sided where the neighbour lies in
+/// another regime).
 pub(crate) fn force_and_stiffness(
     contact: &BallContact,
     delta: f64,
@@ -489,6 +526,9 @@ pub(crate) fn force_and_stiffness(
     // on the elastic branch (nearly always): the law's own derivative
     if let Some((f, k)) = contact.elastic_force_stiffness(delta) {
         return Ok((f, Regime::Elastic, k));
+    }
+    if let Some(blended) = contact.blended_force_stiffness(delta) {
+        return Ok(blended);
     }
     let h = STIFFNESS_STEP * delta;
     let (f, regime, _) = contact.evaluate_summary(delta)?;
@@ -552,7 +592,9 @@ impl RotorBearing {
 /// step moved its force by ΔF across δ*, and a deviation w whose interference component
 /// `n·w_pos` made it cross `n·w_pos/|δ̇|` earlier (or later) receives the velocity kick
 /// `−ΔF/(M|δ̇|) n (n·w_pos)`, with `δ̇ = n·v + ω_c (−x sin θ + y cos θ)` (the saltation matrix of
-/// [`crate::solver::TangentRk4`]'s module docs with `g = δ_j − δ*`).
+/// [`crate::solver::TangentRk4`]'s module docs with `g = δ_j − δ*`). With `contact.jump_width`
+/// > 0 the law has no jumps: the blend's stiffness carries them, there is no saltation, and the
+/// hook checks instead that each step resolves the blend (`blend.rs`).
 impl Variational<4> for RotorBearing {
     crate::solver::rhs_jacobian_fn!(self, t, y, dydt, jacobian; 4, RotorFault {
         let [cw, sw, cc, sc] = self.clock.at(t);
@@ -604,16 +646,24 @@ impl Variational<4> for RotorBearing {
             let ct = cc * co - sc * so;
             let st = sc * co + cc * so;
             let delta = y[0] * ct + y[2] * st - self.clearance;
-            let regime = if delta > 0.0 {
-                self.contact
+            let (regime, q) = if delta > 0.0 {
+                let (_, r, q) = self
+                    .contact
                     .evaluate_summary(delta)
-                    .map_err(|fault| RotorFault { ball: j + 1, fault })?
-                    .1
+                    .map_err(|fault| RotorFault { ball: j + 1, fault })?;
+                (r, q)
             } else {
-                Regime::NoContact
+                (Regime::NoContact, 0.0)
             };
             let (previous_delta, previous_regime) = self.saltation_balls[j];
             self.saltation_balls[j] = (delta, regime);
+            if let Some(watch) = &mut self.blend {
+                // a blended law has no force jumps: no saltation, but steps that resolve it
+                watch
+                    .step(j, q)
+                    .map_err(|fault| RotorFault { ball: j + 1, fault })?;
+                continue;
+            }
             if first || !needs_saltation(previous_regime, regime) {
                 continue;
             }
@@ -683,7 +733,11 @@ mod tests {
     use crate::solver::OdeSystem;
 
     /// ∂f/∂y of `rhs` by Richardson-extrapolated central differences in each state component.
-    fn difference_jacobian(model: &mut RotorBearing, t: f64, y: [f64; 4]) -> [[f64; 4]; 4] {
+    pub(super) fn difference_jacobian(
+        model: &mut RotorBearing,
+        t: f64,
+        y: [f64; 4],
+    ) -> [[f64; 4]; 4] {
         let mut jac = [[0.0; 4]; 4];
         for k in 0..4 {
             let step = 1e-4 * [1e-6, 1e-3, 1e-6, 1e-3][k];
