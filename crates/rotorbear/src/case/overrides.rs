@@ -39,14 +39,24 @@ pub fn dotted_keys<'a, V>(
     out
 }
 
+/// The keys a case does not write while they hold their default (`contact.jump_width` = 0),
+/// put back into the case's TOML `root` so that overrides and the key list find them.
+fn with_unwritten_defaults(root: &mut toml::Value) {
+    if let Some(toml::Value::Table(contact)) = root.get_mut("contact") {
+        contact
+            .entry("jump_width")
+            .or_insert(toml::Value::Float(0.0));
+    }
+}
+
 impl Case {
     /// Every dotted key of the schema whose value is a number, e.g. `rotor.mass`.
     pub fn numeric_keys(&self) -> Vec<String> {
-        dotted_keys(
-            &toml::Value::try_from(self).expect("serialisable"),
-            &|v| v.as_table().map(|t| t.iter().collect()),
-            &|v| v.is_float() || v.is_integer(),
-        )
+        let mut root = toml::Value::try_from(self).expect("serialisable");
+        with_unwritten_defaults(&mut root);
+        dotted_keys(&root, &|v| v.as_table().map(|t| t.iter().collect()), &|v| {
+            v.is_float() || v.is_integer()
+        })
     }
 
     /// Applies one `KEY=VALUE` override; VALUE is read as a TOML value (a number, `true`, a
@@ -54,6 +64,7 @@ impl Case {
     /// must match. The result is not validated: call [`Case::validate`].
     pub fn set(&mut self, key: &str, value: &str) -> Result<()> {
         let mut root = toml::Value::try_from(&*self).expect("serialisable");
+        with_unwritten_defaults(&mut root);
         let parsed = parse_override_value(value);
         if let Some((name, placeholder)) = key
             .strip_prefix("speed.")

@@ -212,8 +212,9 @@ fn the_blended_law_is_c1_its_slope_is_the_closed_form_and_continuous_at_the_edge
                     let k = |x: f64| force_and_stiffness(&ball, x).unwrap().2;
                     let gap = |e: f64| (k(d * (1.0 - e)) / k(d * (1.0 + e)) - 1.0).abs();
                     let (g13, g14) = (gap(1e-13), gap(1e-14));
+                    // a gap that shrinks ∝ the offset (F′ continuous, F″ not); a jump in F′ would not
                     assert!(
-                        g14 < 1e-9 && g14 < 0.5 * g13.max(1e-12),
+                        g14 < 1e-5 && (g14 < 0.2 * g13 || g14 < 1e-12),
                         "Q = {edge}: {g13:e}, {g14:e}"
                     );
                 }

@@ -460,6 +460,46 @@ mod tests {
     }
 
     #[test]
+    fn at_1_55_kg_the_resolved_blend_gives_the_tangent_exponent() {
+        // issue 31: at 1.55 kg undamped the paper-step two-trajectory exponent is ≈ 20 1/s and
+        // the tangent one ≈ 1; a 1 s run (0.5 s window) keeps the contrast (release: 0.24 s)
+        let mut case = Case::builtin("paper-6804").unwrap();
+        case.set("rotor.mass", "1.55").unwrap();
+        let settings = ArtefactSettings {
+            duration: 1.0,
+            widths: vec![0.02, 0.005],
+        };
+        let t = artefact_table(&case, &settings).unwrap();
+        let (paper, tangent) = (&t.paper_step, &t.tangent);
+        eprintln!("{}", serde_json::to_string(&t).unwrap());
+        assert_eq!(paper.dt, case.solver.dt);
+        assert!(
+            paper.exponent_per_s > 15.0,
+            "paper step {}",
+            paper.exponent_per_s
+        );
+        let gap = paper.exponent_per_s - tangent.exponent_per_s;
+        assert!(
+            gap > 3.0 * tangent.uncertainty_per_s,
+            "{gap} vs ± {}",
+            tangent.uncertainty_per_s
+        );
+        for b in &t.blended {
+            assert!(b.dt < case.solver.dt, "w {}: step {}", b.jump_width, b.dt);
+            let off = (b.exponent_per_s - tangent.exponent_per_s).abs();
+            assert!(
+                off < gap / 4.0,
+                "w {}: {} vs tangent {}",
+                b.jump_width,
+                b.exponent_per_s,
+                tangent.exponent_per_s
+            );
+        }
+        assert_eq!(t.convergence, Convergence::AtTangent);
+        assert!((t.window_start_s - 0.5).abs() < 1e-9 && (t.window_span_s - 0.5).abs() < 1e-9);
+    }
+
+    #[test]
     fn the_inputs_are_refused_naming_what_breaks_which_rule() {
         let paper = Case::builtin("paper-6804").unwrap();
         let field = |c: &Case, s: &ArtefactSettings| match check_inputs(c, s) {
