@@ -35,6 +35,10 @@ pub fn write_analysis_report(
     if tables {
         analysis::write_poincare_csv(out.file("poincare.csv")?, &report, "poincare.csv")?;
         analysis::write_spectrum_csv(out.file("spectrum.csv")?, &report, "spectrum.csv")?;
+        if report.frequencies.is_some() {
+            let file = out.file("frequencies.csv")?;
+            analysis::write_frequencies_csv(file, &report, "frequencies.csv")?;
+        }
     }
     // the envelope spectrum is how bearing faults are diagnosed: kept as a table (and drawn)
     // for cases with faults or an explicit pass band, not for every run

@@ -287,6 +287,16 @@ pub fn simulate(a: SimulateArgs) -> Result<(), CliError> {
         ));
         if let Some(r) = &run.analysis {
             println!("{}", crate::analyze_cmd::describe(r));
+            if let Some(f) = &r.frequencies {
+                let basis: Vec<String> = (f.basis_labels.iter().zip(&f.basis_hz))
+                    .map(|(l, b)| format!("{l} {b:.4} Hz"))
+                    .collect();
+                println!(
+                    "  torus dimension {}: {}",
+                    f.torus_dimension,
+                    basis.join(", ")
+                );
+            }
         }
         let ts = rotorbear::timeseries::Format::from(a.timeseries).file_name();
         let files = match (a.summary_only, analyse) {

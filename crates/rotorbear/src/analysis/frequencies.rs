@@ -73,6 +73,11 @@ const ANCHOR: usize = 256;
 /// Independent rotation chains the projections run side by side (a complex multiply's latency
 /// would otherwise bound them).
 const CHAINS: usize = 4;
+/// The separation (in bins 1/T) below which the window does not resolve two lines: the half
+/// width of the Hann window's main lobe. A line closer to a stronger one is not reported (its
+/// frequency and amplitude would come from a nearly singular fit); what is left near the
+/// stronger line shows in that line's frequency differing between the window's halves.
+pub const RESOLUTION: f64 = 2.0;
 /// Bins on each side of a removed line over which the coarse spectrum is updated: beyond them
 /// a Hann line leaks below 1e-7 of its amplitude.
 const COARSE_REACH: usize = 256;
@@ -230,10 +235,17 @@ fn solve(mut m: Vec<Vec<Complex64>>, mut rhs: Vec<Complex64>) -> Vec<Complex64> 
     x
 }
 
-/// Laskar's NAFF on a signal sampled every `dt`: the `lines` strongest lines, strongest first.
+/// Laskar's NAFF on a signal sampled every `dt`: the `lines` strongest lines, strongest first,
+/// stopping at lines whose coarse spectrum peak is below `floor` times the strongest's.
 /// With `real`, the signal's imaginary parts must be zero and each line is located at f > 0
 /// and fitted with its mirror at −f; the result then holds only the f > 0 lines.
-fn naff(signal: &[Complex64], dt: f64, lines: usize, real: bool) -> Result<Vec<ComplexLine>> {
+fn naff(
+    signal: &[Complex64],
+    dt: f64,
+    lines: usize,
+    real: bool,
+    floor: f64,
+) -> Result<Vec<ComplexLine>> {
     let n = signal.len();
     if n < MIN_SAMPLES {
         return Err(Error::TooFewSamples {
@@ -280,13 +292,25 @@ fn naff(signal: &[Complex64], dt: f64, lines: usize, real: bool) -> Result<Vec<C
     let mut omegas: Vec<f64> = Vec::new();
     let mut misses = 0;
     while omegas.len() < lines {
+        if crate::interrupt::is_requested() {
+            return Err(Error::Interrupted);
+        }
         let candidates = if real { 1..n.div_ceil(2) } else { 0..n };
         let Some(k) = candidates.max_by(|&i, &j| coarse[i].norm().total_cmp(&coarse[j].norm()))
         else {
             break;
         };
-        if coarse[k].norm() <= 1e-13 * strongest {
-            break; // nothing but rounding left
+        if coarse[k].norm() <= floor.max(1e-13) * strongest {
+            break; // nothing left above the floor (at 1e-13, nothing but rounding)
+        }
+        let centre = signed(k) * bin;
+        if omegas
+            .iter()
+            .any(|&w| (w - centre).abs() < RESOLUTION * bin)
+        {
+            // what is left of a line already removed: not resolved from it by the window
+            coarse[k] = Complex64::default();
+            continue;
         }
         // a start from the parabola through the three bins' magnitudes
         let at = |i: isize| coarse[(i.rem_euclid(n as isize)) as usize].norm();
@@ -296,7 +320,6 @@ fn naff(signal: &[Complex64], dt: f64, lines: usize, real: bool) -> Result<Vec<C
         } else {
             0.0
         };
-        let centre = signed(k) * bin;
         let omega = refine(
             &window,
             &y,
@@ -305,9 +328,9 @@ fn naff(signal: &[Complex64], dt: f64, lines: usize, real: bool) -> Result<Vec<C
             centre + bin,
         );
         let degenerate = real && omega.abs() < 0.5 * bin; // a real line at 0 Hz is the mean
-        if degenerate || omegas.iter().any(|&w| (w - omega).abs() < 0.25 * bin) {
-            // the refinement fell back onto a line already removed: lines closer than the
-            // window resolves; leave this bin out of the search
+        if degenerate || omegas.iter().any(|&w| (w - omega).abs() < RESOLUTION * bin) {
+            // the refinement fell within the resolution of a line already removed: lines
+            // closer than the window resolves; leave this bin out of the search
             coarse[k] = Complex64::default();
             misses += 1;
             if misses > lines {
@@ -375,18 +398,29 @@ fn naff(signal: &[Complex64], dt: f64, lines: usize, real: bool) -> Result<Vec<C
 
 /// NAFF on a complex signal z_k = z(k·dt): its `lines` strongest lines, strongest first.
 pub fn complex_lines(signal: &[Complex64], dt: f64, lines: usize) -> Result<Vec<ComplexLine>> {
-    naff(signal, dt, lines, false)
+    naff(signal, dt, lines, false, 0.0)
 }
 
 /// NAFF on a real signal x_k = x(k·dt), its mean removed: the `lines` strongest lines
 /// A cos(2πft + φ), strongest first.
 pub fn real_lines(signal: &[f64], dt: f64, lines: usize) -> Result<Vec<RealLine>> {
+    real_lines_above(signal, dt, lines, 0.0)
+}
+
+/// [`real_lines`] stopping at the first line whose coarse spectrum peak is below `floor`
+/// times the strongest line's (a relative amplitude floor: fewer lines, less cost).
+pub fn real_lines_above(
+    signal: &[f64],
+    dt: f64,
+    lines: usize,
+    floor: f64,
+) -> Result<Vec<RealLine>> {
     let mean = signal.iter().sum::<f64>() / signal.len().max(1) as f64;
     let z: Vec<Complex64> = signal
         .iter()
         .map(|&x| Complex64::new(x - mean, 0.0))
         .collect();
-    Ok(naff(&z, dt, lines, true)?
+    Ok(naff(&z, dt, lines, true, floor)?
         .into_iter()
         .map(|l| RealLine {
             frequency_hz: l.frequency,
@@ -444,17 +478,46 @@ pub fn nearest_combination(
     max_order: i32,
     tolerance_hz: f64,
 ) -> Option<(Vec<i32>, f64)> {
+    nearest_combination_within(f, basis, &vec![0.0; basis.len()], max_order, tolerance_hz)
+}
+
+/// [`nearest_combination`] with uncertain basis frequencies: k explains `f` when
+/// |f − k·basis| ≤ `tolerance_hz` + Σ|k_i|·`basis_tolerance_hz`_i.
+pub fn nearest_combination_within(
+    f: f64,
+    basis: &[f64],
+    basis_tolerance_hz: &[f64],
+    max_order: i32,
+    tolerance_hz: f64,
+) -> Option<(Vec<i32>, f64)> {
+    search(f, basis, basis_tolerance_hz, max_order, Some(tolerance_hz))
+}
+
+/// The integer vector k of order |k|₁ ≤ `max_order` whose k·basis lies nearest to `f`, and
+/// the residual f − k·basis; None for an empty basis.
+pub fn closest_combination(f: f64, basis: &[f64], max_order: i32) -> Option<(Vec<i32>, f64)> {
+    search(f, basis, &vec![0.0; basis.len()], max_order, None)
+}
+
+fn search(
+    f: f64,
+    basis: &[f64],
+    basis_tolerance: &[f64],
+    max_order: i32,
+    tolerance: Option<f64>,
+) -> Option<(Vec<i32>, f64)> {
     if basis.is_empty() {
         return None;
     }
     let mut search = CombinationSearch {
         f,
         basis,
+        basis_tolerance,
         max_order,
-        tolerance: tolerance_hz,
+        tolerance,
         best: None,
     };
-    search.walk(&mut Vec::new(), 0.0, 0);
+    search.walk(&mut Vec::new(), 0.0, 0, 0.0);
     search.best.map(|(_, k, r)| (k, r))
 }
 
@@ -462,16 +525,19 @@ pub fn nearest_combination(
 struct CombinationSearch<'a> {
     f: f64,
     basis: &'a [f64],
+    basis_tolerance: &'a [f64],
     max_order: i32,
-    tolerance: f64,
+    /// The tolerance (smallest order within it first), or None for the smallest residual.
+    tolerance: Option<f64>,
     /// Best (order, k, residual) so far.
     best: Option<(i32, Vec<i32>, f64)>,
 }
 
 impl CombinationSearch<'_> {
-    /// Extends the leading integers `k` (their sum `partial` of k_i·b_i, their order `used`)
-    /// by every integer the remaining order allows.
-    fn walk(&mut self, k: &mut Vec<i32>, partial: f64, used: i32) {
+    /// Extends the leading integers `k` (their sum `partial` of k_i·b_i, their order `used`,
+    /// their share `slack` Σ|k_i|·tolerance_i of the tolerance) by every integer the remaining
+    /// order allows.
+    fn walk(&mut self, k: &mut Vec<i32>, partial: f64, used: i32, slack: f64) {
         let i = k.len();
         let room = self.max_order - used;
         if i + 1 == self.basis.len() {
@@ -481,11 +547,20 @@ impl CombinationSearch<'_> {
                 .clamp(-room as f64, room as f64) as i32;
             let residual = self.f - partial - kd as f64 * last;
             let order = used + kd.abs();
-            let better = match &self.best {
+            let accepted = match self.tolerance {
+                Some(t) => residual.abs() <= t + slack + kd.abs() as f64 * self.basis_tolerance[i],
                 None => true,
-                Some((o, _, r)) => order < *o || (order == *o && residual.abs() < r.abs()),
             };
-            if residual.abs() <= self.tolerance && better {
+            let better = match (&self.best, self.tolerance) {
+                (None, _) => true,
+                (Some((o, _, r)), Some(_)) => {
+                    order < *o || (order == *o && residual.abs() < r.abs())
+                }
+                (Some((o, _, r)), None) => {
+                    residual.abs() < r.abs() || (residual.abs() == r.abs() && order < *o)
+                }
+            };
+            if accepted && better {
                 let mut full = k.clone();
                 full.push(kd);
                 self.best = Some((order, full, residual));
@@ -494,7 +569,13 @@ impl CombinationSearch<'_> {
         }
         for ki in -room..=room {
             k.push(ki);
-            self.walk(k, partial + ki as f64 * self.basis[i], used + ki.abs());
+            let slack = slack + ki.abs() as f64 * self.basis_tolerance[i];
+            self.walk(
+                k,
+                partial + ki as f64 * self.basis[i],
+                used + ki.abs(),
+                slack,
+            );
             k.pop();
         }
     }
@@ -574,7 +655,9 @@ pub fn frequency_diffusion<T>(
     Ok(diffusion(fundamental, &first, &second))
 }
 
-fn diffusion(fundamental: &[f64], first: &[f64], second: &[f64]) -> Diffusion {
+/// The [`Diffusion`] of `fundamental` between the line frequencies of a window's `first` and
+/// `second` halves.
+pub(super) fn diffusion(fundamental: &[f64], first: &[f64], second: &[f64]) -> Diffusion {
     let nearest = |lines: &[f64], f: f64| {
         lines
             .iter()

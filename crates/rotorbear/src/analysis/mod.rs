@@ -24,6 +24,8 @@ pub mod convergence;
 pub mod envelope;
 mod fft_cache;
 pub mod frequencies;
+pub mod frequencies_decimate;
+pub mod frequencies_report;
 pub mod geometry;
 pub mod lyapunov;
 pub mod peaks;
@@ -35,13 +37,17 @@ pub mod spectrum;
 mod writers;
 pub mod zero_one;
 
+pub use frequencies_report::{FrequencyLine, FrequencyReport};
 pub use report::{AnalysisReport, PeakToPeak, Section, SpectrumSummary, Window};
 pub use rotor::{analyze, analyze_without_envelope, rotor_alignment_indices};
 pub(crate) use rotor::{
     analyze_given, run_tangent_plan, tangent_first_step, tangent_plan, TangentPlan,
 };
 pub use series::{analyze_series, state_ranges, MIN_ZERO_ONE_POINTS};
-pub use writers::{write_envelope_csv, write_orbit_csv, write_poincare_csv, write_spectrum_csv};
+pub use writers::{
+    write_envelope_csv, write_frequencies_csv, write_orbit_csv, write_poincare_csv,
+    write_spectrum_csv,
+};
 
 use crate::case::Case;
 use crate::{Error, Result};
@@ -79,6 +85,8 @@ pub struct AnalysisSettings {
     pub zero_one: bool,
     /// Classification thresholds.
     pub classify: ClassifySettings,
+    /// The fundamental-frequency analysis's forcing frequencies and line count; None skips it.
+    pub frequencies: Option<frequencies_report::FrequencySettings>,
 }
 
 impl AnalysisSettings {
@@ -110,8 +118,37 @@ impl AnalysisSettings {
             line_threshold: a.line_threshold,
             zero_one: a.zero_one,
             classify: ClassifySettings::default(),
+            frequencies: (a.frequency_lines > 0 && case.speed_ramp().is_none()).then(|| {
+                frequencies_report::FrequencySettings {
+                    forcing: forcing_frequencies(case, fs, fb),
+                    lines: a.frequency_lines,
+                }
+            }),
         })
     }
+}
+
+/// The forcing frequencies of a rotor case with their labels: 1X (unbalance) and BPF (ball
+/// passage); a balanced rotor has BPF alone; a `gamma-zero` cage has BPF = (n/2)·1X, so one
+/// clock: 1X for an even ball count n, 1X/2 for an odd one; a rotor at rest has none.
+fn forcing_frequencies(case: &Case, fs: f64, fb: f64) -> Vec<(String, f64)> {
+    let unbalanced = case.rotor.unbalance_eccentricity != 0.0 && fs > 0.0;
+    let mut forcing = Vec::new();
+    if case.bearing.cage_kinematics == crate::case::CageKinematics::GammaZero && unbalanced {
+        if case.bearing.ball_count.is_multiple_of(2) {
+            forcing.push(("1X".to_string(), fs));
+        } else {
+            forcing.push(("1X/2".to_string(), 0.5 * fs));
+        }
+        return forcing;
+    }
+    if unbalanced {
+        forcing.push(("1X".to_string(), fs));
+    }
+    if fb > 0.0 {
+        forcing.push(("BPF".to_string(), fb));
+    }
+    forcing
 }
 
 pub use crate::simulate::steady_start as window_start;

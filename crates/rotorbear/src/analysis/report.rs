@@ -89,6 +89,11 @@ pub struct AnalysisReport {
     /// Envelope spectrum (rotor runs).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub envelope: Option<EnvelopeSummary>,
+    /// Fundamental frequencies (NAFF lines, basis, torus dimension, diffusion); None when
+    /// `analysis.frequency_lines = 0`, for a speed ramp, and in results written before it
+    /// existed. `frequencies.csv` holds its lines as a table.
+    #[serde(default)]
+    pub frequencies: Option<super::FrequencyReport>,
     /// Poincaré sections (not serialised; see [`super::write_poincare_csv`]).
     #[serde(skip)]
     pub sections: Vec<Section>,

@@ -2,11 +2,12 @@
 //! section geometry and the classification from their evidence.
 
 use super::classify::{self, ClockEvidence, Evidence};
+use super::frequencies_report::{analyze_frequencies, FrequencySettings};
 use super::lyapunov::LyapunovEstimate;
 use super::peaks::Peaks;
 use super::spectrum::{self, Spectrum};
 use super::zero_one::{self, ZeroOneSettings};
-use super::{alignment::AlignmentIndices, convergence, geometry, poincare};
+use super::{alignment::AlignmentIndices, convergence, geometry, poincare, FrequencyReport};
 use super::{AnalysisReport, AnalysisSettings, PeakToPeak, Section, SpectrumSummary, Window};
 use crate::simulate::StoredSample;
 use crate::{Error, Result};
@@ -102,6 +103,10 @@ pub fn analyze_series(
         notes: zero_one.notes,
     };
     let classification = classify::decide(evidence, &settings.classify);
+    let frequencies = match &settings.frequencies {
+        Some(f) => Some(frequencies_of(&x, &y, dt, f, &sections, scale)?),
+        None => None,
+    };
     sections.push(hyper);
     Ok(AnalysisReport {
         window: Window {
@@ -130,9 +135,31 @@ pub fn analyze_series(
         },
         characteristic: None,
         envelope: None,
+        frequencies,
         sections,
         spectrum_bins: spec,
     })
+}
+
+/// The fundamental-frequency analysis of the window's `x` and `y`, with the geometry of the
+/// shaft section (else of the first clock's) for the section-dimension check.
+fn frequencies_of(
+    x: &[f64],
+    y: &[f64],
+    dt: f64,
+    settings: &FrequencySettings,
+    sections: &[Section],
+    scale: [f64; 4],
+) -> Result<FrequencyReport> {
+    let section = sections
+        .iter()
+        .find(|s| s.clock == "shaft")
+        .or(sections.first());
+    let geometry = section.and_then(|sec| {
+        let pts: Vec<[f64; 4]> = sec.points.iter().map(|p| p.state).collect();
+        geometry::section_geometry(&sec.clock, &pts, scale)
+    });
+    analyze_frequencies(x, y, dt, settings, geometry.as_ref())
 }
 
 /// The mean sample spacing (s) of a record [`analyze_series`] can analyse: at least 16

@@ -148,6 +148,7 @@ fn forcing_settings(period: f64) -> AnalysisSettings {
         line_threshold: 1e-3,
         zero_one: true,
         classify: ClassifySettings::default(),
+        frequencies: None,
     }
 }
 

@@ -34,6 +34,26 @@ pub fn write_poincare_csv(
     w.flush().map_err(io_err(path))
 }
 
+/// Writes `frequencies.csv`, the table [`super::FrequencyReport::table`] of the report's
+/// fundamental-frequency lines (header and one row per line). `Ok(false)` and nothing written
+/// when the report has no frequency analysis.
+pub fn write_frequencies_csv(
+    mut w: impl std::io::Write,
+    report: &AnalysisReport,
+    path: &str,
+) -> Result<bool> {
+    let Some(f) = &report.frequencies else {
+        return Ok(false);
+    };
+    let table = f.table();
+    let mut text = table.schema.header();
+    text.push('\n');
+    table.push_csv(&mut text);
+    w.write_all(text.as_bytes()).map_err(io_err(path))?;
+    w.flush().map_err(io_err(path))?;
+    Ok(true)
+}
+
 /// Writes `spectrum.csv`: `frequency_hz,amplitude_x,amplitude_y` (Hz, m, m).
 pub fn write_spectrum_csv(
     w: impl std::io::Write,

@@ -55,7 +55,22 @@ pub struct Analysis {
     /// frequencies and their lines in the raw spectrum are reported either way.
     #[serde(default = "default_true")]
     pub envelope: bool,
+    /// Lines per coordinate (x, y) of the fundamental-frequency analysis (NAFF, see
+    /// [`crate::analysis::frequencies_report`]): its strongest lines written as integer
+    /// combinations of 1X, BPF and the free frequencies, the torus dimension and the frequency
+    /// diffusion (0 … 200; 0 skips the analysis).
+    #[serde(default = "default_frequency_lines")]
+    pub frequency_lines: usize,
 }
+
+fn default_frequency_lines() -> usize {
+    crate::analysis::frequencies_report::DEFAULT_LINES
+}
+
+/// Most lines per coordinate `analysis.frequency_lines` takes (the analysis's cost grows with
+/// the lines, and a torus of [`crate::analysis::frequencies::MAX_BASIS`] frequencies has
+/// fewer low-order lines than this).
+pub const MAX_FREQUENCY_LINES: usize = 200;
 
 fn default_steady() -> f64 {
     0.5
@@ -104,6 +119,7 @@ impl Default for Analysis {
             line_threshold: default_line_threshold(),
             envelope_band: [0.0, 0.0],
             envelope: true,
+            frequency_lines: default_frequency_lines(),
         }
     }
 }
@@ -184,6 +200,13 @@ impl Analysis {
                 "analysis.max_period",
                 a.max_period,
                 "must lie in 1 … 64",
+            ));
+        }
+        if a.frequency_lines > MAX_FREQUENCY_LINES {
+            return Err(Error::invalid(
+                "analysis.frequency_lines",
+                a.frequency_lines,
+                format!("must lie in 0 … {MAX_FREQUENCY_LINES}"),
             ));
         }
         Ok(())

@@ -94,6 +94,8 @@ pub struct PointResult {
     /// Largest residual depth of either race at the end (m); 0 without `contact.race_memory`
     /// (the races stay round).
     pub max_residual_depth: f64,
+    /// Torus dimension of the frequency analysis (the basis size; None without one).
+    pub torus_dimension: Option<usize>,
     /// Wall time (s) — in `timing` only, so the other tables stay byte-identical.
     pub wall_seconds: f64,
 }
@@ -126,6 +128,7 @@ impl PointResult {
         ("final_y", ColumnType::Float),
         ("final_vy", ColumnType::Float),
         ("max_residual_depth", ColumnType::Float),
+        ("torus_dimension", ColumnType::Float),
     ];
 
     /// A point that could not be computed.
@@ -208,6 +211,7 @@ impl PointResult {
                 Cell::float(r.final_state[2]),
                 Cell::float(r.final_state[3]),
                 Cell::float(r.max_residual_depth),
+                opt(r.torus_dimension.map(|d| d as f64)),
             ];
             t[0].push_row(key().into_iter().chain(params).chain(cells));
             let floats =
@@ -335,6 +339,7 @@ pub(crate) fn reduce_point(
         status: "ok".into(),
         final_state: report.final_state,
         max_residual_depth: report.race.map_or(0.0, |r| r.max_residual_depth),
+        torus_dimension: a.frequencies.as_ref().map(|f| f.torus_dimension),
         peaks,
         poincare,
         spectrum,
