@@ -95,6 +95,7 @@ pub const KEYS: &[KeyDoc] = &[
     k("contact.race_memory", "—", "residual-depth profiles of both races, dented by plastic contacts (see \"Race memory\")", "true or false; true needs sphere-on-flat, `split` sharing, no unloading, no bearing faults and a constant speed (may be left out: false)", Some("1")),
     k("contact.race_cells", "—", "cells per race profile (3600 = 0.1° cells); used with race_memory only", "a whole number in 36 … 3 600 000 when race_memory is on (may be left out: 3600)", None),
     k("contact.deflection_sharing", "—", "how the ball's interference δ reaches the law: `split`, δ/2 on each of two identical sphere-on-flat contacts; `whole`, the whole δ on one contact", "`split` or `whole`; `whole` with sphere-on-flat only (may be left out: `split`)", Some("\"x\"")),
+    k("contact.jump_width", "1", "width in Q over which the komvopoulos-ye law's force jumps at Q = 1.78, 21 and 400 are blended by the C¹ smoothstep u²(3 − 2u); 0 is the paper's law with its jumps; a run must resolve it (a step moving a ball's Q by more than w/2 in a blend region stops with an error)", "≥ 0 and below 2.781; > 0 with contact.law = \"komvopoulos-ye\" only (may be left out: 0)", Some("-1")),
     k("solver.method", "—", "`rk4` (fixed step, the paper's) or `dopri5` (adaptive Dormand–Prince 5(4))", "`rk4` or `dopri5`", Some("\"x\"")),
     k("solver.dt", "s", "RK4 step; adaptive: the output interval", "> 0, at most simulation.duration, at most 10¹⁰ steps", Some("0")),
     k("solver.tolerance", "1", "relative tolerance (adaptive only)", "> 0 and < 1 (may be left out: 1e-8)", Some("1")),
@@ -115,6 +116,7 @@ pub const KEYS: &[KeyDoc] = &[
     k("analysis.line_threshold", "1", "spectral lines below this share of the largest are ignored", "in (0, 1) (may be left out: 1e-3)", Some("1")),
     k("analysis.envelope_band", "Hz", "envelope-spectrum pass band [low, high]; [0, 0] centres it on the contact resonance", "[0, 0], or 0 ≤ low < high ≤ the Nyquist frequency 1/(2 solver.dt) (may be left out: [0, 0])", Some("[5.0, 1.0]")),
     k("analysis.envelope", "—", "compute the envelope spectrum (four FFTs and a linearisation per run; the characteristic frequencies are reported either way)", "true or false (may be left out: true)", Some("1")),
+    k("analysis.frequency_lines", "—", "lines per coordinate (x, y) of the fundamental-frequency analysis (NAFF): the strongest lines as integer combinations of 1X, BPF and the free frequencies, the torus dimension and the frequency diffusion; 0 skips it", "a whole number in 0 … 200 (may be left out: 30)", Some("201")),
 ];
 
 /// The documentation of `key`, if it is a case key.
@@ -125,7 +127,8 @@ pub fn key_doc(key: &str) -> Option<&'static KeyDoc> {
 /// The keys [`Case::set`] accepts on `case`: its leaves (arrays such as `bearing.defects`
 /// are one key) and the optional `speed.*` keys, whether the case sets them or not.
 pub fn settable_keys(case: &Case) -> Vec<String> {
-    let root = toml::Value::try_from(case).expect("a case serialises");
+    let mut root = toml::Value::try_from(case).expect("a case serialises");
+    super::overrides::with_unwritten_defaults(&mut root);
     let mut keys = dotted_keys(
         &root,
         &|v| v.as_table().map(|t| t.iter().collect()),
@@ -143,7 +146,8 @@ pub fn settable_keys(case: &Case) -> Vec<String> {
 /// The value of `key` in `case` as TOML text, or None when the case leaves it out (an unset
 /// ramp key, no defects).
 pub fn value_text(case: &Case, key: &str) -> Option<String> {
-    let root = toml::Value::try_from(case).expect("a case serialises");
+    let mut root = toml::Value::try_from(case).expect("a case serialises");
+    super::overrides::with_unwritten_defaults(&mut root);
     let mut node = &root;
     for part in key.split('.') {
         node = node.get(part)?;
@@ -228,7 +232,8 @@ mod tests {
                 .expect("a shipped case sets every probed key");
             // the case's own value is accepted: the probe, not the key, is refused
             let mut fine = case.clone();
-            let current = toml::Value::try_from(case).unwrap();
+            let mut current = toml::Value::try_from(case).unwrap();
+            super::super::overrides::with_unwritten_defaults(&mut current);
             let mut node = &current;
             for part in d.key.split('.') {
                 node = &node[part];

@@ -41,7 +41,7 @@ pub fn dotted_keys<'a, V>(
 
 /// The keys a case does not write while they hold their default (`contact.jump_width` = 0),
 /// put back into the case's TOML `root` so that overrides and the key list find them.
-fn with_unwritten_defaults(root: &mut toml::Value) {
+pub(super) fn with_unwritten_defaults(root: &mut toml::Value) {
     if let Some(toml::Value::Table(contact)) = root.get_mut("contact") {
         contact
             .entry("jump_width")
