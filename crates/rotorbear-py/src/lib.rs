@@ -102,6 +102,32 @@ fn to_py(e: Error) -> PyErr {
     })
 }
 
+/// An error of a library call that names its arguments by the CLI's flags (`--param`,
+/// `--target`, …) with each flag of `names` replaced by the Python argument it stands for.
+fn python_names(e: Error, names: &[(&str, &str)]) -> Error {
+    match e {
+        Error::InvalidCase { field, value, rule } => {
+            let field = names
+                .iter()
+                .find(|(flag, _)| *flag == field)
+                .map_or(field, |(_, arg)| arg.to_string());
+            Error::InvalidCase { field, value, rule }
+        }
+        e => e,
+    }
+}
+
+/// The Python arguments of `sweep` for the CLI's flags in the library's errors.
+const SWEEP_ARGUMENTS: &[(&str, &str)] = &[("--param", "params")];
+
+/// The Python arguments of `calibrate` for the CLI's flags in the library's errors.
+const CALIBRATE_ARGUMENTS: &[(&str, &str)] = &[
+    ("--param", "parameter"),
+    ("--mass-range", "mass_range"),
+    ("--target", "target_mass"),
+    ("calibrate", "bracket"),
+];
+
 /// A `CaseError` raised by this crate itself (an argument of a Python function).
 fn case_error(key: &str, value: impl std::fmt::Display, rule: &str) -> PyErr {
     to_py(Error::invalid(key, value, rule))
@@ -198,7 +224,10 @@ fn toml_text(key: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
         return Ok(number(value.extract::<f64>()?));
     }
     if value.is_instance_of::<PyString>() {
-        return value.extract::<String>();
+        // a TOML string (JSON's escapes are TOML's): "1.2" stays text, and a number key
+        // refuses it as the CLI refuses `--set rotor.mass='"1.2"'`
+        let text = value.extract::<String>()?;
+        return Ok(serde_json::to_string(&text).expect("a string serialises"));
     }
     if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
         let items: Vec<String> = value
@@ -385,7 +414,8 @@ impl Observer for Count<'_> {
 type AnalysisTexts = (String, String, String);
 
 /// Runs `case`. Returns (columns dict or None, summary JSON, (analysis JSON, poincare CSV,
-/// spectrum CSV) or None).
+/// spectrum CSV) or None). `progress(done, total)` counts the samples integrated; during the
+/// analysis that follows it is called with `done == total` (Ctrl-C stops either).
 #[pyfunction]
 #[pyo3(signature = (case, decimate, record, analysis, progress=None))]
 fn simulate<'py>(
@@ -425,6 +455,8 @@ fn simulate<'py>(
             observers.push(&mut columns);
         }
         let report = lib_simulate::run(&case, &mut Observers(observers))?;
+        // the integration is done: `done == total` from here on marks the analysis
+        counter.store(total, Ordering::Relaxed);
         let wall = started.elapsed().as_secs_f64();
         let summary = lib_simulate::Summary::new(&case, &report, wall).to_json();
         let analysis = if analysis {
@@ -516,17 +548,31 @@ fn sweep<'py>(
     if spectrum_bins == 0 {
         return Err(case_error("spectrum_bins", spectrum_bins, "must be ≥ 1"));
     }
+    if params.is_empty() || params.len() > 2 {
+        let keys: Vec<String> = params.iter().map(|(k, _)| format!("{k:?}")).collect();
+        return Err(case_error(
+            "params",
+            format!("{{{}}}", keys.join(", ")),
+            "give one or two swept keys, e.g. {\"rotor.mass\": [1.0, 1.1, 1.2]}",
+        ));
+    }
     let mut axes = Vec::new();
     for (key, values) in &params {
         if values.is_empty() {
             return Err(case_error(key, "[]", "give at least one value to sweep"));
         }
+        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+            return Err(case_error(key, v, "the swept values must be finite"));
+        }
         // Axis::parse checks the key and the values as `--param KEY=V1,V2,…` does; `{:?}`
         // prints each value so that it parses back to the same float.
         let text: Vec<String> = values.iter().map(|v| format!("{v:?}")).collect();
-        axes.push(Axis::parse(&format!("{key}={}", text.join(",")), &case).map_err(to_py)?);
+        axes.push(
+            Axis::parse(&format!("{key}={}", text.join(",")), &case)
+                .map_err(|e| to_py(python_names(e, SWEEP_ARGUMENTS)))?,
+        );
     }
-    let grid = Grid::new(axes, true).map_err(to_py)?;
+    let grid = Grid::new(axes, true).map_err(|e| to_py(python_names(e, SWEEP_ARGUMENTS)))?;
     for i in [0, grid.len() - 1] {
         grid.case_at(&case, i).map_err(to_py)?;
     }
@@ -598,6 +644,7 @@ fn calibrate(
     let counter = AtomicU64::new(0);
     let r = run_interruptible(py, None, &counter, 0, || {
         rotorbear::calibrate::calibrate_onset(&case, &spec)
+            .map_err(|e| python_names(e, CALIBRATE_ARGUMENTS))
     })?;
     Ok(serde_json::to_string(&r).expect("a calibration serialises"))
 }

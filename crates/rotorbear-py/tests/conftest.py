@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import subprocess
 from pathlib import Path
-from typing import List
+from typing import List, Mapping
 
 import pytest
 
@@ -30,8 +30,9 @@ def run_cli(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
     return r
 
 
-def set_args(overrides: dict[str, str]) -> List[str]:
-    """`--set KEY=VALUE` arguments."""
+def set_args(overrides: Mapping[str, object]) -> List[str]:
+    """`--set KEY=VALUE` arguments (a float as Python writes it, which TOML reads back to the
+    same double)."""
     out: List[str] = []
     for k, v in overrides.items():
         out += ["--set", f"{k}={v}"]

@@ -50,7 +50,9 @@ def test_toml_file_round_trip_and_pickle(paper: rb.Case, tmp_path: Path) -> None
         ("rotor.mass", -1.0, "-1", "must be > 0"),
         ("speed.rpm", float("nan"), "nan", "must be a finite number"),
         ("bearing.ball_count", 2, "2", "a bearing needs at least 3 balls"),
-        ("rotor.mass", "heavy", "heavy", "expected a number"),
+        # a Python str is TOML text, as a quoted --set value is
+        ("rotor.mass", "heavy", '"heavy"', "expected a number"),
+        ("rotor.mass", "1.2", '"1.2"', "expected a number"),
     ],
 )
 def test_bad_values_raise_case_error_like_the_cli(

@@ -6,7 +6,7 @@ import os
 import signal
 import threading
 import time
-from typing import Iterator
+from typing import Iterator, List
 
 import pytest
 
@@ -51,3 +51,42 @@ def test_sigint_stops_a_sweep(paper: rb.Case) -> None:
         rb.sweep(case, {"rotor.mass": [1.0, 1.1, 1.2, 1.3]}, threads=2, follow="up", progress=False)
     timer.join()
     assert time.monotonic() - started < 0.5 + 1.0
+
+
+def test_sigint_during_the_analysis_of_a_long_run_stops_it_within_half_a_second(paper: rb.Case) -> None:
+    # 300 s simulated: the analysis of its 150 s steady window (the variational equations for
+    # SALI/GALI and the exponent, the spectra, the sections, the 0–1 test) takes seconds.
+    case = paper.with_(**{"simulation.duration": 300.0})
+    phases: List[str] = []
+    sent: List[float] = []
+
+    def send() -> None:
+        sent.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer: List[threading.Timer] = []
+
+    def progress(done: int, total: int) -> None:
+        # done == total: the integration has finished and the analysis runs
+        if done == total and not timer:
+            phases.append("analysis")
+            timer.append(threading.Timer(1.0, send))
+            timer[0].start()
+
+    with pytest.raises(KeyboardInterrupt):
+        try:
+            rb.simulate(case, decimate=10_000, progress=progress)
+        finally:
+            caught = time.monotonic()
+            for t in timer:
+                t.cancel()  # never a stray SIGINT after the call
+    assert phases == ["analysis"], "the progress callback never reported the analysis phase"
+    timer[0].join()
+    assert sent, "the interrupt was not sent"
+    latency = caught - sent[0]
+    # measured from the signal to the exception, so a loaded machine's slow integration does
+    # not count; the worker stops within one pass of an analysis loop
+    assert latency < 0.5, f"KeyboardInterrupt {latency:.3f} s after SIGINT"
+    # the stop request is withdrawn: the next run (with its analysis) completes
+    short = rb.simulate(paper.with_(**{"simulation.duration": 0.2}))
+    assert short.analysis is not None

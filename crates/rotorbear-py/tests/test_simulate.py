@@ -35,7 +35,7 @@ def same_bits(a: np.ndarray, b: np.ndarray) -> bool:
     return a.dtype == b.dtype and a.shape == b.shape and bool((a.view(np.uint8) == b.view(np.uint8)).all())
 
 
-def cli_run(tmp_path: Path, overrides: Dict[str, str], *extra: str) -> Path:
+def cli_run(tmp_path: Path, overrides: Dict[str, object], *extra: str) -> Path:
     out = tmp_path / "cli"
     run_cli("simulate", *set_args(overrides), "--out", str(out), "--quiet", *extra)
     return out
@@ -43,7 +43,7 @@ def cli_run(tmp_path: Path, overrides: Dict[str, str], *extra: str) -> Path:
 
 @pytest.mark.parametrize("decimate", [1, 7])
 def test_arrays_equal_the_clis_timeseries_csv(tmp_path: Path, paper: rb.Case, decimate: int) -> None:
-    overrides = {"simulation.duration": "0.3", "rotor.mass": "1.6"}
+    overrides = {"simulation.duration": 0.3, "rotor.mass": 1.6}
     out = cli_run(tmp_path, overrides, "--decimate", str(decimate), "--no-analysis")
     run = rb.simulate(paper.with_(**overrides), decimate=decimate, analysis=False)
     expected = read_timeseries(out / "timeseries.csv")
@@ -121,10 +121,10 @@ def test_progress_callback_reports_samples(paper: rb.Case) -> None:
 def test_a_ramp_run_has_the_clis_speed_column(tmp_path: Path, paper: rb.Case) -> None:
     ramp = {
         "speed.profile": "ramp",
-        "speed.rpm_start": "1000",
-        "speed.rpm_end": "3000",
-        "speed.ramp_duration": "0.2",
-        "simulation.duration": "0.3",
+        "speed.rpm_start": 1000.0,
+        "speed.rpm_end": 3000.0,
+        "speed.ramp_duration": 0.2,
+        "simulation.duration": 0.3,
     }
     out = cli_run(tmp_path, ramp, "--decimate", "5", "--no-analysis")
     run = rb.simulate(paper.with_(**ramp), decimate=5, analysis=False)
@@ -138,6 +138,6 @@ def test_a_ramp_run_has_the_clis_speed_column(tmp_path: Path, paper: rb.Case) ->
     closed = np.where(run.t < 0.2, 1000.0 + 2000.0 * run.t / 0.2, 3000.0)
     assert np.allclose(run.shaft_speed_rpm, closed, rtol=1e-12, atol=0.0)
     assert list(run.to_frame().columns) == COLUMNS + ["shaft_speed_rpm"]
-    constant = rb.simulate(paper.with_(**{"simulation.duration": "0.05"}), analysis=False)
+    constant = rb.simulate(paper.with_(**{"simulation.duration": 0.05}), analysis=False)
     assert constant.shaft_speed_rpm is None
     assert "shaft_speed_rpm" not in constant.to_frame().columns

@@ -11,7 +11,7 @@ import pytest
 import rotorbear as rb
 from conftest import run_cli
 
-SHORT = {"simulation.duration": "0.3"}
+SHORT = {"simulation.duration": 0.3}
 MASSES = [1.0, 1.25, 1.46, 1.7]
 
 

@@ -12,8 +12,9 @@ the ones the ``rotorbear`` command-line tool writes, bit for bit.
 (301,)
 
 Units are SI (m, s, kg, Pa) except ``speed.rpm``. Long calls release the GIL, honour Ctrl-C
-(``KeyboardInterrupt`` within a fraction of a second) and show a tqdm progress bar when tqdm
-is installed and the call takes more than a second.
+(``KeyboardInterrupt`` within a fraction of a second, during the integration and the analysis
+alike) and show a tqdm progress bar when tqdm is installed and the call takes more than a
+second (``pip install "rotorbear[examples]"`` or ``[progress]`` installs tqdm).
 """
 
 from __future__ import annotations
@@ -49,7 +50,9 @@ __all__ = [
 
 #: What ``progress=`` accepts: None (a tqdm bar if tqdm is installed and the call is long),
 #: True (a tqdm bar after one second, tqdm required), False (none), or a callable
-#: ``f(done, total)`` called about ten times a second.
+#: ``f(done, total)`` called about ten times a second. For :func:`simulate`, ``done`` counts
+#: the samples integrated; the analysis that follows calls it with ``done == total`` (the bar
+#: then says "analysis" and keeps its clock running).
 Progress = Union[None, bool, Callable[[int, int], object]]
 
 
@@ -63,8 +66,9 @@ def _case_error(key: str, value: object, rule: str) -> CaseError:
 class _Bar:
     """Adapts ``progress=`` to the native ``progress(done, total)`` callback."""
 
-    def __init__(self, progress: Progress, unit: str, description: str) -> None:
+    def __init__(self, progress: Progress, unit: str, description: str, finishing: Optional[str] = None) -> None:
         self._bar: Any = None
+        self._finishing = finishing
         self._tqdm: Any = None
         self._callback: Optional[Callable[[int, int], object]] = None
         self._started = time.monotonic()
@@ -95,6 +99,13 @@ class _Bar:
             self._bar = self._tqdm(total=total, unit=self._unit, desc=self._description, leave=False)
         if done > self._bar.n:
             self._bar.update(done - self._bar.n)
+        if self._finishing is not None and total > 0 and done >= total:
+            # the last phase (simulate's analysis) has no count of its own: say so, keep the
+            # elapsed time running
+            label = f"{self._description}: {self._finishing}"
+            if self._bar.desc != label:
+                self._bar.set_description_str(label, refresh=False)
+            self._bar.refresh()
 
     def close(self) -> None:
         if self._bar is not None:
@@ -166,7 +177,7 @@ def simulate(
         raise TypeError(f"case must be a rotorbear.Case, not {type(case).__name__}")
     if isinstance(decimate, bool) or not isinstance(decimate, (int, np.integer)) or decimate < 1:
         raise _case_error("decimate", repr(decimate), "must be a whole number ≥ 1")
-    bar = _Bar(progress, "samples", case.name)
+    bar = _Bar(progress, "samples", case.name, finishing="analysis" if analysis else None)
     try:
         arrays, summary, report = _core.simulate(case, int(decimate), True, analysis, bar.native())
     finally:
@@ -256,12 +267,24 @@ def sweep(
         raise TypeError(f"case must be a rotorbear.Case, not {type(case).__name__}")
     if frame not in ("pandas", "polars", "numpy"):
         raise _case_error("frame", repr(frame), 'must be "pandas", "polars" or "numpy"')
+    if not isinstance(params, Mapping):
+        raise _case_error("params", repr(params), 'must be a dict of swept keys and their values, e.g. {"rotor.mass": [1.0, 1.1]}')
     axes: List[Tuple[str, List[float]]] = []
     for key, values in params.items():
+        if isinstance(values, (str, bytes)):
+            raise _case_error(key, repr(values), "must be a sequence of numbers (a list or a 1-D array), not text")
         try:
-            array = np.asarray(values, dtype=np.float64).ravel()
+            array = np.asarray(values, dtype=np.float64)
         except (TypeError, ValueError):
-            raise _case_error(key, repr(values), "must be an array of numbers") from None
+            raise _case_error(key, repr(values), "must be a sequence of numbers (a list or a 1-D array)") from None
+        if array.ndim != 1:
+            what = "a single number" if array.ndim == 0 else f"a {array.ndim}-D array"
+            raise _case_error(
+                key,
+                repr(values),
+                f"a sweep axis is a sequence of values (a list or a 1-D array), not {what}; "
+                f"for one point use case.with_(**{{{key!r}: ...}}) or a one-element list",
+            )
         axes.append((key, array.tolist()))
     bar = _Bar(progress, "tasks", f"sweep {', '.join(params)}")
     try:
