@@ -20,6 +20,21 @@
 //! interrupt::clear();
 //! assert!(matches!(r, Err(Error::Interrupted)));
 //! ```
+//!
+//! The analysis of a finished run stops the same way:
+//!
+//! ```
+//! use rotorbear::{analysis, case::Case, interrupt, simulate, Error};
+//! let mut case = Case::builtin("paper-6804").unwrap();
+//! case.set("simulation.duration", "0.2").unwrap();
+//! let mut recorder = simulate::Recorder::new(analysis::window_start(&case), 1);
+//! simulate::run(&case, &mut recorder).unwrap();
+//! assert!(analysis::analyze(&case, &recorder.samples).is_ok());
+//! interrupt::request();
+//! let r = analysis::analyze(&case, &recorder.samples);
+//! interrupt::clear();
+//! assert!(matches!(r, Err(Error::Interrupted)));
+//! ```
 
 use std::sync::atomic::{AtomicBool, Ordering};
 

@@ -58,10 +58,16 @@ pub fn write_envelope_csv(
     Ok(true)
 }
 
-/// Writes `frequency_hz,amplitude_x,amplitude_y` of the bins of `s` up to `top` (Hz).
+/// Writes `frequency_hz,amplitude_x,amplitude_y` of the bins of `s` up to `top` (Hz). A stop
+/// request ([`crate::interrupt`]) ends it between two blocks of 65 536 bins (a long run's
+/// spectrum has millions).
 fn write_bins(mut w: impl std::io::Write, s: &Spectrum, top: f64, path: &str) -> Result<()> {
     writeln!(w, "frequency_hz,amplitude_x,amplitude_y").map_err(io_err(path))?;
-    for ((f, ax), ay) in s.frequencies.iter().zip(&s.amplitude_x).zip(&s.amplitude_y) {
+    let bins = s.frequencies.iter().zip(&s.amplitude_x).zip(&s.amplitude_y);
+    for (i, ((f, ax), ay)) in bins.enumerate() {
+        if i % 65_536 == 0 {
+            crate::interrupt::check()?;
+        }
         if *f > top {
             break;
         }
