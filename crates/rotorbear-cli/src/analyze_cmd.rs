@@ -131,7 +131,7 @@ fn confidence_meaning(c: &Classification) -> String {
 fn positive_exponent_note(report: &AnalysisReport) -> Option<String> {
     let c = &report.classification;
     let l = report.lyapunov.as_ref()?;
-    if !(l.exponent > 0.0) || c.motion == Motion::Chaotic {
+    if l.exponent <= 0.0 || l.exponent.is_nan() || c.motion == Motion::Chaotic {
         return None;
     }
     let mut why = vec![format!(

@@ -31,4 +31,4 @@ def test_calibrate_equals_the_cli(paper: rb.Case) -> None:
 def test_calibrate_rejects_a_target_outside_the_range(paper: rb.Case) -> None:
     with pytest.raises(rb.CaseError) as info:
         rb.calibrate(paper, 3.0)
-    assert info.value.key == "--target"
+    assert info.value.key == "target_mass"
