@@ -133,10 +133,14 @@ fn case_error(key: &str, value: impl std::fmt::Display, rule: &str) -> PyErr {
     to_py(Error::invalid(key, value, rule))
 }
 
-/// Runs `work` on a worker thread without the GIL. Every 100 ms the calling thread takes the
-/// GIL to run Python's signal handlers (Ctrl-C raises `KeyboardInterrupt` here, and the
-/// library is asked to stop: the worker returns within one sample) and to call
-/// `progress(done, total)` with `done` read from `counter`.
+/// How often the calling thread of [`run_interruptible`] looks for Ctrl-C.
+const POLL: Duration = Duration::from_millis(20);
+
+/// Runs `work` on a worker thread without the GIL. Every [`POLL`] the calling thread takes
+/// the GIL to run Python's signal handlers (Ctrl-C raises `KeyboardInterrupt` here, and the
+/// library is asked to stop: the worker returns within one sample, or one pass of an
+/// analysis loop), and every 100 ms it calls `progress(done, total)` with `done` read from
+/// `counter`.
 fn run_interruptible<T: Send>(
     py: Python<'_>,
     progress: Option<&Bound<'_, PyAny>>,
@@ -155,13 +159,13 @@ fn run_interruptible<T: Send>(
             *slot.0.lock().unwrap_or_else(|p| p.into_inner()) = Some(r);
             slot.1.notify_all();
         });
-        let started = Instant::now();
+        let mut reported = Instant::now();
         loop {
             let finished = py.detach(|| {
                 let guard = slot.0.lock().unwrap_or_else(|p| p.into_inner());
                 let (mut guard, _) = slot
                     .1
-                    .wait_timeout_while(guard, Duration::from_millis(100), |r| r.is_none())
+                    .wait_timeout_while(guard, POLL, |r| r.is_none())
                     .unwrap_or_else(|p| p.into_inner());
                 guard.take()
             });
@@ -172,9 +176,11 @@ fn run_interruptible<T: Send>(
                 continue; // stop requested: wait for the worker
             }
             let step = py.check_signals().and_then(|()| match progress {
-                Some(cb) if started.elapsed() >= Duration::from_millis(100) => cb
-                    .call1((counter.load(Ordering::Relaxed).min(total), total))
-                    .map(drop),
+                Some(cb) if reported.elapsed() >= Duration::from_millis(100) => {
+                    reported = Instant::now();
+                    cb.call1((counter.load(Ordering::Relaxed).min(total), total))
+                        .map(drop)
+                }
                 _ => Ok(()),
             });
             if let Err(e) = step {
@@ -460,7 +466,16 @@ fn simulate<'py>(
         let wall = started.elapsed().as_secs_f64();
         let summary = lib_simulate::Summary::new(&case, &report, wall).to_json();
         let analysis = if analysis {
-            let a = rotorbear::analysis::analyze(&case, &recorder.samples)?;
+            let a = match rotorbear::analysis::analyze(&case, &recorder.samples) {
+                Ok(a) => a,
+                Err(e) => {
+                    // a long run's window is hundreds of MB: handing its pages back takes a
+                    // loaded machine a noticeable time, which Ctrl-C should not wait for
+                    let samples = std::mem::take(&mut recorder.samples);
+                    std::thread::spawn(move || drop((samples, columns)));
+                    return Err(e);
+                }
+            };
             let mut poincare = Vec::new();
             rotorbear::analysis::write_poincare_csv(&mut poincare, &a, "poincare.csv")?;
             let mut spectrum = Vec::new();
