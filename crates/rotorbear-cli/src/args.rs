@@ -35,7 +35,7 @@ pub enum Command {
     /// Write the loading–unloading curve of one or more contact laws (CSV and a figure).
     Contact(ContactArgs),
     /// List every case key with the case's value, its unit, meaning and rule.
-    Keys(crate::keys_cmd::KeysArgs),
+    Keys(KeysArgs),
 }
 
 #[derive(Debug, Args)]
@@ -333,6 +333,16 @@ pub struct SimulateArgs {
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// Flags of `rotorbear keys`.
+#[derive(Debug, Args)]
+pub struct KeysArgs {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Print the Markdown table of the README's "Case files" section instead.
+    #[arg(long)]
+    pub markdown: bool,
 }
 
 /// Loads the case, applies the overrides in order and validates the result.

@@ -1,21 +1,10 @@
 //! `rotorbear keys`: every case key with the case's value, its unit, meaning and rule, from the
 //! library's table of keys (`rotorbear::case::keys::KEYS`, the README's table of case keys).
 
-use crate::args::{resolve_case, CaseArgs};
+use crate::args::{resolve_case, KeysArgs};
 use crate::CliError;
-use clap::Args;
 use rotorbear::case::keys::{markdown_table, value_text, KEYS};
 use rotorbear::case::Case;
-
-/// Flags of `rotorbear keys`.
-#[derive(Debug, Args)]
-pub struct KeysArgs {
-    #[command(flatten)]
-    pub case: CaseArgs,
-    /// Print the Markdown table of the README's "Case files" section instead.
-    #[arg(long)]
-    pub markdown: bool,
-}
 
 pub fn keys(a: KeysArgs) -> Result<(), CliError> {
     let case = resolve_case(&a.case)?;

@@ -87,7 +87,10 @@ fn simulate_says_what_the_confidence_means_and_why_a_positive_exponent_is_not_ch
             .out(dir.path().join("run"))
             .ok(),
     );
-    assert!(out.contains("\n  motion: undetermined (confidence 0.00"), "{out}");
+    assert!(
+        out.contains("\n  motion: undetermined (confidence 0.00"),
+        "{out}"
+    );
     assert!(out.contains("\n  confidence 0: no verdict"), "{out}");
     assert!(out.contains("\n  largest Lyapunov exponent 2."), "{out}");
     let why = out
@@ -108,13 +111,24 @@ fn simulate_gives_the_reason_for_a_positive_exponent_next_to_a_regular_verdict()
             .out(dir.path().join("run"))
             .ok(),
     );
-    assert!(out.contains("\n  motion: quasi-periodic (confidence 1.00"), "{out}");
-    assert!(out.contains("\n  confidence 1.00: the share of the methods' vote weight"), "{out}");
+    assert!(
+        out.contains("\n  motion: quasi-periodic (confidence 1.00"),
+        "{out}"
+    );
+    assert!(
+        out.contains("\n  confidence 1.00: the share of the methods' vote weight"),
+        "{out}"
+    );
     assert!(out.contains("1.00 = no method voted against it"), "{out}");
     let why = out
         .lines()
-        .find(|l| l.starts_with("  why the exponent is positive although the motion is quasi-periodic: "))
+        .find(|l| {
+            l.starts_with("  why the exponent is positive although the motion is quasi-periodic: ")
+        })
         .unwrap_or_else(|| panic!("no reason for the positive exponent:\n{out}"));
-    assert!(why.contains("follows that ln t / t law at least as well as a constant rate"), "{why}");
+    assert!(
+        why.contains("follows that ln t / t law at least as well as a constant rate"),
+        "{why}"
+    );
     assert!(why.contains("SALI stays on a plateau"), "{why}");
 }
