@@ -104,15 +104,45 @@ fn to_py(e: Error) -> PyErr {
     })
 }
 
+/// An error of a library call that names its arguments by the CLI's flags (`--param`,
+/// `--target`, …) with each flag of `names` replaced by the Python argument it stands for.
+fn python_names(e: Error, names: &[(&str, &str)]) -> Error {
+    match e {
+        Error::InvalidCase { field, value, rule } => {
+            let field = names
+                .iter()
+                .find(|(flag, _)| *flag == field)
+                .map_or(field, |(_, arg)| arg.to_string());
+            Error::InvalidCase { field, value, rule }
+        }
+        e => e,
+    }
+}
+
+/// The Python arguments of `sweep` for the CLI's flags in the library's errors.
+const SWEEP_ARGUMENTS: &[(&str, &str)] = &[("--param", "params")];
+
+/// The Python arguments of `calibrate` for the CLI's flags in the library's errors.
+const CALIBRATE_ARGUMENTS: &[(&str, &str)] = &[
+    ("--param", "parameter"),
+    ("--mass-range", "mass_range"),
+    ("--target", "target_mass"),
+    ("calibrate", "bracket"),
+];
+
 /// A `CaseError` raised by this crate itself (an argument of a Python function).
 fn case_error(key: &str, value: impl std::fmt::Display, rule: &str) -> PyErr {
     to_py(Error::invalid(key, value, rule))
 }
 
-/// Runs `work` on a worker thread without the GIL. Every 100 ms the calling thread takes the
-/// GIL to run Python's signal handlers (Ctrl-C raises `KeyboardInterrupt` here, and the
-/// library is asked to stop: the worker returns within one sample) and to call
-/// `progress(done, total)` with `done` read from `counter`.
+/// How often the calling thread of [`run_interruptible`] looks for Ctrl-C.
+const POLL: Duration = Duration::from_millis(20);
+
+/// Runs `work` on a worker thread without the GIL. Every [`POLL`] the calling thread takes
+/// the GIL to run Python's signal handlers (Ctrl-C raises `KeyboardInterrupt` here, and the
+/// library is asked to stop: the worker returns within one sample, or one pass of an
+/// analysis loop), and every 100 ms it calls `progress(done, total)` with `done` read from
+/// `counter`.
 fn run_interruptible<T: Send>(
     py: Python<'_>,
     progress: Option<&Bound<'_, PyAny>>,
@@ -131,13 +161,13 @@ fn run_interruptible<T: Send>(
             *slot.0.lock().unwrap_or_else(|p| p.into_inner()) = Some(r);
             slot.1.notify_all();
         });
-        let started = Instant::now();
+        let mut reported = Instant::now();
         loop {
             let finished = py.detach(|| {
                 let guard = slot.0.lock().unwrap_or_else(|p| p.into_inner());
                 let (mut guard, _) = slot
                     .1
-                    .wait_timeout_while(guard, Duration::from_millis(100), |r| r.is_none())
+                    .wait_timeout_while(guard, POLL, |r| r.is_none())
                     .unwrap_or_else(|p| p.into_inner());
                 guard.take()
             });
@@ -148,9 +178,11 @@ fn run_interruptible<T: Send>(
                 continue; // stop requested: wait for the worker
             }
             let step = py.check_signals().and_then(|()| match progress {
-                Some(cb) if started.elapsed() >= Duration::from_millis(100) => cb
-                    .call1((counter.load(Ordering::Relaxed).min(total), total))
-                    .map(drop),
+                Some(cb) if reported.elapsed() >= Duration::from_millis(100) => {
+                    reported = Instant::now();
+                    cb.call1((counter.load(Ordering::Relaxed).min(total), total))
+                        .map(drop)
+                }
                 _ => Ok(()),
             });
             if let Err(e) = step {
@@ -200,7 +232,10 @@ fn toml_text(key: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
         return Ok(number(value.extract::<f64>()?));
     }
     if value.is_instance_of::<PyString>() {
-        return value.extract::<String>();
+        // a TOML string (JSON's escapes are TOML's): "1.2" stays text, and a number key
+        // refuses it as the CLI refuses `--set rotor.mass='"1.2"'`
+        let text = value.extract::<String>()?;
+        return Ok(serde_json::to_string(&text).expect("a string serialises"));
     }
     if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
         let items: Vec<String> = value
@@ -387,7 +422,8 @@ impl Observer for Count<'_> {
 type AnalysisTexts = (String, String, String);
 
 /// Runs `case`. Returns (columns dict or None, summary JSON, (analysis JSON, poincare CSV,
-/// spectrum CSV) or None).
+/// spectrum CSV) or None). `progress(done, total)` counts the samples integrated; during the
+/// analysis that follows it is called with `done == total` (Ctrl-C stops either).
 #[pyfunction]
 #[pyo3(signature = (case, decimate, record, analysis, progress=None))]
 fn simulate<'py>(
@@ -427,10 +463,21 @@ fn simulate<'py>(
             observers.push(&mut columns);
         }
         let report = lib_simulate::run(&case, &mut Observers(observers))?;
+        // the integration is done: `done == total` from here on marks the analysis
+        counter.store(total, Ordering::Relaxed);
         let wall = started.elapsed().as_secs_f64();
         let summary = lib_simulate::Summary::new(&case, &report, wall).to_json();
         let analysis = if analysis {
-            let a = rotorbear::analysis::analyze(&case, &recorder.samples)?;
+            let a = match rotorbear::analysis::analyze(&case, &recorder.samples) {
+                Ok(a) => a,
+                Err(e) => {
+                    // a long run's window is hundreds of MB: handing its pages back takes a
+                    // loaded machine a noticeable time, which Ctrl-C should not wait for
+                    let samples = std::mem::take(&mut recorder.samples);
+                    std::thread::spawn(move || drop((samples, columns)));
+                    return Err(e);
+                }
+            };
             let mut poincare = Vec::new();
             rotorbear::analysis::write_poincare_csv(&mut poincare, &a, "poincare.csv")?;
             let mut spectrum = Vec::new();
@@ -518,17 +565,31 @@ fn sweep<'py>(
     if spectrum_bins == 0 {
         return Err(case_error("spectrum_bins", spectrum_bins, "must be ≥ 1"));
     }
+    if params.is_empty() || params.len() > 2 {
+        let keys: Vec<String> = params.iter().map(|(k, _)| format!("{k:?}")).collect();
+        return Err(case_error(
+            "params",
+            format!("{{{}}}", keys.join(", ")),
+            "give one or two swept keys, e.g. {\"rotor.mass\": [1.0, 1.1, 1.2]}",
+        ));
+    }
     let mut axes = Vec::new();
     for (key, values) in &params {
         if values.is_empty() {
             return Err(case_error(key, "[]", "give at least one value to sweep"));
         }
+        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+            return Err(case_error(key, v, "the swept values must be finite"));
+        }
         // Axis::parse checks the key and the values as `--param KEY=V1,V2,…` does; `{:?}`
         // prints each value so that it parses back to the same float.
         let text: Vec<String> = values.iter().map(|v| format!("{v:?}")).collect();
-        axes.push(Axis::parse(&format!("{key}={}", text.join(",")), &case).map_err(to_py)?);
+        axes.push(
+            Axis::parse(&format!("{key}={}", text.join(",")), &case)
+                .map_err(|e| to_py(python_names(e, SWEEP_ARGUMENTS)))?,
+        );
     }
-    let grid = Grid::new(axes, true).map_err(to_py)?;
+    let grid = Grid::new(axes, true).map_err(|e| to_py(python_names(e, SWEEP_ARGUMENTS)))?;
     for i in [0, grid.len() - 1] {
         grid.case_at(&case, i).map_err(to_py)?;
     }
@@ -600,6 +661,7 @@ fn calibrate(
     let counter = AtomicU64::new(0);
     let r = run_interruptible(py, None, &counter, 0, || {
         rotorbear::calibrate::calibrate_onset(&case, &spec)
+            .map_err(|e| python_names(e, CALIBRATE_ARGUMENTS))
     })?;
     Ok(serde_json::to_string(&r).expect("a calibration serialises"))
 }
