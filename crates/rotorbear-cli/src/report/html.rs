@@ -25,7 +25,7 @@ h2{margin-top:1.8em;border-bottom:1px solid #ccc}\
 table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 6px;font-size:90%;vertical-align:top}\
 .agrees{background:#dff0d8}.differs{background:#f8d7da}.fragile{background:#fff3cd}\
 .summary{border:2px solid #5a8;background:#f4faf6;padding:2px 16px;margin:1em 0;border-radius:6px}\
-.summary table{background:#fff}\
+.summary table{background:#fff}.summary .row{grid-template-columns:repeat(2,minmax(0,1fr))}\
 nav.toc{background:#f6f6f6;padding:2px 16px;margin:1em 0}nav.toc ul{margin:0.3em 0}\
 .row{display:grid;grid-template-columns:repeat(auto-fit,minmax(min(100%,560px),1fr));gap:12px;margin:6px 0 14px}\
 figure{margin:0}figure img{width:100%;max-width:680px;height:auto;border:1px solid #ddd}\
