@@ -23,7 +23,8 @@ window.addEventListener('load', () => {
     summary_top: box ? box.top + window.scrollY : -1,
     summary_images: s ? s.querySelectorAll('img').length : 0};
   const out = document.createElement('pre');
-  out.textContent = 'RBCHECK' + JSON.stringify(r) + 'RBEND';
+  // the markers split, so that the script's own text (in the dump too) holds neither
+  out.textContent = 'RB' + 'CHECK' + JSON.stringify(r) + 'RB' + 'END';
   document.body.appendChild(out);
 });
 </script>"##;
