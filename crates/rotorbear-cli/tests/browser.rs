@@ -96,7 +96,9 @@ pub fn check_report_in_browser(out: &Path) {
         ))
         .arg("--dump-dom")
         .arg(format!("file://{}", page.display()))
-        .stdout(Stdio::piped())
+        // into a file: the dump (MBs of inlined images) would fill a pipe nobody reads
+        // while the test waits
+        .stdout(std::fs::File::create(copy.path().join("dom.html")).unwrap())
         .stderr(Stdio::null())
         .spawn()
         .expect("chromium starts");
@@ -109,7 +111,7 @@ pub fn check_report_in_browser(out: &Path) {
         }
         std::thread::sleep(Duration::from_millis(50));
     }
-    let dom = child.wait_with_output().unwrap().stdout;
+    let dom = std::fs::read(copy.path().join("dom.html")).unwrap();
     let dom = String::from_utf8_lossy(&dom);
     let json = dom
         .split("RBCHECK")
