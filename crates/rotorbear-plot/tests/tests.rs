@@ -413,7 +413,19 @@ fn every_svg_carries_its_axis_labels_and_units() {
         ),
         (
             Figure::RegimeMap,
-            &["Rotor mass M (kg)", "Rotational speed N (rpm)", "period-1"],
+            &[
+                "Rotor mass M (kg)",
+                "Rotational speed N (rpm)",
+                "period-1",
+                "(a) Motion class — fixture",
+                "(b) Peak-to-peak x (log scale)",
+                "Peak-to-peak x (µm)",
+                "elastoplastic onset (hatched: elastoplastic)",
+                "f_x = 1X",
+                "f_y = 1X",
+                "f_x = BPF",
+                "f_y = BPF",
+            ],
         ),
         (
             Figure::Campbell,
