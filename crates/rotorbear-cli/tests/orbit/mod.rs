@@ -148,7 +148,7 @@ fn continue_writes_the_branch_and_keeps_it_when_stopped() {
         .words(BALANCED)
         .out(&short)
         .fails(1, "3 point(s) computed up to there written to");
-    assert!(stderr(&o).contains("max"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("the most allowed"), "{}", stderr(&o));
     let kept = std::fs::read_to_string(short.join("branch.csv")).unwrap();
     assert_eq!(kept.lines().count(), 4, "{kept}");
 
