@@ -86,7 +86,7 @@ pub enum CliError {
     #[error("{source}{kept}")]
     Orbit {
         /// Why.
-        source: rotorbear::orbit::summary::RotorOrbitError,
+        source: Box<rotorbear::orbit::summary::RotorOrbitError>,
         /// What was kept (empty when nothing was written).
         kept: String,
     },
@@ -119,10 +119,14 @@ impl CliError {
         match self {
             CliError::Library(e) if e.is_input_error() => 2,
             CliError::Usage(_) => 2,
-            CliError::Orbit {
-                source: rotorbear::orbit::summary::RotorOrbitError::Refused(_),
-                ..
-            } => 2,
+            CliError::Orbit { source, .. }
+                if matches!(
+                    **source,
+                    rotorbear::orbit::summary::RotorOrbitError::Refused(_)
+                ) =>
+            {
+                2
+            }
             CliError::Plot(
                 rotorbear_plot::PlotError::MissingData { .. }
                 | rotorbear_plot::PlotError::InvalidData { .. }

@@ -16,7 +16,7 @@ use std::path::Path;
 
 fn orbit_error(source: summary::RotorOrbitError) -> CliError {
     CliError::Orbit {
-        source,
+        source: Box::new(source),
         kept: String::new(),
     }
 }
@@ -130,7 +130,10 @@ pub fn continue_branch(a: ContinueArgs) -> Result<(), CliError> {
     }
     match branch.error.take() {
         None => Ok(()),
-        Some(source) => Err(CliError::Orbit { source, kept }),
+        Some(source) => Err(CliError::Orbit {
+            source: Box::new(source),
+            kept,
+        }),
     }
 }
 

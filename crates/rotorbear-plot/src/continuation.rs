@@ -119,8 +119,8 @@ fn draw_curve<DB: DrawingBackend>(
         } else {
             ch.draw_series(std::iter::once(DashedPathElement::new(
                 pts,
-                (th.line * 5) as u32,
-                (th.line * 4) as u32,
+                th.line * 5,
+                th.line * 4,
                 style,
             )))
             .map_err(de)?;

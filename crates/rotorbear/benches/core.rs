@@ -23,6 +23,12 @@
 //! - `faults/*`: the shipped bearing-faults case with and without its five faults.
 //! - `race-memory/*`: the paper case at M = 2.5 kg (elastoplastic contacts every ball pass),
 //!   2 s, with `contact.race_memory` off and on (issue 13 asks for ≤ 1.5×).
+//! - `orbit/*` (issue 33): the balanced paper rotor (e = 0, damping 0), 400 RK4 steps per ball
+//!   passage: `period-4-deviations` one forcing period with four deviation vectors;
+//!   `shoot-converged` shooting from the orbit (one flow and the multipliers) and
+//!   `shoot-20nm-off` from 20 nm off it (its extra time over `shoot-converged`, divided by its
+//!   extra iterations, is one Newton iteration; issue 33 asks ≤ 1.3× `period-4-deviations`);
+//!   `continuation-200` a 200-point continuation over speed from 2000 rpm (≤ 10 s).
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use rayon::prelude::*;
@@ -270,6 +276,45 @@ fn summary_only_group(c: &mut Criterion, group: &str, runs: [(&str, &Case); 2]) 
     g.finish();
 }
 
+/// The shooting benchmarks of issue 33 (see the module docs; `examples/orbit_cost.rs` times
+/// the same calls outside criterion).
+fn orbit(c: &mut Criterion) {
+    use rotorbear::orbit::summary::{static_state, STATE_SCALE};
+    use rotorbear::orbit::{
+        continue_orbit, monodromy, shoot, ContinuationSettings, RotorFamily, ShootingSettings,
+    };
+    let mut case = paper();
+    case.set("rotor.unbalance_eccentricity", "0").unwrap();
+    let family = RotorFamily::fixed(&case).unwrap();
+    let mut shooting = ShootingSettings::new(400);
+    shooting.scale = STATE_SCALE;
+    shooting.tolerance = 1e-9;
+    let orbit = shoot(&family, 0.0, static_state(&case), &shooting).unwrap();
+    let mut off = orbit.state;
+    off[0] += 2e-8;
+    off[2] -= 2e-8;
+    let mut g = c.benchmark_group("orbit");
+    g.bench_function("period-4-deviations", |b| {
+        b.iter(|| monodromy(&family, 0.0, black_box(orbit.state), &shooting).unwrap())
+    });
+    g.bench_function("shoot-converged", |b| {
+        b.iter(|| shoot(&family, 0.0, black_box(orbit.state), &shooting).unwrap())
+    });
+    g.bench_function("shoot-20nm-off", |b| {
+        b.iter(|| shoot(&family, 0.0, black_box(off), &shooting).unwrap())
+    });
+    let along = RotorFamily::along(&case, "speed.rpm", 2000.0).unwrap();
+    let mut settings = ContinuationSettings::new(2000.0, 3000.0).with_parameter_scale(3000.0);
+    settings.max_step /= 25.0;
+    settings.initial_step = settings.max_step;
+    settings.max_points = 200;
+    g.sample_size(10).measurement_time(Duration::from_secs(30));
+    g.bench_function("continuation-200", |b| {
+        b.iter(|| continue_orbit(&along, static_state(&case), &shooting, &settings))
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
     contact,
@@ -278,6 +323,7 @@ criterion_group!(
     sweep,
     ensemble,
     faults,
-    race_memory
+    race_memory,
+    orbit
 );
 criterion_main!(benches);

@@ -104,7 +104,7 @@ impl<const N: usize> PeriodicOrbit<N> {
 }
 
 /// The end state of `x0` after the orbit's n·T and its monodromy matrix.
-pub(crate) type FlowEnd<const N: usize> = ([f64; N], [[f64; N]; N]);
+pub type FlowEnd<const N: usize> = ([f64; N], [[f64; N]; N]);
 
 /// The end state and `K` deviation vectors (columns of the monodromy when `K = N`).
 pub(crate) type FlowEndK<const N: usize, const K: usize> = ([f64; N], [[f64; N]; K]);
@@ -333,6 +333,6 @@ pub fn monodromy<const N: usize, F: PeriodicFamily<N>>(
     parameter: f64,
     x0: [f64; N],
     settings: &ShootingSettings<N>,
-) -> Result<([f64; N], [[f64; N]; N]), OrbitError<FaultOf<N, F>>> {
+) -> Result<FlowEnd<N>, OrbitError<FaultOf<N, F>>> {
     flow_with_monodromy(family, parameter, x0, settings)
 }
