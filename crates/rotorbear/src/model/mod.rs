@@ -592,9 +592,9 @@ impl RotorBearing {
 /// step moved its force by ΔF across δ*, and a deviation w whose interference component
 /// `n·w_pos` made it cross `n·w_pos/|δ̇|` earlier (or later) receives the velocity kick
 /// `−ΔF/(M|δ̇|) n (n·w_pos)`, with `δ̇ = n·v + ω_c (−x sin θ + y cos θ)` (the saltation matrix of
-/// [`crate::solver::TangentRk4`]'s module docs with `g = δ_j − δ*`). With `contact.jump_width`
-/// > 0 the law has no jumps: the blend's stiffness carries them, there is no saltation, and the
-/// hook checks instead that each step resolves the blend (`blend.rs`).
+/// [`crate::solver::TangentRk4`]'s module docs with `g = δ_j − δ*`). With a positive
+/// `contact.jump_width` the law has no jumps: the blend's stiffness carries them, there is no
+/// saltation, and the hook checks instead that each step resolves the blend (`blend.rs`).
 impl Variational<4> for RotorBearing {
     crate::solver::rhs_jacobian_fn!(self, t, y, dydt, jacobian; 4, RotorFault {
         let [cw, sw, cc, sc] = self.clock.at(t);

@@ -167,7 +167,6 @@ pub fn artefact_table(case: &Case, settings: &ArtefactSettings) -> Result<Artefa
     check_inputs(case, settings)?;
     let mut run_case = case.clone();
     run_case.simulation.duration = settings.duration;
-    run_case.analysis.lyapunov_method = crate::case::LyapunovMethod::TwoTrajectory;
     run_case.validate()?;
     let widest = settings.widths.iter().cloned().fold(0.0, f64::max);
     let (samples, fastest) = window_run(&run_case, 0.5 * widest)?;
