@@ -113,6 +113,16 @@ pub struct Contact {
     pub jump_width: f64,
 }
 
+/// The Q below which Eq. 7 continued below its range, (0.7 ln Q + 0.66), is negative:
+/// exp(−0.66/0.7) = 0.3895.
+pub const EQ7_ZERO: f64 = 0.389_513_348_710_861_7;
+
+/// `contact.jump_width` must stay below this: the blend region around Q = 1.78 (Eq. 4's upper
+/// bound) must lie above [`EQ7_ZERO`], where Eq. 7 continued stays positive,
+/// w < 2(1.78 − 0.3895) = 2.781 (which also keeps it far from the region around 21: the jumps
+/// are ≥ 19.22 apart).
+pub const MAX_JUMP_WIDTH: f64 = 2.0 * (1.78 - EQ7_ZERO);
+
 /// Whether a key holds its default 0 (not written, so that existing cases serialise as before).
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
@@ -160,19 +170,19 @@ fn default_race_cells() -> u32 {
 }
 
 impl Contact {
-    /// The rules of `contact.jump_width`: finite, ≥ 0, below [`crate::contact::MAX_JUMP_WIDTH`],
+    /// The rules of `contact.jump_width`: finite, ≥ 0, below [`MAX_JUMP_WIDTH`],
     /// and > 0 only for the law whose jumps it blends.
     fn validate_jump_width(&self) -> Result<()> {
         let w = self.jump_width;
         non_negative("contact.jump_width", w)?;
-        if w >= crate::contact::MAX_JUMP_WIDTH {
+        if w >= MAX_JUMP_WIDTH {
             return Err(Error::invalid(
                 "contact.jump_width",
                 w,
                 format!(
                     "must be below {:.4}: the blend region around Q = 1.78 must stay above Q = {:.4}, where Eq. 7 continued below its range turns negative (the regions around 1.78, 21 and 400 then cannot overlap)",
-                    crate::contact::MAX_JUMP_WIDTH,
-                    crate::contact::EQ7_ZERO
+                    MAX_JUMP_WIDTH,
+                    EQ7_ZERO
                 ),
             ));
         }

@@ -22,7 +22,9 @@ mod speed;
 
 pub use analysis::{Analysis, LyapunovMethod};
 pub use bearing::{Bearing, CageKinematics};
-pub use contact::{Contact, ContactGeometry, ContactLawKind, DeflectionSharing};
+pub use contact::{
+    Contact, ContactGeometry, ContactLawKind, DeflectionSharing, EQ7_ZERO, MAX_JUMP_WIDTH,
+};
 pub use faults::{Defect, DefectProfile, FaultBody, Waviness};
 pub use materials::{Material, Materials};
 pub use overrides::dotted_keys;

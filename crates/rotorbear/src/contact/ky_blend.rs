@@ -29,14 +29,8 @@ use std::f64::consts::PI;
 /// The Q of the law's three jumps, in increasing order (Eq. 4 → 7, 7 → 9, 9 → 10).
 pub const JUMPS: [f64; 3] = [Q_ELASTIC_LIMIT, Q_SMALL_LIMIT, Q_MEDIUM_LIMIT];
 
-/// The Q below which Eq. 7 continued below its range, (0.7 ln Q + 0.66), is negative:
-/// exp(−0.66/0.7) = 0.3895.
-pub const EQ7_ZERO: f64 = 0.389_513_348_710_861_7;
-
-/// Widths w (Q) must stay below this: the blend region around Q = 1.78 must lie above
-/// [`EQ7_ZERO`], where Eq. 7 continued stays positive, w < 2(1.78 − 0.3895) = 2.781 (which also
-/// keeps it far from the region around 21: the jumps are ≥ 19.22 apart).
-pub const MAX_JUMP_WIDTH: f64 = 2.0 * (Q_ELASTIC_LIMIT - EQ7_ZERO);
+/// The limits of a width, with the case's rules (`case::contact`, a layer below).
+pub use crate::case::{EQ7_ZERO, MAX_JUMP_WIDTH};
 
 /// `(s(u), s′(u))` of the smoothstep at u ∈ [0, 1].
 #[inline]

@@ -253,3 +253,10 @@ fn the_blend_term_is_what_makes_the_slope_large_inside_a_narrow_region() {
         );
     }
 }
+
+#[test]
+fn the_width_limit_is_where_eq7_continued_turns_negative_below_the_elastic_limit() {
+    // written in the case layer (below this one): the law's own constants give the same
+    assert_eq!(MAX_JUMP_WIDTH, 2.0 * (Q_ELASTIC_LIMIT - EQ7_ZERO));
+    assert!((0.7 * EQ7_ZERO.ln() + 0.66).abs() < 1e-15);
+}
