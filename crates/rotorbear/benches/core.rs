@@ -23,6 +23,10 @@
 //! - `faults/*`: the shipped bearing-faults case with and without its five faults.
 //! - `race-memory/*`: the paper case at M = 2.5 kg (elastoplastic contacts every ball pass),
 //!   2 s, with `contact.race_memory` off and on (issue 13 asks for ≤ 1.5×).
+//! - `analysis/naff-12s`: the fundamental-frequency analysis (NAFF of x and y, their window
+//!   halves, the decomposition) of the steady window 6–12 s of a 12 s paper-case run at
+//!   1.48 kg, undamped; `analysis/simulate-12s` that run's simulation (summary only), so the
+//!   ratio (issue 31 asks for ≤ 0.3) is measured in one run.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use rayon::prelude::*;
@@ -270,6 +274,34 @@ fn summary_only_group(c: &mut Criterion, group: &str, runs: [(&str, &Case); 2]) 
     g.finish();
 }
 
+fn frequencies(c: &mut Criterion) {
+    use rotorbear::analysis::frequencies_report::{analyze_frequencies, FrequencySettings};
+    let mut case = paper();
+    case.set("rotor.mass", "1.48").unwrap();
+    case.set("simulation.duration", "12").unwrap();
+    let mut window = Recorder::new(6.0, 1);
+    simulate::run(&case, &mut window).expect("the paper case runs");
+    let x: Vec<f64> = window.samples.iter().map(|s| s.state[0]).collect();
+    let y: Vec<f64> = window.samples.iter().map(|s| s.state[2]).collect();
+    let k = rotorbear::bearing::Kinematics::new(&case.bearing, case.speed.rpm);
+    let settings = FrequencySettings {
+        forcing: vec![
+            ("1X".into(), k.shaft_frequency()),
+            ("BPF".into(), k.ball_pass_frequency()),
+        ],
+        lines: case.analysis.frequency_lines,
+    };
+    let mut g = c.benchmark_group("analysis");
+    g.sample_size(10).measurement_time(Duration::from_secs(20));
+    g.bench_function("naff-12s", |b| {
+        b.iter(|| analyze_frequencies(black_box(&x), &y, case.solver.dt, &settings, None))
+    });
+    g.bench_function("simulate-12s", |b| {
+        b.iter(|| summary_only(black_box(&case)))
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
     contact,
@@ -278,6 +310,7 @@ criterion_group!(
     sweep,
     ensemble,
     faults,
-    race_memory
+    race_memory,
+    frequencies
 );
 criterion_main!(benches);

@@ -472,3 +472,63 @@ fn modes_frequencies_match_the_free_decay_of_a_lightly_damped_rotor() {
         }
     }
 }
+
+/// The steady window 6–12 s of a 12 s paper-case run (no exponent: not needed here).
+fn frequencies_of(mass: &str, damping: &str) -> (rotorbear::analysis::FrequencyReport, f64) {
+    let mut case = paper();
+    for (k, v) in [
+        ("rotor.mass", mass),
+        ("rotor.damping", damping),
+        ("simulation.duration", "12"),
+        ("analysis.lyapunov", "false"),
+        ("analysis.zero_one", "false"),
+    ] {
+        case.set(k, v).unwrap();
+    }
+    let mut window = Recorder::new(rotorbear::analysis::window_start(&case), 1);
+    simulate::run(&case, &mut window).unwrap();
+    let report = rotorbear::analysis::analyze_without_envelope(&case, &window.samples).unwrap();
+    (report.frequencies.unwrap(), report.peak_to_peak.x)
+}
+
+/// The paper case's fundamental frequencies. Undamped at 1.48 kg: the basis is 1X, BPF and the
+/// free vibrations of x and y (torus dimension ≥ 3), each below its linearised frequency
+/// (`modes`: f_x = 134.1 Hz, f_y = 109.8 Hz; measured 127.68 and 96.87 Hz), the x line's
+/// amplitude half the peak-to-peak of x (the bounce of the rotor at its static sag). Damped at
+/// 1.46 kg (c = 100 N·s/m): torus dimension 2, and every line lies at its combination of the
+/// exactly known 1X and BPF within its reported tolerance.
+#[test]
+fn paper_case_fundamental_frequencies() {
+    let (undamped, x_pp) = frequencies_of("1.48", "0");
+    assert_eq!(undamped.basis_labels[..2], ["1X", "BPF"]);
+    assert!(undamped.torus_dimension >= 3, "{undamped:?}");
+    let mut case = paper();
+    case.set("rotor.mass", "1.48").unwrap();
+    let linear = rotorbear::modes::linear_modes(&case, 16)
+        .unwrap()
+        .natural_frequencies_hz;
+    let free = &undamped.basis_hz[2..];
+    for f in [linear.x, linear.y] {
+        let nearest = free
+            .iter()
+            .copied()
+            .min_by(|a, b| (a - f).abs().total_cmp(&(b - f).abs()))
+            .unwrap();
+        assert!(nearest < f && nearest > 0.85 * f, "{f} Hz: {free:?}");
+    }
+    let strongest = &undamped.lines[0];
+    assert_eq!(strongest.coordinate, "x");
+    assert!(
+        (strongest.amplitude_m / (0.5 * x_pp) - 1.0).abs() < 0.05,
+        "{strongest:?}, x p-p {x_pp:e}"
+    );
+    let (damped, _) = frequencies_of("1.46", "100");
+    assert_eq!(damped.torus_dimension, 2, "{damped:?}");
+    assert_eq!(damped.diffusion, None);
+    for l in &damped.lines {
+        let exact: f64 = (l.combination.iter().zip(&damped.basis_hz))
+            .map(|(&k, &b)| k as f64 * b)
+            .sum();
+        assert!((l.frequency_hz - exact).abs() <= l.tolerance_hz, "{l:?}");
+    }
+}

@@ -358,11 +358,23 @@ fn naff(
         }
         omegas.push(omega);
     }
+    Ok(amplitudes(&window, signal, &omegas, real))
+}
+
+/// The lines at `omegas` (rad per unit time) with their amplitudes: least squares on all the
+/// exponentials (with `real`, each with its mirror), the Gram matrix in closed form;
+/// strongest first.
+fn amplitudes(
+    window: &Window,
+    signal: &[Complex64],
+    omegas: &[f64],
+    real: bool,
+) -> Vec<ComplexLine> {
     // amplitudes: least squares on all exponentials found, the Gram matrix in closed form
     let all: Vec<f64> = if real {
         omegas.iter().flat_map(|&w| [w, -w]).collect()
     } else {
-        omegas.clone()
+        omegas.to_vec()
     };
     let weighted: Vec<Complex64> = signal
         .iter()
@@ -393,7 +405,7 @@ fn naff(
         })
         .collect();
     out.sort_by(|a, b| b.amplitude.norm().total_cmp(&a.amplitude.norm()));
-    Ok(out)
+    out
 }
 
 /// NAFF on a complex signal z_k = z(k·dt): its `lines` strongest lines, strongest first.

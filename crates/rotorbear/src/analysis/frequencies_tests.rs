@@ -219,3 +219,73 @@ fn naff_gives_the_rotation_number_of_the_standard_map() {
         "NAFF {naff}, lift {rotation}"
     );
 }
+
+/// The decimation before NAFF moves no line beyond its tolerance: a synthetic record at the
+/// paper's 30 kHz with two forcing frequencies (1X, BPF), one free frequency, combination tones,
+/// a tone above the pass band and one that would alias onto 200 Hz. The lines of the decimated
+/// record are the tones (frequency within the reported tolerance and within 1e-7 Hz of NAFF on
+/// the whole record, amplitude to 1e-6), the out-of-band tones are absent, the basis is
+/// {1X, BPF, f1} and each tone's integers are those it was built from.
+#[test]
+fn decimation_keeps_every_line_within_its_tolerance() {
+    use super::super::frequencies_report::{analyze_frequencies, FrequencySettings};
+    let (fa, fb, f1) = (2500.0 / 60.0, 198.625_801_282_051_27, 127.677_94);
+    let tones = [
+        (f1, 1.0, 0.4, [0, 0, 1]),
+        (2.0 * f1, 0.08, -0.3, [0, 0, 2]),
+        (fb - f1, 0.05, 1.1, [0, 1, -1]),
+        (fb, 0.03, -2.0, [0, 1, 0]),
+        (fa, 0.02, 0.7, [1, 0, 0]),
+        (fb - fa, 0.01, 2.5, [-1, 1, 0]),
+    ];
+    let out_of_band = [(1500.0, 0.3, 0.0), (7300.0, 0.5, 1.0)]; // 7300 Hz folds onto 200 Hz
+    let dt = 1.0 / 30_000.0;
+    let all: Vec<(f64, f64, f64)> = tones
+        .iter()
+        .map(|&(f, a, p, _)| (f, a, p))
+        .chain(out_of_band)
+        .collect();
+    let x = sampled(&all, 90_000, dt);
+    let settings = FrequencySettings {
+        forcing: vec![("1X".into(), fa), ("BPF".into(), fb)],
+        lines: 8,
+    };
+    let report = analyze_frequencies(&x, &x, dt, &settings, None).unwrap();
+    assert_eq!(report.basis_labels, ["1X", "BPF", "f1"], "{report:?}");
+    assert!(
+        (report.basis_hz[2] - f1).abs() < 1e-7,
+        "{:?}",
+        report.basis_hz
+    );
+    let whole = real_lines(&x, dt, 8).unwrap();
+    let lines: Vec<_> = report
+        .lines
+        .iter()
+        .filter(|l| l.coordinate == "x")
+        .collect();
+    for l in &lines {
+        assert!(
+            (l.frequency_hz - 200.0).abs() > 1.0 && l.frequency_hz < 993.2,
+            "an out-of-band tone: {l:?}"
+        );
+    }
+    for &(f, a, _, k) in &tones {
+        let l = lines
+            .iter()
+            .find(|l| (l.frequency_hz - f).abs() < 0.01)
+            .unwrap_or_else(|| panic!("no line at {f}: {lines:?}"));
+        let error = (l.frequency_hz - f).abs();
+        assert!(error <= l.tolerance_hz, "{f}: error {error:e}, {l:?}");
+        let full = whole
+            .iter()
+            .find(|w| (w.frequency_hz - f).abs() < 0.01)
+            .unwrap();
+        assert!(
+            (l.frequency_hz - full.frequency_hz).abs() < 1e-7,
+            "{l:?} {full:?}"
+        );
+        assert!(((l.amplitude_m - a) / a).abs() < 1e-6, "{f}: {l:?}");
+        assert_eq!(l.combination, k, "{f}");
+        assert!(l.residual_hz.abs() <= l.tolerance_hz, "{l:?}");
+    }
+}
