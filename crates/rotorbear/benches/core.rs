@@ -29,6 +29,10 @@
 //!   `shoot-20nm-off` from 20 nm off it (its extra time over `shoot-converged`, divided by its
 //!   extra iterations, is one Newton iteration; issue 33 asks ≤ 1.3× `period-4-deviations`);
 //!   `continuation-200` a 200-point continuation over speed from 2000 rpm (≤ 10 s).
+//! - `analysis/naff-12s`: the fundamental-frequency analysis (NAFF of x and y, their window
+//!   halves, the decomposition) of the steady window 6–12 s of a 12 s paper-case run at
+//!   1.48 kg, undamped; `analysis/simulate-12s` that run's simulation (summary only), so the
+//!   ratio (issue 31 asks for ≤ 0.3) is measured in one run.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use rayon::prelude::*;
@@ -315,6 +319,34 @@ fn orbit(c: &mut Criterion) {
     g.finish();
 }
 
+fn frequencies(c: &mut Criterion) {
+    use rotorbear::analysis::frequencies_report::{analyze_frequencies, FrequencySettings};
+    let mut case = paper();
+    case.set("rotor.mass", "1.48").unwrap();
+    case.set("simulation.duration", "12").unwrap();
+    let mut window = Recorder::new(6.0, 1);
+    simulate::run(&case, &mut window).expect("the paper case runs");
+    let x: Vec<f64> = window.samples.iter().map(|s| s.state[0]).collect();
+    let y: Vec<f64> = window.samples.iter().map(|s| s.state[2]).collect();
+    let k = rotorbear::bearing::Kinematics::new(&case.bearing, case.speed.rpm);
+    let settings = FrequencySettings {
+        forcing: vec![
+            ("1X".into(), k.shaft_frequency()),
+            ("BPF".into(), k.ball_pass_frequency()),
+        ],
+        lines: case.analysis.frequency_lines,
+    };
+    let mut g = c.benchmark_group("analysis");
+    g.sample_size(10).measurement_time(Duration::from_secs(20));
+    g.bench_function("naff-12s", |b| {
+        b.iter(|| analyze_frequencies(black_box(&x), &y, case.solver.dt, &settings, None))
+    });
+    g.bench_function("simulate-12s", |b| {
+        b.iter(|| summary_only(black_box(&case)))
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
     contact,
@@ -324,6 +356,7 @@ criterion_group!(
     ensemble,
     faults,
     race_memory,
-    orbit
+    orbit,
+    frequencies
 );
 criterion_main!(benches);
