@@ -448,10 +448,10 @@ pub fn merge_maps(shards: &[PathBuf], out: &Path) -> Result<MapSummary> {
         let points = t
             .ints("point")
             .ok_or_else(|| invalid_data(d, "no point column".to_string()))?;
-        for r in 0..t.rows() {
+        for (r, &point) in points.iter().enumerate() {
             let cells: Vec<Cell> = t.columns.iter().map(|c| c.cell(r)).collect();
             let level = cells[level_col].number() as u32;
-            let p = points[r] as u64;
+            let p = point as u64;
             match by_point.get(&p) {
                 Some((l, _)) if *l <= level => {}
                 _ => {
