@@ -109,7 +109,13 @@ pub fn analyze_series(
     };
     let classification = classify::decide(evidence, &settings.classify);
     let frequencies = match &settings.frequencies {
-        Some(f) => Some(frequencies_of(&x, &y, dt, f, &sections, scale)?),
+        // a window too short for the (decimated) frequency analysis leaves it out, as a
+        // window too short for the 0–1 test leaves that out; the rest of the analysis stands
+        Some(f) => match frequencies_of(&x, &y, dt, f, &sections, scale) {
+            Ok(report) => Some(report),
+            Err(Error::TooFewSamples { .. }) => None,
+            Err(e) => return Err(e),
+        },
         None => None,
     };
     sections.push(hyper);
