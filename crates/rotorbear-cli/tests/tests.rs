@@ -833,12 +833,39 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
     assert!(rows.len() >= 30, "{} claim rows", rows.len());
     for r in &rows {
         let cells: Vec<&str> = r.trim_matches('|').split(" | ").map(str::trim).collect();
-        assert_eq!(cells.len(), 8, "{r}");
+        assert_eq!(cells.len(), 9, "{r}");
         assert!(cells.iter().all(|c| !c.is_empty()), "empty cell in {r}");
         for i in [3, 5, 7] {
-            assert!(["agrees", "differs"].contains(&cells[i]), "{r}");
+            assert!(["agrees", "differs", "fragile"].contains(&cells[i]), "{r}");
+        }
+        // every row that does not agree in the paper model or damped has a reason with a
+        // number in it; a row that agrees in both has none
+        let why = cells[8];
+        if cells[3] == "agrees" && cells[5] == "agrees" {
+            assert_eq!(why, "—", "{r}");
+        } else {
+            assert!(
+                why.len() > 20 && why.chars().any(|c| c.is_ascii_digit()),
+                "{r}"
+            );
         }
     }
+    assert!(
+        !md.contains("left open"),
+        "the report leaves something open"
+    );
+    assert!(
+        md.contains("## Why the paper saw chaos"),
+        "no chaos section"
+    );
+    // the counts say how many are fragile; the checks ran for every detail point
+    assert!(md.contains(" fragile; damped "), "no fragile count");
+    assert!(out
+        .join("paper/checks/mass-1.48/lower/analysis.json")
+        .is_file());
+    assert!(out
+        .join("damped/gamma-zero/mass-1.63/analysis.json")
+        .is_file());
     // The damped ball-pass line is n·ω_c/2π = 11 · (1 − 3.465/26)/2 · 2500/60 Hz = 198.63 Hz.
     let bpf = rows
         .iter()

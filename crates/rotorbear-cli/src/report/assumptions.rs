@@ -14,33 +14,6 @@ fn short(r: &StudyRow) -> String {
     format!("{} c={} {cage}", r.deflection_sharing, r.damping)
 }
 
-fn pct(a: f64, b: f64) -> String {
-    format!("{:+.1} %", (a / b - 1.0) * 100.0)
-}
-
-/// Why the best variant misses `claim`, from the numbers of its row; `value` is what it found.
-fn explanation(claim: &str, value: &str, best: &StudyRow) -> String {
-    let (fx, fy) = best.facts.f_142;
-    let (cx, cy) = best.facts.critical_1x;
-    let (rx, ry) = best.facts.resonance_bpf;
-    let bpf = best.facts.bpf;
-    if claim.starts_with("critical speed, x") {
-        format!("the linearised x mode is {fx:.1} Hz at 1.42 kg and meets 1X at {cx:.0} rpm; the paper's 12 000 rpm needs f_x = 200.0 Hz ({} from this variant's); the response peak was at {value}", pct(200.0, fx))
-    } else if claim.starts_with("critical speed, y") {
-        format!("the linearised y mode is {fy:.1} Hz at 1.42 kg and meets 1X at {cy:.0} rpm; the paper's 10 050 rpm needs f_y = 167.5 Hz ({}); the response peak was at {value}", pct(167.5, fy))
-    } else if claim.starts_with("y resonance") {
-        format!("the y mode meets the ball-pass line ({bpf:.1} Hz) at {ry:.2} kg; the paper's 0.92 kg needs f_y(0.92 kg) = {bpf:.1} Hz, this variant has {:.1} Hz there ({}); the peak-to-peak maximum was at {value}", best.facts.f_paper_masses.1, pct(bpf, best.facts.f_paper_masses.1))
-    } else if claim.starts_with("x resonance") {
-        format!("the x mode meets the ball-pass line ({bpf:.1} Hz) at {rx:.2} kg; the paper's 1.66 kg needs f_x(1.66 kg) = {bpf:.1} Hz, this variant has {:.1} Hz there ({}); the peak-to-peak maximum was at {value}", best.facts.f_paper_masses.0, pct(bpf, best.facts.f_paper_masses.0))
-    } else if claim.starts_with("spectral line") {
-        format!("found {value}; this variant's ball-pass frequency is {bpf:.2} Hz at 2500 rpm (set by the cage kinematics, Eqs. 12–14)")
-    } else if claim.contains("onset") || claim.contains("elastic for") {
-        format!("found {value} on the mass grid; S_y was calibrated so that the bisection (0.01 kg) puts the onset at {:.3} kg with the study's run length, so the miss is the grid step or an onset that is not monotone in mass", best.onset_mass)
-    } else {
-        format!("found {value}; a property of the nonlinear response that the linearised modes do not decide — left open")
-    }
-}
-
 /// The report section (Markdown) for the ranked rows, and the best variant's name.
 pub(super) fn section(rows: &[StudyRow], best_claims: &[Claim]) -> String {
     let mut md = String::new();
@@ -54,10 +27,11 @@ pub(super) fn section(rows: &[StudyRow], best_claims: &[Claim]) -> String {
     let _ = writeln!(md, "A factorial over the choices the paper leaves open — deflection sharing (`split`: δ/2 on each of two identical contacts; `whole`: the whole δ on one contact, the paper's procedure read literally) × damping (0, 30, 100, 300 N·s/m) × cage kinematics (γ = d_b/d_m, or γ = 0 as the text says) — {} variants. Each recalibrates S_y with `calibrate` so that elastoplastic contact first appears at 1.46 kg (2500 rpm) before its claims are judged, with the same thresholds as above; none is tuned per variant. `f_x`, `f_y` are the linearised natural frequencies at 1.42 kg (`rotorbear modes`); the predicted critical speeds are where they meet 1X, the predicted resonance masses where they meet the ball-pass line at 2500 rpm. Every row is in `assumptions.csv`.\n", rows.len());
     let _ = writeln!(
         md,
-        "**Best-matching variant: `{}`** — {} of {} claims agree (S_y = {:.2} MPa, f_x = {:.1} Hz, f_y = {:.1} Hz at 1.42 kg).\n",
+        "**Best-matching variant: `{}`** — {} of {} claims agree, {} fragile (S_y = {:.2} MPa, f_x = {:.1} Hz, f_y = {:.1} Hz at 1.42 kg).\n",
         best.variant,
         best.agreed(),
         best.verdicts.len(),
+        best.fragile(),
         best.yield_stress / 1e6,
         best.facts.f_142.0,
         best.facts.f_142.1
@@ -101,16 +75,8 @@ pub(super) fn section(rows: &[StudyRow], best_claims: &[Claim]) -> String {
     for (k, claim) in best.verdicts.iter().map(|v| &v.statement).enumerate() {
         let mut line = format!("| {claim} |");
         for r in rows {
-            let v = r.verdicts.get(k).map(|c| c.agrees);
-            let _ = write!(
-                line,
-                " {} |",
-                match v {
-                    Some(true) => "agrees",
-                    Some(false) => "differs",
-                    None => "—",
-                }
-            );
+            let v = r.verdicts.get(k).map_or("—", |c| c.status.label());
+            let _ = write!(line, " {v} |");
         }
         let _ = writeln!(md, "{line}");
     }
@@ -118,14 +84,17 @@ pub(super) fn section(rows: &[StudyRow], best_claims: &[Claim]) -> String {
         md,
         "\n### What the best variant still misses, and what the numbers say\n"
     );
-    for c in best_claims.iter().filter(|c| !c.agrees) {
-        let _ = writeln!(
-            md,
-            "- {} (paper {}): {}",
-            c.statement,
-            c.paper,
-            explanation(&c.statement, &c.found, best)
-        );
+    for c in best_claims {
+        if let Some(why) = super::why::why(c) {
+            let _ = writeln!(
+                md,
+                "- {} (paper {}, found {}, {}): {why}",
+                c.statement,
+                c.paper,
+                c.found,
+                c.status.label()
+            );
+        }
     }
     md
 }

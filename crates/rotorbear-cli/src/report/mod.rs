@@ -3,12 +3,14 @@
 //! [`rotorbear::study`], driven by [`crate::reproduce`].
 
 mod assumptions;
+mod chaos;
 mod html;
+mod why;
 
 use crate::CliError;
 use rotorbear::case::{Case, DeflectionSharing};
 use rotorbear::study::assumptions::StudyRow;
-use rotorbear::study::{Claim, Plan};
+use rotorbear::study::{Claim, Plan, Status};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -36,19 +38,46 @@ pub(crate) struct Report<'a> {
     pub(crate) figures: Vec<String>,
 }
 
-/// One line of the claims table: the claim, the paper's value, and per column (paper model,
-/// damped, best study variant) what was found and whether it agrees.
+/// One line of the claims table: the claim, the paper's value, per column (paper model,
+/// damped, best study variant) what was found and its status, and why the columns that do
+/// not agree differ.
 struct ClaimLine {
     statement: String,
     paper: String,
-    values: Vec<(String, bool)>,
+    values: Vec<(String, Status)>,
+    why: String,
 }
 
-fn verdict(agrees: bool) -> &'static str {
-    if agrees {
-        "agrees"
-    } else {
-        "differs"
+/// What a column found: the cell text, with the checks that did not confirm it.
+fn found_cell(c: &Claim) -> String {
+    match &c.robustness {
+        Some(r) if !r.confirmed_by_all() => {
+            let checks: Vec<String> = r
+                .checks
+                .iter()
+                .map(|k| format!("{}: {}", k.change, k.label))
+                .collect();
+            format!("{}; checks: {}", c.found, checks.join(", "))
+        }
+        _ => c.found.clone(),
+    }
+}
+
+/// The why cell of a line: each column's reason, named when more than one column has one
+/// (the damped column's only when it differs from the paper model's).
+fn why_cell(columns: &[(&str, &Claim)]) -> String {
+    let reasons: Vec<(&str, String)> = columns
+        .iter()
+        .filter_map(|(name, c)| why::why(c).map(|w| (*name, w)))
+        .collect();
+    match reasons.as_slice() {
+        [] => String::new(),
+        [(_, a), (_, b)] if a == b => a.clone(),
+        _ => reasons
+            .iter()
+            .map(|(n, w)| format!("{n}: {w}"))
+            .collect::<Vec<_>>()
+            .join(" — "),
     }
 }
 
@@ -61,20 +90,21 @@ impl Report<'_> {
             .map(|(p, d)| ClaimLine {
                 statement: p.statement.clone(),
                 paper: p.paper.clone(),
-                values: vec![(p.found.clone(), p.agrees), (d.found.clone(), d.agrees)],
+                values: vec![(found_cell(p), p.status), (found_cell(d), d.status)],
+                why: why_cell(&[("undamped", p), ("damped", d)]),
             })
             .collect();
         if let Some((_, c)) = &self.best {
             for (r, b) in lines.iter_mut().zip(c) {
-                r.values.push((b.found.clone(), b.agrees));
+                r.values.push((found_cell(b), b.status));
             }
         }
         lines
     }
 
-    /// How many claims there are, and how many agree in the paper model and damped.
+    /// How many claims there are, and how many agree (robustly) in the paper model and damped.
     pub(crate) fn agreements(&self) -> (usize, usize, usize) {
-        let agree = |c: &[Claim]| c.iter().filter(|c| c.agrees).count();
+        let agree = |c: &[Claim]| c.iter().filter(|c| c.status == Status::Agrees).count();
         let n = self.paper.len().min(self.damped.len());
         (n, agree(&self.paper[..n]), agree(&self.damped[..n]))
     }
@@ -86,6 +116,7 @@ impl Report<'_> {
         self.case_section(&mut md);
         claims_section(&mut md, &lines, self.best.as_ref().map(|(n, _)| n.as_str()));
         damping_section(&mut md, &lines);
+        chaos::section(&mut md, self);
         if let (Some(study), Some((_, c))) = (&self.study, &self.best) {
             let _ = writeln!(md);
             md.push_str(&assumptions::section(study, c));
@@ -147,21 +178,30 @@ impl Report<'_> {
 
 /// The claims table; `best` names the study's best variant when it is the third column.
 fn claims_section(md: &mut String, lines: &[ClaimLine], best: Option<&str>) {
-    let agree = |k: usize| lines.iter().filter(|r| r.values[k].1).count();
+    let count = |k: usize, s: Status| lines.iter().filter(|r| r.values[k].1 == s).count();
+    let counts = |k: usize| {
+        format!(
+            "{} agree, {} differ, {} fragile",
+            count(k, Status::Agrees),
+            count(k, Status::Differs),
+            count(k, Status::Fragile)
+        )
+    };
     let _ = writeln!(md, "## Claims of Section 3\n");
     let _ = writeln!(
         md,
-        "The `paper` column is the model as the paper states it (undamped); the `damped` column is the same study once the free vibration of the initial drop can decay. {} of {} claims agree undamped, {} damped. Differences are reported as found, not tuned away.\n",
-        agree(0),
+        "The `paper` column is the model as the paper states it (undamped); the `damped` column is the same study once the free vibration of the initial drop can decay. Of {} claims, undamped {}; damped {}. Differences are reported as found, not tuned away; the `why` column gives, for every row that does not agree, the numbers that decide it.\n",
         lines.len(),
-        agree(1)
+        counts(0),
+        counts(1)
     );
+    let _ = writeln!(md, "{}", robustness_text());
     if let Some(name) = best {
         let _ = writeln!(
             md,
-            "The third column is the best-matching variant of the assumption study below, `{name}` (its own calibrated S_y): {} of {} claims agree.\n",
-            agree(2),
-            lines.len()
+            "The third column is the best-matching variant of the assumption study below, `{name}` (its own calibrated S_y): of {} claims, {}.\n",
+            lines.len(),
+            counts(2)
         );
     }
     let third = if let Some(name) = best {
@@ -171,28 +211,40 @@ fn claims_section(md: &mut String, lines: &[ClaimLine], best: Option<&str>) {
     };
     let _ = writeln!(
         md,
-        "| claim | paper | rotorbear (paper model) | verdict | rotorbear (damped) | verdict |{third}\n| --- | --- | --- | --- | --- | --- |{}",
+        "| claim | paper | rotorbear (paper model) | verdict | rotorbear (damped) | verdict |{third} why |\n| --- | --- | --- | --- | --- | --- |{} --- |",
         if best.is_some() { " --- | --- |" } else { "" }
     );
     for r in lines {
         let mut line = format!("| {} | {} |", r.statement, r.paper);
-        for (v, ok) in &r.values {
-            let _ = write!(line, " {} | {} |", v, verdict(*ok));
+        for (v, status) in &r.values {
+            let _ = write!(line, " {} | {} |", v, status.label());
         }
-        let _ = writeln!(md, "{line}");
+        let why = if r.why.is_empty() { "—" } else { &r.why };
+        let _ = writeln!(md, "{line} {why} |");
     }
+}
+
+/// How the motion verdicts were checked, for the report.
+fn robustness_text() -> String {
+    use rotorbear::study::robust::{CHECK_STEP, SECOND_START};
+    format!(
+        "**Checked verdicts.** Every motion verdict is checked by three more runs of its detail point: its mass or speed × (1 ∓ {} %), and the start x₀ = {:e} m (the unbalance eccentricity e_u; the paper's is 1e-9 m) instead of the paper's. The confidence shown is the classifier's at the point times the share of the checks that give the same class (1.00 · 2/3 = 0.67 when one of three does not); the checks that do not confirm it are listed in the cell. A claim is **fragile** when the point and its checks split on the paper's class — its agreement turns on a 0.2 % change or on the start — and is counted neither as agreeing nor as differing; one whose checks give other classes that all differ from the paper's still differs.\n",
+        CHECK_STEP * 100.0,
+        SECOND_START[0]
+    )
 }
 
 /// Which of the claims the undamped model reproduces still hold with damping.
 fn damping_section(md: &mut String, lines: &[ClaimLine]) {
     let _ = writeln!(md, "\n## Which conclusions survive damping\n");
+    let agrees = |r: &ClaimLine, k: usize| r.values[k].1 == Status::Agrees;
     let survive = lines
         .iter()
-        .filter(|r| r.values[0].1 && r.values[1].1)
+        .filter(|r| agrees(r, 0) && agrees(r, 1))
         .count();
     let lost: Vec<&ClaimLine> = lines
         .iter()
-        .filter(|r| r.values[0].1 && !r.values[1].1)
+        .filter(|r| agrees(r, 0) && !agrees(r, 1))
         .collect();
     let _ = writeln!(
         md,

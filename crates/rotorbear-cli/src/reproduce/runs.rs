@@ -64,14 +64,20 @@ pub(crate) fn run_variant(
     };
     say(
         quiet,
-        &format!("[{name}] {} detail runs", runs.details.len()),
+        &format!(
+            "[{name}] {} detail runs, {} runs that check and explain them",
+            runs.details.len(),
+            runs.checks.len()
+        ),
     );
-    // the runs still to do, in blocks simulated together in SIMD lanes (an even share of the
+    // the runs still to do (the detail runs, then their checks: one pool, so that the cores
+    // stay busy to the end), in blocks simulated together in SIMD lanes (an even share of the
     // blocks per core, at most a lane group each); each run writes only its own directory and
     // its own figures, and a block's runs are committed together
     let todo: Vec<&DetailRun> = runs
         .details
         .iter()
+        .chain(&runs.checks)
         .filter(|run| {
             let dir = &run.dir;
             let complete = dir.join("analysis.json").exists()

@@ -7,10 +7,10 @@
 //! predicted critical speeds (f = 1X at 1.42 kg) and resonance masses (f = BPF at 2500 rpm).
 //! Rows go to `assumptions.csv` ([`run_study`]), read back ranked by [`read_study`].
 
-use super::{claims, Plan};
+pub use super::modefacts::{mode_facts, ModeFacts};
+use super::{claims, Plan, Status};
 use crate::calibrate::{calibrate_onset, OnsetCalibration};
 use crate::case::{CageKinematics, Case, DeflectionSharing};
-use crate::modes;
 use crate::tables::{quote, split_csv, unquote};
 use crate::{Error, Result};
 use std::fmt::Display;
@@ -82,63 +82,21 @@ pub fn variant_root(out: &Path, name: &str) -> PathBuf {
     out.join("assumptions").join(name)
 }
 
-/// What the linearised modes of a variant predict.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct ModeFacts {
-    /// f_x, f_y at 1.42 kg (Hz).
-    pub f_142: (f64, f64),
-    /// f_x at 1.66 kg and f_y at 0.92 kg (Hz): the paper's resonance masses.
-    pub f_paper_masses: (f64, f64),
-    /// Ball-pass frequency at 2500 rpm (Hz).
-    pub bpf: f64,
-    /// f = 1X crossings at 1.42 kg (rpm; NaN: none in 0–20 000 rpm).
-    pub critical_1x: (f64, f64),
-    /// f = BPF crossings at 2500 rpm (kg; NaN: none in 0.2–2.5 kg).
-    pub resonance_bpf: (f64, f64),
-}
-
-/// The linearised modes' predictions for `case` (its mass and speed replaced).
-pub fn mode_facts(case: &Case) -> Result<ModeFacts> {
-    let positions = 8;
-    let mut at = case.clone();
-    at.set("rotor.mass", "1.42")?;
-    at.set("speed.rpm", "2500")?;
-    let m142 = modes::linear_modes(&at, positions)?;
-    let speeds: Vec<f64> = (0..=200).map(|i| i as f64 * 100.0).collect();
-    // Modes do not depend on speed here; the scan still evaluates every speed, so a model
-    // that one day makes them depend on it is predicted right.
-    let speed_scan = modes::scan(&at, "speed.rpm", &speeds, positions)?;
-    let speed_pred = modes::predictions("speed.rpm", &speeds, &speed_scan);
-    let masses: Vec<f64> = (0..=230).map(|i| 0.2 + i as f64 * 0.01).collect();
-    let mass_scan = modes::scan(&at, "rotor.mass", &masses, positions)?;
-    let mass_pred = modes::predictions("rotor.mass", &masses, &mass_scan);
-    let pick = |p: &[modes::Prediction], mode: &str, line: &str| {
-        p.iter()
-            .find(|q| q.mode == mode && q.line == line)
-            .map(|q| q.parameter)
-            .unwrap_or(f64::NAN)
-    };
-    let mut m = at.clone();
-    m.set("rotor.mass", "1.66")?;
-    let f166 = modes::linear_modes(&m, positions)?.natural_frequencies_hz.x;
-    m.set("rotor.mass", "0.92")?;
-    let f092 = modes::linear_modes(&m, positions)?.natural_frequencies_hz.y;
-    Ok(ModeFacts {
-        f_142: (m142.natural_frequencies_hz.x, m142.natural_frequencies_hz.y),
-        f_paper_masses: (f166, f092),
-        bpf: m142.ball_pass_frequency_hz,
-        critical_1x: (pick(&speed_pred, "x", "1X"), pick(&speed_pred, "y", "1X")),
-        resonance_bpf: (pick(&mass_pred, "x", "BPF"), pick(&mass_pred, "y", "BPF")),
-    })
-}
-
 /// A claim's verdict in the assumption table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Verdict {
     /// The claim (its column header).
     pub statement: String,
-    /// Whether the variant agrees with the paper on it.
-    pub agrees: bool,
+    /// Whether the variant agrees with the paper on it, differs, or is fragile there
+    /// ([`super::robust`]).
+    pub status: Status,
+}
+
+impl Verdict {
+    /// Whether the variant agrees (robustly) with the paper on the claim.
+    pub fn agrees(&self) -> bool {
+        self.status == Status::Agrees
+    }
 }
 
 /// One row of `assumptions.csv`: a variant, its calibration, its modes and its verdicts.
@@ -167,9 +125,17 @@ pub struct StudyRow {
 }
 
 impl StudyRow {
-    /// How many claims the variant agrees on.
+    /// How many claims the variant agrees on (fragile ones not counted).
     pub fn agreed(&self) -> usize {
-        self.verdicts.iter().filter(|c| c.agrees).count()
+        self.verdicts.iter().filter(|c| c.agrees()).count()
+    }
+
+    /// How many of its claims are fragile.
+    pub fn fragile(&self) -> usize {
+        self.verdicts
+            .iter()
+            .filter(|c| c.status == Status::Fragile)
+            .count()
     }
 }
 
@@ -238,7 +204,7 @@ fn write_table(path: &Path, rows: &[StudyRow]) -> Result<()> {
         s.push_str(&cells.join(","));
         for c in &r.verdicts {
             s.push(',');
-            s.push_str(if c.agrees { "agrees" } else { "differs" });
+            s.push_str(c.status.label());
         }
         s.push('\n');
     }
@@ -340,7 +306,7 @@ pub fn run_study<E: From<Error> + Display>(
                 .into_iter()
                 .map(|c| Verdict {
                     statement: c.statement,
-                    agrees: c.agrees,
+                    status: c.status,
                 })
                 .collect(),
             Err(e) => {
@@ -416,7 +382,7 @@ pub fn read_study(out: &Path, plan: &Plan) -> Result<Option<Vec<StudyRow>>> {
                     .zip(cells.iter().skip(nfixed))
                     .map(|(h, c)| Verdict {
                         statement: h.clone(),
-                        agrees: c == "agrees",
+                        status: Status::parse(c).unwrap_or(Status::Differs),
                     })
                     .collect(),
             }
@@ -466,7 +432,7 @@ mod tests {
                 .enumerate()
                 .map(|(i, a)| Verdict {
                     statement: format!("claim {i}, with a comma"),
-                    agrees: *a,
+                    status: Status::of(*a),
                 })
                 .collect(),
         };

@@ -27,6 +27,38 @@ pub struct Plan {
     pub fig3_masses: &'static [f64],
 }
 
+/// Motion classes the paper reports at its detail masses (kg, 2500 rpm; Section 3;
+/// "quasiperiodic-n" is compared as quasi-periodic).
+pub const MASS_CLAIMS: &[(f64, &str)] = &[
+    (1.0, "quasi-periodic"),
+    (1.46, "chaotic"),
+    (1.47, "quasi-periodic"),
+    (1.48, "chaotic"),
+    (1.63, "period-3"),
+    (1.64, "chaotic"),
+    (1.67, "period-3"),
+    (1.69, "period-4"),
+    (1.72, "quasi-periodic"),
+    (2.5, "quasi-periodic"),
+];
+
+/// Motion classes the paper reports at its detail speeds (rpm, 1.42 kg).
+pub const SPEED_CLAIMS: &[(f64, &str)] = &[
+    (700.0, "period-4"),
+    (1250.0, "period-3"),
+    (2500.0, "period-2"),
+    (3750.0, "quasi-periodic"),
+    (4950.0, "quasi-periodic"),
+    (5000.0, "chaotic"),
+    (5050.0, "quasi-periodic"),
+    (7500.0, "period-1"),
+    (9600.0, "chaotic"),
+    (10500.0, "period-1"),
+    (12500.0, "quasi-periodic"),
+    (15000.0, "quasi-periodic"),
+    (17500.0, "quasi-periodic"),
+];
+
 const MASS_DETAILS: &[f64] = &[1.0, 1.46, 1.47, 1.48, 1.63, 1.64, 1.67, 1.69, 1.72, 2.5];
 const SPEED_DETAILS: &[f64] = &[
     700.0, 1250.0, 2500.0, 3750.0, 4950.0, 5000.0, 5050.0, 7500.0, 9600.0, 10500.0, 12500.0,
@@ -120,6 +152,11 @@ pub struct VariantRuns {
     pub sweeps: Vec<SweepRun>,
     /// The detail runs, each directory once.
     pub details: Vec<DetailRun>,
+    /// The runs that check and explain the detail points' verdicts, without figures: each
+    /// point's neighbours and second start ([`super::robust::check_runs`]), the γ = 0 run of
+    /// each period-n claim's point, and (with figures) the two-trajectory run of each chaotic
+    /// claim's point.
+    pub checks: Vec<DetailRun>,
     /// Every how many solver steps a detail run's time series keeps a sample.
     pub decimate: u64,
 }
@@ -185,7 +222,7 @@ impl VariantRuns {
         let mut seen = std::collections::HashSet::new();
         runs.retain(|(dir, _)| seen.insert(dir.clone()));
         let detail_duration = format!("simulation.duration={}", plan.detail_duration);
-        let details = runs
+        let details: Vec<DetailRun> = runs
             .into_iter()
             .map(|(dir, at)| {
                 let mut s = settings(&at);
@@ -207,10 +244,59 @@ impl VariantRuns {
         };
         VariantRuns {
             sweeps,
+            checks: check_runs(root, plan, &details, figures),
             details,
             decimate,
         }
     }
+}
+
+/// The paper's class at a detail point (`None` for a point no motion claim reads).
+fn paper_class(kind: &str, value: f64) -> Option<&'static str> {
+    let claims = if kind == "mass" {
+        MASS_CLAIMS
+    } else {
+        SPEED_CLAIMS
+    };
+    claims.iter().find(|(v, _)| *v == value).map(|(_, c)| *c)
+}
+
+/// The check runs of [`VariantRuns::checks`], each a detail run's settings with its changes
+/// appended.
+fn check_runs(root: &Path, plan: &Plan, details: &[DetailRun], figures: bool) -> Vec<DetailRun> {
+    let mut out = Vec::new();
+    let points = plan
+        .mass_details
+        .iter()
+        .map(|m| ("mass", *m))
+        .chain(plan.speed_details.iter().map(|n| ("speed", *n)));
+    for (kind, value) in points {
+        let dir = detail_dir(root, kind, value);
+        let Some(base) = details.iter().find(|d| d.dir == dir) else {
+            continue;
+        };
+        let with = |dir: PathBuf, extra: &[String]| DetailRun {
+            dir,
+            settings: [&base.settings[..], extra].concat(),
+        };
+        for (dir, _, extra) in super::robust::check_runs(root, kind, value) {
+            out.push(with(dir, &extra));
+        }
+        let class = paper_class(kind, value).unwrap_or("");
+        if class.starts_with("period-") {
+            out.push(with(
+                super::robust::gamma_zero_dir(root, kind, value),
+                &["bearing.cage_kinematics=gamma-zero".to_string()],
+            ));
+        }
+        if figures && class == "chaotic" {
+            out.push(with(
+                super::robust::two_trajectory_dir(root, kind, value),
+                &["analysis.lyapunov_method=two-trajectory".to_string()],
+            ));
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -223,10 +309,23 @@ mod tests {
         let runs = VariantRuns::new(root, &Plan::QUICK, true);
         // 10 mass details, Fig. 3's 1.0 kg among them and 2.0 kg not; 13 speeds; 2 of Fig. 4
         assert_eq!(runs.details.len(), 10 + 1 + 13 + 2);
+        let study = VariantRuns::new(root, &Plan::QUICK, false);
+        assert_eq!(study.details.len(), 23);
+        // 3 checks of each of the 23 points, γ = 0 at the 8 period-n points (1.63, 1.67, 1.69
+        // kg; 700, 1250, 2500, 7500, 10 500 rpm), two-trajectory at the 5 chaotic ones with
+        // figures only
+        assert_eq!(study.checks.len(), 23 * 3 + 8);
+        assert_eq!(runs.checks.len(), 23 * 3 + 8 + 5);
+        let g = runs
+            .checks
+            .iter()
+            .find(|c| c.dir == Path::new("/r/gamma-zero/mass-1.63"))
+            .unwrap();
         assert_eq!(
-            VariantRuns::new(root, &Plan::QUICK, false).details.len(),
-            23
+            g.settings.last().unwrap(),
+            "bearing.cage_kinematics=gamma-zero"
         );
+        assert!(g.settings.contains(&"rotor.mass=1.63".to_string()));
         let mass_1 = &runs.details[0];
         assert_eq!(mass_1.dir, Path::new("/r/details/mass-1"));
         assert_eq!(
