@@ -52,7 +52,7 @@ pub(crate) fn link_claims(table: &str, claims: &[Claim]) -> String {
 pub(crate) fn confidence_legend(md: &mut String) {
     let _ = writeln!(
         md,
-        "\n**Reading the motion rows.** Each cell is the class the classifier gave the detail run at that mass or speed, then in brackets its confidence and the methods that decided it. The confidence is the share of the classifier's votes (SALI trend, the largest finite-time Lyapunov exponent and its convergence, the 0–1 test, the Poincaré section's shape, the spectrum's line power) cast for the winning class at that one run: 1.00 says every method that voted agreed there, not that the class would survive a small change of mass, speed or run length; 0.00 marks `undetermined` (no verdict). A claim agrees when the class is the paper's (quasiperiodic-n counted as quasi-periodic).\n"
+        "\n**Reading the motion rows.** Each cell is the class the classifier gave the detail run at that mass or speed, then in brackets its confidence, the methods that decided it and the checks. The classifier's own confidence is the share of its votes (SALI trend, the largest finite-time Lyapunov exponent and its convergence, the 0–1 test, the Poincaré section's shape, the spectrum's line power) cast for the winning class at that one run; the confidence shown is that share times the share of the point's checks (its parameter 0.2 % lower and higher, and a second initial state) that give the same class, so 1.00 says every method and every check agreed. A claim whose run and checks split on the paper's class is *fragile*: counted neither as agreeing nor as differing. 0.00 marks `undetermined` (no verdict). A claim agrees when the class is the paper's (quasiperiodic-n counted as quasi-periodic) at the point and at its checks.\n"
     );
 }
 
@@ -158,12 +158,7 @@ mod tests {
     use super::*;
 
     fn claim(statement: &str, agrees: bool) -> Claim {
-        Claim {
-            statement: statement.into(),
-            paper: "p".into(),
-            found: "f".into(),
-            agrees,
-        }
+        Claim::new(statement, "p", "f".into(), agrees)
     }
 
     #[test]

@@ -4,7 +4,7 @@
 use super::layout::{figure_id, BEYOND_ID};
 use super::sections::COLUMNS;
 use super::Report;
-use rotorbear::study::Claim;
+use rotorbear::study::{Claim, Status};
 use std::fmt::Write as _;
 
 /// The claim counts of one column of the claims table.
@@ -27,18 +27,25 @@ pub(crate) struct Summary<'a> {
     /// counts' order; the box shows the ones drawn.
     pub(crate) diagrams: Vec<(&'a str, String)>,
     /// The one-paragraph finding (why the paper saw chaos), when the report has one.
-    pub(crate) finding: Option<&'a str>,
+    pub(crate) finding: Option<String>,
 }
 
 /// The summary box of `r`: the counts of each column of its claims table, the mass study's
-/// bifurcation diagrams. (The finding paragraph and the fragile counts are taken from the
-/// report when it has them: `finding` and `Count::fragile` are where they go.)
+/// bifurcation diagrams, the fragile counts and the finding paragraph ([`Report::finding`]).
 pub(crate) fn of_report<'a>(r: &'a Report) -> Summary<'a> {
     let count = |name: String, claims: &[Claim]| Count {
         name,
-        agree: claims.iter().filter(|c| c.agrees).count(),
-        differ: claims.iter().filter(|c| !c.agrees).count(),
-        fragile: None,
+        agree: claims.iter().filter(|c| c.status == Status::Agrees).count(),
+        differ: claims
+            .iter()
+            .filter(|c| c.status == Status::Differs)
+            .count(),
+        fragile: Some(
+            claims
+                .iter()
+                .filter(|c| c.status == Status::Fragile)
+                .count(),
+        ),
     };
     let mut counts = vec![
         count("paper model (undamped)".into(), &r.paper),
@@ -60,7 +67,7 @@ pub(crate) fn of_report<'a>(r: &'a Report) -> Summary<'a> {
     Summary {
         counts,
         diagrams,
-        finding: None,
+        finding: r.finding(),
     }
 }
 
@@ -109,7 +116,7 @@ pub(crate) fn summary(md: &mut String, s: &Summary) {
             .collect();
         let _ = writeln!(md, "{}\n", imgs.join(" "));
     }
-    if let Some(f) = s.finding {
+    if let Some(f) = &s.finding {
         let _ = writeln!(md, "{}\n", f.trim());
     }
     let _ = writeln!(
@@ -222,7 +229,7 @@ mod tests {
             &Summary {
                 counts: vec![count("paper model", 7, Some(3))],
                 diagrams: vec![],
-                finding: Some("Because."),
+                finding: Some("Because.".into()),
             },
         );
         assert!(md.contains("| paper model | 7 | 29 | 3 |"), "{md}");

@@ -117,6 +117,7 @@ fn reproduce_in(a: ReproduceArgs, started: std::time::Instant) -> Result<(), Cli
         study,
         best,
         figures,
+        artefact: Some(lead_artefact(base)),
     };
     crate::report::write(&out, &report.markdown(), a.self_contained)?;
     if !a.keep {
@@ -131,6 +132,21 @@ fn reproduce_in(a: ReproduceArgs, started: std::time::Instant) -> Result<(), Cli
         );
     }
     Ok(())
+}
+
+/// Simulated time of the artefact table's run (s): its window (the last half) gives the
+/// exponents by the three methods in about half a CPU-second (issue 31: 20 1/s at the paper's
+/// step against ≈ 3 1/s tangent and blended at 1.55 kg already over a 2 s run).
+const ARTEFACT_DURATION: f64 = 2.0;
+
+/// The force-jump artefact table of the `paper` variant at the report's lead case (1.48 kg,
+/// 2500 rpm), or the reason it could not be computed.
+fn lead_artefact(base: &Case) -> Result<rotorbear::study::artefact::ArtefactTable, String> {
+    use rotorbear::study::artefact::{artefact_table, ArtefactSettings};
+    let mut case = base.clone();
+    case.set("rotor.mass", "1.48").map_err(|e| e.to_string())?;
+    case.set("speed.rpm", "2500").map_err(|e| e.to_string())?;
+    artefact_table(&case, &ArtefactSettings::new(ARTEFACT_DURATION)).map_err(|e| e.to_string())
 }
 
 /// Runs the assumption study's variants (without figures) into `out/assumptions/`.
