@@ -2,8 +2,11 @@
 //! [`sweep`]).
 
 mod branch;
+mod map;
 mod run;
 mod sweep;
+
+pub(crate) use map::draw_map;
 
 pub(crate) use run::{plot_run_with, RunInMemory};
 
@@ -158,7 +161,7 @@ pub fn plot_dir(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, CliError>
         if req.formats.is_empty() {
             req.formats = vec![Format::Png];
         }
-        crate::map_cmd::draw_map(dir, &req)
+        map::draw_map(dir, &req)
     } else {
         Err(CliError::Usage(format!(
             "{}: neither summary.json (a `rotorbear simulate --out` directory) nor sweep.json (a `rotorbear sweep --out` directory)",

@@ -179,7 +179,7 @@ pub(super) fn plot_sweep(dir: &Path, req: &PlotRequest) -> Result<Vec<PathBuf>, 
                         .filter(|r| keep(&r[c[0]].text()))
                         .map(|r| RegimeCell { a: r[c[1]].number(), b: r[c[2]].number(), class: class_of(&r[c[3]].text()), elastoplastic: r[c[4]].number() > 0.0, x_pp: r[c[5]].number() })
                         .collect(),
-                    curves: crate::map_cmd::plot_curves(&map).unwrap_or_default(),
+                    curves: super::map::plot_curves(&map).unwrap_or_default(),
                     note: None,
                 };
                 write(f, dir, req, &title, &|o, p| plot::render_regime_map(&m, o, p))?

@@ -378,4 +378,5 @@ def modes(case: Case, positions: int = 32) -> Dict[str, Any]:
     return result
 
 
-from ._orbit import OrbitError, continue_, orbit  # noqa: E402  (periodic orbits, issue 33)
+from ._core import OrbitError  # noqa: E402  (periodic orbits, issue 33)
+from ._orbit import continue_, orbit  # noqa: E402

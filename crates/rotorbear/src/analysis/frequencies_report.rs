@@ -50,7 +50,7 @@ pub const RELATIVE_FLOOR: f64 = 1e-10;
 /// strongest; the floor lies above them.
 pub const AMPLITUDE_FLOOR: f64 = 1e-5;
 /// Default lines per coordinate (`analysis.frequency_lines`).
-pub const DEFAULT_LINES: usize = 30;
+pub const DEFAULT_LINES: usize = crate::case::DEFAULT_FREQUENCY_LINES;
 
 /// One line of `frequencies.lines`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

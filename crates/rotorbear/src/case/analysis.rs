@@ -64,8 +64,11 @@ pub struct Analysis {
 }
 
 fn default_frequency_lines() -> usize {
-    crate::analysis::frequencies_report::DEFAULT_LINES
+    DEFAULT_FREQUENCY_LINES
 }
+
+/// Default of `analysis.frequency_lines`: the 30 strongest lines per coordinate.
+pub const DEFAULT_FREQUENCY_LINES: usize = 30;
 
 /// Most lines per coordinate `analysis.frequency_lines` takes (the analysis's cost grows with
 /// the lines, and a torus of [`crate::analysis::frequencies::MAX_BASIS`] frequencies has

@@ -21,7 +21,7 @@ mod simulation;
 mod solver;
 mod speed;
 
-pub use analysis::{Analysis, LyapunovMethod};
+pub use analysis::{Analysis, LyapunovMethod, DEFAULT_FREQUENCY_LINES};
 pub use bearing::{Bearing, CageKinematics};
 pub use contact::{
     Contact, ContactGeometry, ContactLawKind, DeflectionSharing, EQ7_ZERO, MAX_JUMP_WIDTH,
