@@ -878,8 +878,12 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
     assert!(bpf.contains("198.63 Hz | agrees |"), "{bpf}");
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     let images: Vec<&str> = html.split("<img ").skip(1).collect();
-    // every figure in its section, and the two bifurcation diagrams again in the summary
-    assert_eq!(images.len(), figures.len() + 2, "every figure is inlined");
+    // every figure in its section, the two bifurcation diagrams again in the summary and the
+    // 1.48 kg panel again in "Why the paper saw chaos"
+    assert!(md.contains(
+        "](figures/fig08-panel-mass-1.48kg-paper.png)\n\n### The paper's other chaotic points"
+    ));
+    assert_eq!(images.len(), figures.len() + 3, "every figure is inlined");
     for img in images {
         assert!(
             img.contains("src=\"data:image/png;base64,iVBORw0KGgo"),
@@ -897,7 +901,7 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
         .skip(1)
         .map(|l| l.split('"').next().unwrap())
         .collect();
-    assert_eq!(links.len(), figures.len() + 2);
+    assert_eq!(links.len(), figures.len() + 3);
     for l in &links {
         let full = png_width(&out.join(l));
         assert!(full >= 1600, "{l}: {full} px");
@@ -1006,7 +1010,9 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
     assert!(sy > 1e7 && sy < 1e9, "calibrated S_y {sy}");
     let verdicts = &row[19..];
     assert!(verdicts.len() >= 30);
-    assert!(verdicts.iter().all(|v| *v == "agrees" || *v == "differs"));
+    assert!(verdicts
+        .iter()
+        .all(|v| *v == "agrees" || *v == "differs" || *v == "fragile"));
     let agreed = verdicts.iter().filter(|v| **v == "agrees").count();
     assert_eq!(row[7], agreed.to_string());
     assert!(md.contains("Best-matching variant: `whole-c30-pitch-diameter`"));

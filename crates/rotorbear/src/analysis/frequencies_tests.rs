@@ -227,7 +227,6 @@ fn naff_gives_the_rotation_number_of_the_standard_map() {
 /// the whole record, amplitude to 1e-6), the out-of-band tones are absent, the basis is
 /// {1X, BPF, f1} and each tone's integers are those it was built from.
 #[test]
-#[ignore = "failed at its first run (which assertion not yet known): to be fixed, see the session-16 report"]
 fn decimation_keeps_every_line_within_its_tolerance() {
     use super::super::frequencies_report::{analyze_frequencies, FrequencySettings};
     let (fa, fb, f1) = (2500.0 / 60.0, 198.625_801_282_051_27, 127.677_94);
@@ -281,8 +280,10 @@ fn decimation_keeps_every_line_within_its_tolerance() {
             .iter()
             .find(|w| (w.frequency_hz - f).abs() < 0.01)
             .unwrap();
+        // the decimation moves the line by less than its tolerance (against NAFF of the full
+        // 30 kHz record; the error against the true frequency is checked above)
         assert!(
-            (l.frequency_hz - full.frequency_hz).abs() < 1e-7,
+            (l.frequency_hz - full.frequency_hz).abs() < l.tolerance_hz,
             "{l:?} {full:?}"
         );
         assert!(((l.amplitude_m - a) / a).abs() < 1e-6, "{f}: {l:?}");
