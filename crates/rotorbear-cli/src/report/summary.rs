@@ -78,11 +78,18 @@ pub(crate) const SUMMARY_ID: &str = "summary";
 pub(crate) fn summary(md: &mut String, s: &Summary) {
     let _ = writeln!(md, "<div id=\"{SUMMARY_ID}\" class=\"summary\">\n");
     if let Some(first) = s.counts.first() {
-        let total = first.agree + first.differ;
+        // every claim is agreeing, differing or fragile
+        let total = first.agree + first.differ + first.fragile.unwrap_or(0);
         let said: Vec<String> = s
             .counts
             .iter()
-            .map(|c| format!("{} of {total} agree in the {}", c.agree, c.name))
+            .map(|c| {
+                let fragile = match c.fragile {
+                    Some(f) if f > 0 => format!(" ({f} fragile)"),
+                    _ => String::new(),
+                };
+                format!("{} of {total} agree in the {}{fragile}", c.agree, c.name)
+            })
             .collect();
         let _ = writeln!(
             md,
@@ -199,10 +206,11 @@ mod tests {
     #[test]
     fn the_summary_states_each_count_and_omits_what_it_lacks() {
         let mut md = String::new();
-        let count = |name: &str, agree, fragile| Count {
+        // 36 claims, each agreeing, differing or fragile
+        let count = |name: &str, agree, fragile: Option<usize>| Count {
             name: name.into(),
             agree,
-            differ: 36 - agree,
+            differ: 36 - agree - fragile.unwrap_or(0),
             fragile,
         };
         summary(
@@ -232,7 +240,11 @@ mod tests {
                 finding: Some("Because.".into()),
             },
         );
-        assert!(md.contains("| paper model | 7 | 29 | 3 |"), "{md}");
+        assert!(md.contains("| paper model | 7 | 26 | 3 |"), "{md}");
+        assert!(
+            md.contains("Of the paper's 36 claims of Section 3, 7 of 36 agree in the paper model (3 fragile)."),
+            "{md}"
+        );
         assert!(md.contains("\nBecause.\n"), "{md}");
     }
 }
