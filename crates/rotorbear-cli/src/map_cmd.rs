@@ -7,7 +7,6 @@ use crate::CliError;
 use rotorbear::sweep::map::MapSpec;
 use rotorbear::sweep::map_run::{self, MapRunOptions};
 use rotorbear::sweep::Shard;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 /// The map a set of arguments describes (every rule checked before anything is written).
@@ -23,17 +22,10 @@ pub fn map(a: MapArgs) -> Result<(), CliError> {
     spec.strip(shard)?;
     let out = &a.out;
     let created = !out.exists();
-    let show = !a.quiet && std::io::stderr().is_terminal();
-    let bar = indicatif::ProgressBar::hidden();
-    if show {
-        bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} {pos}/{len} points planned so far [{elapsed_precise}] {wide_bar}",
-            )
-            .expect("valid template"),
-        );
-    }
+    let bar = crate::output::progress_bar(
+        a.quiet,
+        "{spinner} {pos}/{len} points planned so far [{elapsed_precise}] {wide_bar}",
+    );
     let progress = |done: u64, total: u64| {
         bar.set_length(total);
         bar.set_position(done);

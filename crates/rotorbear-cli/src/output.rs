@@ -72,3 +72,15 @@ impl Drop for OutputDir {
         }
     }
 }
+
+/// A progress bar on stderr drawn with `template` — hidden with `quiet` or when stderr is not a
+/// terminal (the sweep's and the map's).
+pub(crate) fn progress_bar(quiet: bool, template: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    let bar = indicatif::ProgressBar::hidden();
+    if !quiet && std::io::stderr().is_terminal() {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+        bar.set_style(indicatif::ProgressStyle::with_template(template).expect("valid template"));
+    }
+    bar
+}

@@ -3,7 +3,6 @@
 use crate::args::{resolve_case, MergeArgs, SlurmArgs, SweepArgs};
 use crate::CliError;
 use rotorbear::sweep::{self, Axis, Grid, PointOptions, RunOptions, Shard, SweepSpec};
-use std::io::IsTerminal;
 use std::path::Path;
 
 /// The sweep a set of arguments describes.
@@ -76,17 +75,10 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
             };
         crate::bounds::check_sweep(&spec, out, (end - first) * per_task, a.parquet_only)?;
     }
-    let show = !a.quiet && std::io::stderr().is_terminal();
-    let bar = indicatif::ProgressBar::hidden();
-    if show {
-        bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} {pos}/{len} tasks [{elapsed_precise} < {eta_precise}] {wide_bar}",
-            )
-            .expect("valid template"),
-        );
-    }
+    let bar = crate::output::progress_bar(
+        a.quiet,
+        "{spinner} {pos}/{len} tasks [{elapsed_precise} < {eta_precise}] {wide_bar}",
+    );
     let progress = |done: u64, total: u64| {
         bar.set_length(total);
         bar.set_position(done);

@@ -4,13 +4,13 @@
 
 use std::collections::BTreeSet;
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::figure::{Area, ChartSpec, Ctx, Rejected, Sheet};
 use crate::render::{close_box, de, Chart, LegendEntry, Panel};
-use crate::style::{class_color, fmt_tick, Theme, FONT, INK};
+use crate::style::{class_color, Theme, FONT, INK};
+use crate::waterfall::{log_colour_bar, ColourBar};
 use crate::{Figure, MotionClass, PlotError, RegimeCell, RegimeMap};
 
 /// The figure's classes: every period-n (n > 1) is one class.
@@ -483,78 +483,13 @@ fn pp_panel<DB: DrawingBackend>(
     onset_line(&mut ch, th, l)?;
     curves(&mut ch, th, r, false)?;
     close_box(&ch, th)?;
-    colour_bar(&main, &bar, &ch, th, lo..hi)
-}
-
-/// The colour bar of panel (b): decades of µm, aligned with the plot box.
-fn colour_bar<DB: DrawingBackend>(
-    main: &DrawingArea<DB, Shift>,
-    bar: &DrawingArea<DB, Shift>,
-    ch: &Chart<DB>,
-    th: &Theme,
-    log_range: std::ops::Range<f64>,
-) -> Result<(), PlotError> {
-    let (lo, hi) = (log_range.start, log_range.end);
-    let cmap = ViridisRGB;
-    let (_, yr) = ch.plotting_area().get_pixel_range();
-    let base = main.get_base_pixel();
-    let (top, bottom) = (
-        yr.start - base.1,
-        main.dim_in_pixel().1 as i32 - (yr.end - base.1),
-    );
-    let bar = bar.margin(
-        top.max(0) as u32,
-        bottom.max(0) as u32,
-        (th.tick * 0.6) as u32,
-        0,
-    );
-    let mut cb = ChartBuilder::on(&bar)
-        .y_label_area_size(0)
-        .right_y_label_area_size((th.tick * 3.6) as u32)
-        .build_cartesian_2d(0.0..1.0, lo..hi)
-        .map_err(de)?;
-    let steps = 128;
-    cb.draw_series((0..steps).map(|k| {
-        let a = lo + (hi - lo) * k as f64 / steps as f64;
-        let b = lo + (hi - lo) * (k + 1) as f64 / steps as f64;
-        Rectangle::new(
-            [(0.0, a), (1.0, b)],
-            cmap.get_color(((a - lo) / (hi - lo)) as f32).filled(),
-        )
-    }))
-    .map_err(de)?;
-    let fmt_pow = |v: &f64| {
-        let e = v.round();
-        if (v - e).abs() > 1e-6 {
-            return String::new();
-        }
-        let d = if e < 0.0 { (-e) as usize } else { 0 };
-        fmt_tick(10f64.powf(e), d)
+    let style = ColourBar {
+        caption: "Peak-to-peak x (µm)".into(),
+        gap: 0.6,
+        label_width: 3.6,
+        decades: (hi - lo).round() as usize,
     };
-    let n = ((hi - lo).round() as usize + 1).max(2);
-    cb.configure_mesh()
-        .disable_x_mesh()
-        .disable_y_mesh()
-        .disable_x_axis()
-        .y_labels(n * 4)
-        .y_label_formatter(&fmt_pow)
-        .label_style((FONT, th.tick * 0.9).into_font().color(&INK))
-        .axis_style(INK.stroke_width(1))
-        .draw()
-        .map_err(de)?;
-    let cap = bar.strip_coord_spec();
-    let (bw, bh) = cap.dim_in_pixel();
-    cap.draw(&Text::new(
-        "Peak-to-peak x (µm)",
-        (bw as i32, bh as i32 / 2),
-        (FONT, th.tick * 0.9)
-            .into_font()
-            .color(&INK)
-            .transform(FontTransform::Rotate90)
-            .pos(Pos::new(HPos::Center, VPos::Top)),
-    ))
-    .map_err(de)?;
-    Ok(())
+    log_colour_bar(&main, &bar, &ch, th, &style, lo..hi)
 }
 
 #[cfg(test)]

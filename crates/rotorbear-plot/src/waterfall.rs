@@ -545,17 +545,36 @@ fn heatmap_panel<DB: DrawingBackend>(
     .map_err(de)?;
     close_box(&ch, th)?;
 
-    colour_bar(&main, &bar, &ch, th, axis, lo..hi)
+    let style = ColourBar {
+        caption: format!("Amplitude of {} (µm)", axis.name()),
+        gap: 0.8,
+        label_width: 4.6,
+        decades: DECADES as usize,
+    };
+    log_colour_bar(&main, &bar, &ch, th, &style, lo..hi)
 }
 
-/// The colour bar right of a heat map's `main` area, log ticks in µm, aligned with the plot
-/// box of `ch`; `log_range` is the log10 amplitude range of the colour scale.
-fn colour_bar<DB: DrawingBackend>(
+/// How a log colour bar is laid out and labelled ([`log_colour_bar`]).
+pub(crate) struct ColourBar {
+    /// The caption along the bar, e.g. `Amplitude of x (µm)`.
+    pub(crate) caption: String,
+    /// Gap between the plot and the bar, in tick-font sizes.
+    pub(crate) gap: f64,
+    /// Width of the tick-label area right of the bar, in tick-font sizes.
+    pub(crate) label_width: f64,
+    /// Decades the ticks span (one labelled tick per decade).
+    pub(crate) decades: usize,
+}
+
+/// The viridis colour bar right of a heat map's `main` area, log ticks in µm, aligned with the
+/// plot box of `ch`; `log_range` is the log10 range of the colour scale. Shared by the
+/// waterfall heat maps and the regime map's p-p panel.
+pub(crate) fn log_colour_bar<DB: DrawingBackend>(
     main: &DrawingArea<DB, Shift>,
     bar: &DrawingArea<DB, Shift>,
     ch: &Chart<DB>,
     th: &Theme,
-    axis: Axis,
+    style: &ColourBar,
     log_range: Range<f64>,
 ) -> Result<(), PlotError> {
     let (lo, hi) = (log_range.start, log_range.end);
@@ -569,12 +588,12 @@ fn colour_bar<DB: DrawingBackend>(
     let bar = bar.margin(
         top.max(0) as u32,
         bottom.max(0) as u32,
-        (th.tick * 0.8) as u32,
+        (th.tick * style.gap) as u32,
         0,
     );
     let mut cb = ChartBuilder::on(&bar)
         .y_label_area_size(0)
-        .right_y_label_area_size((th.tick * 4.6) as u32)
+        .right_y_label_area_size((th.tick * style.label_width) as u32)
         .build_cartesian_2d(0.0..1.0, lo..hi)
         .map_err(de)?;
     let steps = 128;
@@ -595,7 +614,7 @@ fn colour_bar<DB: DrawingBackend>(
         let d = if e < 0.0 { (-e) as usize } else { 0 };
         fmt_tick(10f64.powf(e), d)
     };
-    let n_ticks = (DECADES as usize + 1).max(2);
+    let n_ticks = (style.decades + 1).max(2);
     cb.configure_mesh()
         .disable_x_mesh()
         .disable_y_mesh()
@@ -609,7 +628,7 @@ fn colour_bar<DB: DrawingBackend>(
     let cap = bar.strip_coord_spec();
     let (bw, bh) = cap.dim_in_pixel();
     cap.draw(&Text::new(
-        format!("Amplitude of {} (µm)", axis.name()),
+        style.caption.as_str(),
         (bw as i32, bh as i32 / 2),
         (FONT, th.tick * 0.9)
             .into_font()
