@@ -862,6 +862,19 @@ fn reproduce_quick_writes_every_figure_and_a_complete_report() {
         md.contains("## Why the paper saw chaos"),
         "no chaos section"
     );
+    // the force-jump artefact table of the lead case, one row per blend width
+    for w in ["0.02", "0.01", "0.005"] {
+        assert!(
+            md.contains(&format!(
+                "| two-trajectory, jump blended over w = {w} (`contact.jump_width`) |"
+            )),
+            "no artefact row for w = {w}"
+        );
+    }
+    assert!(
+        md.contains("As the width shrinks, "),
+        "no convergence verdict"
+    );
     // the counts say how many are fragile; the checks ran for every detail point
     assert!(md.contains(" fragile; damped "), "no fragile count");
     assert!(out
